@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(metapg LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# -march=native is off by default so that results are reproducible across machines of one
+# architecture; oneDNN dispatches its own kernels at run time either way.
+option(METAPG_NATIVE "Compile with -march=native" OFF)
+option(METAPG_BUILD_TESTS "Build the tests (they need LibTorch as an oracle)" ON)
+option(METAPG_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(METAPG_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(dnnl REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+
+if(METAPG_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # LibTorch is the tests' oracle only: nothing outside *_test targets links it.
+  find_package(Torch REQUIRED)
+endif()
+if(METAPG_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+include(cmake/metapg.cmake)
+
+add_subdirectory(metapg)
+add_subdirectory(apps/metapg)
+if(METAPG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

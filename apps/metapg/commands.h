@@ -1,0 +1,13 @@
+#pragma once
+
+// Each subcommand lives in its own file and registers itself on the root CLI::App here.
+
+namespace CLI {
+class App;
+}
+
+namespace metapg::cli {
+
+void AddGraphCommand(CLI::App& app);
+
+}  // namespace metapg::cli

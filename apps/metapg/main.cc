@@ -1,0 +1,25 @@
+// metapg: multi-objective evolution of actor-critic loss functions (MetaPG).
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "apps/metapg/commands.h"
+#include "metapg/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"metapg: evolve actor-critic loss functions (MetaPG)"};
+  app.require_subcommand(1);
+  metapg::cli::AddGraphCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const metapg::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,1 @@
+# benchmarks: one Google Benchmark program per measured piece.

@@ -1,0 +1,6 @@
+add_subdirectory(core)
+add_subdirectory(graph)
+add_subdirectory(tensor)
+add_subdirectory(nn)
+add_subdirectory(loss)
+add_subdirectory(env)

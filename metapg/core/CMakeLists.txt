@@ -1,0 +1,2 @@
+metapg_library(metapg_core SOURCES rng.cc DEPS)
+metapg_test(metapg_core_test SOURCES rng_test.cc DEPS metapg_core)

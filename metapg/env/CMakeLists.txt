@@ -1,0 +1,1 @@
+# env module: sources are added as the module grows.

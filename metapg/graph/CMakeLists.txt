@@ -1,0 +1,1 @@
+# graph module: sources are added as the module grows.

@@ -1,0 +1,1 @@
+# loss module: sources are added as the module grows.

@@ -1,0 +1,1 @@
+# nn module: sources are added as the module grows.

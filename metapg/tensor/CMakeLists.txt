@@ -1,0 +1,1 @@
+# tensor module: sources are added as the module grows.
