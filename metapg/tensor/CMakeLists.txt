@@ -1,1 +1,2 @@
-# tensor module: sources are added as the module grows.
+metapg_library(metapg_tensor SOURCES matrix.cc gemm.cc DEPS metapg_core DNNL::dnnl OpenMP::OpenMP_CXX)
+metapg_test(metapg_tensor_test SOURCES matrix_test.cc gemm_test.cc DEPS metapg_tensor)

@@ -1,0 +1,31 @@
+#include "metapg/tensor/gemm.h"
+
+#include <dnnl.h>
+#include <omp.h>
+
+#include "metapg/core/check.h"
+
+namespace metapg {
+
+void Gemm(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha, const float* a,
+          int lda, const float* b, int ldb, float beta, float* c, int ldc) {
+  METAPG_CHECK(m >= 0 && n >= 0 && k >= 0) << "m=" << m << " n=" << n << " k=" << k;
+  if (m == 0 || n == 0) return;
+  if (k == 0) {
+    // oneDNN rejects some degenerate shapes; the product is empty, so only beta applies.
+    for (int i = 0; i < m; ++i) {
+      float* row = c + static_cast<size_t>(i) * ldc;
+      for (int j = 0; j < n; ++j) row[j] = beta == 0.0f ? 0.0f : beta * row[j];
+    }
+    return;
+  }
+  const dnnl_status_t status = dnnl_sgemm(transpose_a ? 'T' : 'N', transpose_b ? 'T' : 'N', m, n, k,
+                                          alpha, a, lda, b, ldb, beta, c, ldc);
+  METAPG_CHECK(status == dnnl_success)
+      << "dnnl_sgemm status " << static_cast<int>(status) << " (m=" << m << " n=" << n << " k=" << k
+      << " lda=" << lda << " ldb=" << ldb << " ldc=" << ldc << ")";
+}
+
+void UseOneThreadInThisThread() { omp_set_num_threads(1); }
+
+}  // namespace metapg

@@ -1,0 +1,18 @@
+#pragma once
+
+// The engine's one matrix product, on oneDNN's dnnl_sgemm (single-threaded by design: a
+// training run owns one core, parallelism comes from running seeds side by side).
+
+namespace metapg {
+
+// Row-major C = alpha * op(A) * op(B) + beta * C, with op(A) [m, k], op(B) [k, n], C [m, n].
+// lda/ldb/ldc are the row strides of A, B and C as stored (A is [k, m] when transposed).
+// beta == 0 overwrites C (NaN in C does not propagate). Throws InternalError on a oneDNN error.
+void Gemm(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha, const float* a,
+          int lda, const float* b, int ldb, float beta, float* c, int ldc);
+
+// Makes oneDNN's OpenMP runtime use one thread for products issued from the calling thread
+// (omp_set_num_threads is per thread). Each training thread calls this once.
+void UseOneThreadInThisThread();
+
+}  // namespace metapg
