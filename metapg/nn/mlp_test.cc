@@ -1,0 +1,129 @@
+#include "metapg/nn/mlp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "metapg/core/rng.h"
+
+namespace metapg {
+namespace {
+
+MlpShape PaperCriticShape() {
+  return MlpShape{.input_dim = 6, .hidden_dims = {256, 256}, .output_dim = 1};
+}
+
+TEST(MlpTest, LayoutIsWeightThenBiasPerLayer) {
+  const Mlp mlp(MlpShape{.input_dim = 3, .hidden_dims = {4, 5}, .output_dim = 2});
+  ASSERT_EQ(mlp.num_layers(), 3);
+  EXPECT_EQ(mlp.layer_input_dim(0), 3);
+  EXPECT_EQ(mlp.layer_output_dim(0), 4);
+  EXPECT_EQ(mlp.layer_input_dim(2), 5);
+  EXPECT_EQ(mlp.layer_output_dim(2), 2);
+  EXPECT_EQ(mlp.weight_offset(0), 0u);
+  EXPECT_EQ(mlp.bias_offset(0), 12u);
+  EXPECT_EQ(mlp.weight_offset(1), 16u);
+  EXPECT_EQ(mlp.bias_offset(1), 36u);
+  EXPECT_EQ(mlp.weight_offset(2), 41u);
+  EXPECT_EQ(mlp.bias_offset(2), 51u);
+  EXPECT_EQ(mlp.parameter_count(), 53u);
+}
+
+TEST(MlpTest, NoHiddenLayersIsOneLinearLayer) {
+  const Mlp mlp(MlpShape{.input_dim = 2, .hidden_dims = {}, .output_dim = 1});
+  ASSERT_EQ(mlp.num_layers(), 1);
+  const std::vector<float> params = {2.0f, -3.0f, 0.5f};  // w = [2, -3]^T, b = 0.5
+  const std::vector<float> input = {1.0f, 1.0f, -1.0f, 2.0f};
+  MlpWorkspace ws(mlp, 2);
+  MlpForward(mlp, params.data(), input.data(), 2, ws);
+  EXPECT_FLOAT_EQ(ws.output()[0], -0.5f);  // linear: no ReLU on the output
+  EXPECT_FLOAT_EQ(ws.output()[1], -7.5f);
+}
+
+TEST(MlpTest, InitializeIsVarianceScalingFanInUniform) {
+  const Mlp mlp(PaperCriticShape());
+  std::vector<float> params(mlp.parameter_count(), 123.0f);
+  Rng rng(42);
+  mlp.Initialize(params.data(), rng);
+  for (int l = 0; l < mlp.num_layers(); ++l) {
+    const int in = mlp.layer_input_dim(l);
+    const int out = mlp.layer_output_dim(l);
+    const double limit = std::sqrt(3.0 / in);
+    double sum = 0.0, sum_sq = 0.0;
+    const size_t n = static_cast<size_t>(in) * out;
+    for (size_t i = 0; i < n; ++i) {
+      const double w = params[mlp.weight_offset(l) + i];
+      ASSERT_LE(std::abs(w), limit) << "layer " << l;
+      sum += w;
+      sum_sq += w * w;
+    }
+    const double mean = sum / n;
+    const double var = sum_sq / n - mean * mean;
+    // var of U(+-sqrt(3/in)) is 1/in; the tolerance is ~5 standard errors of the estimate
+    // (the estimate's relative sd is sqrt(0.8 / n)).
+    EXPECT_NEAR(var * in, 1.0, 5.0 * std::sqrt(0.8 / n) + 1e-3) << "layer " << l;
+    EXPECT_NEAR(mean, 0.0, 5.0 * limit / std::sqrt(3.0 * n)) << "layer " << l;
+    for (int j = 0; j < out; ++j) EXPECT_EQ(params[mlp.bias_offset(l) + j], 0.0f);
+  }
+}
+
+TEST(MlpTest, InitializeIsDeterministicForASeed) {
+  const Mlp mlp(PaperCriticShape());
+  std::vector<float> a(mlp.parameter_count()), b(mlp.parameter_count()), c(mlp.parameter_count());
+  Rng rng_a(7), rng_b(7), rng_c(8);
+  mlp.Initialize(a.data(), rng_a);
+  mlp.Initialize(b.data(), rng_b);
+  mlp.Initialize(c.data(), rng_c);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+// Central finite differences in float are coarse, so this uses a tiny network with smooth
+// inputs away from ReLU kinks; the LibTorch test is the exact check.
+TEST(MlpTest, BackwardMatchesFiniteDifferences) {
+  const Mlp mlp(MlpShape{.input_dim = 3, .hidden_dims = {5}, .output_dim = 2});
+  std::vector<float> params(mlp.parameter_count());
+  Rng rng(11);
+  mlp.Initialize(params.data(), rng);
+  for (int j = 0; j < 5; ++j) params[mlp.bias_offset(0) + j] = 0.3f;
+  std::vector<float> input = {0.5f, -0.2f, 0.8f, -0.4f, 0.9f, 0.1f};
+  const std::vector<float> d_out = {1.0f, -0.5f, 0.25f, 2.0f};
+  MlpWorkspace ws(mlp, 2);
+  auto loss = [&](const std::vector<float>& p, std::vector<float>& x) {
+    MlpForward(mlp, p.data(), x.data(), 2, ws);
+    double s = 0.0;
+    for (int i = 0; i < 4; ++i) s += ws.output()[i] * d_out[i];
+    return s;
+  };
+  std::vector<float> d_params(mlp.parameter_count(), 0.0f), d_input(6, 0.0f);
+  loss(params, input);
+  MlpBackward(mlp, params.data(), input.data(), d_out.data(), ws, d_params.data(), d_input.data());
+  const float h = 1e-2f;
+  for (size_t i = 0; i < params.size(); ++i) {
+    std::vector<float> p = params;
+    p[i] += h;
+    const double up = loss(p, input);
+    p[i] -= 2 * h;
+    const double down = loss(p, input);
+    EXPECT_NEAR(d_params[i], (up - down) / (2 * h), 2e-3) << "param " << i;
+  }
+  for (size_t i = 0; i < input.size(); ++i) {
+    std::vector<float> x = input;
+    x[i] += h;
+    const double up = loss(params, x);
+    x[i] -= 2 * h;
+    const double down = loss(params, x);
+    EXPECT_NEAR(d_input[i], (up - down) / (2 * h), 2e-3) << "input " << i;
+  }
+}
+
+TEST(MlpTest, RejectsBatchAboveMax) {
+  const Mlp mlp(MlpShape{.input_dim = 2, .hidden_dims = {3}, .output_dim = 1});
+  std::vector<float> params(mlp.parameter_count(), 0.0f), input(10, 0.0f);
+  MlpWorkspace ws(mlp, 4);
+  EXPECT_ANY_THROW(MlpForward(mlp, params.data(), input.data(), 5, ws));
+}
+
+}  // namespace
+}  // namespace metapg
