@@ -1,6 +1,6 @@
-add_subdirectory(core)
-add_subdirectory(graph)
-add_subdirectory(tensor)
-add_subdirectory(nn)
-add_subdirectory(loss)
-add_subdirectory(env)
+# Modules in dependency order (lower never includes higher). METAPG_MODULES can narrow the
+# build to a prefix of them while working on one module.
+set(METAPG_MODULES core graph tensor nn loss env CACHE STRING "metapg modules to build")
+foreach(module ${METAPG_MODULES})
+  add_subdirectory(${module})
+endforeach()

@@ -1,0 +1,109 @@
+#include "metapg/graph/graph.h"
+
+namespace metapg {
+
+Graph Graph::WithInputs() {
+  Graph graph;
+  for (int i = 0; i < kNumInputs; ++i) graph.nodes_.push_back({static_cast<Op>(i), {}});
+  return graph;
+}
+
+int Graph::Add(Op op, std::vector<int> inputs) {
+  nodes_.push_back({op, std::move(inputs)});
+  return size() - 1;
+}
+
+void Graph::AddOutputs(int policy_loss_source, int critic_loss_source) {
+  nodes_.push_back({Op::kPolicyLoss, {policy_loss_source}});
+  nodes_.push_back({Op::kCriticLoss, {critic_loss_source}});
+}
+
+Graph Graph::FromNodes(std::vector<Node> nodes) {
+  Graph graph;
+  graph.nodes_ = std::move(nodes);
+  return graph;
+}
+
+std::string NodeLabel(const Graph& graph, int index) {
+  return "node " + std::to_string(index) + " (" + std::string(Info(graph.node(index).op).name) +
+         ")";
+}
+
+std::vector<ValueType> Validate(const Graph& graph) {
+  const int n = graph.size();
+  if (n < kNumInputs + kNumOutputs) {
+    throw GraphError("graph has " + std::to_string(n) + " nodes; it needs the " +
+                     std::to_string(kNumInputs) + " inputs and the 2 outputs");
+  }
+  std::vector<ValueType> types(n);
+  for (int i = 0; i < n; ++i) {
+    const Node& node = graph.node(i);
+    const OpInfo& info = Info(node.op);
+    const std::string label = NodeLabel(graph, i);
+    if (i < kNumInputs) {
+      if (node.op != static_cast<Op>(i)) {
+        throw GraphError(label + ": node " + std::to_string(i) + " must be the input '" +
+                         std::string(Info(static_cast<Op>(i)).name) + "'");
+      }
+    } else if (i >= n - kNumOutputs) {
+      const Op expected = i == n - 2 ? Op::kPolicyLoss : Op::kCriticLoss;
+      if (node.op != expected) {
+        throw GraphError(label +
+                         ": the last two nodes must be the outputs policy_loss and "
+                         "critic_loss; expected '" +
+                         std::string(Info(expected).name) + "' here");
+      }
+    } else if (info.role != OpRole::kOperation) {
+      throw GraphError(label + ": " + (info.role == OpRole::kInput ? "an input" : "an output") +
+                       " may not appear between the inputs and the outputs");
+    }
+    if (static_cast<int>(node.inputs.size()) != info.arity) {
+      throw GraphError(label + ": takes " + std::to_string(info.arity) + " operands, got " +
+                       std::to_string(node.inputs.size()));
+    }
+    std::vector<ValueType> operand_types;
+    for (size_t slot = 0; slot < node.inputs.size(); ++slot) {
+      const int from = node.inputs[slot];
+      if (from < 0 || from >= i) {
+        throw GraphError(label + ": operand " + std::to_string(slot) + " refers to node " +
+                         std::to_string(from) + ", which is not an earlier node");
+      }
+      if (Info(graph.node(from).op).role == OpRole::kOutput) {
+        throw GraphError(label + ": operand " + std::to_string(slot) + " refers to an output node");
+      }
+      operand_types.push_back(types[from]);
+    }
+    TypeCheck check = CheckTypes(node.op, operand_types);
+    if (!check.type) throw GraphError(label + ": " + check.error);
+    types[i] = *check.type;
+  }
+  return types;
+}
+
+std::vector<bool> ReachesOutput(const Graph& graph) {
+  std::vector<bool> reached(graph.size(), false);
+  for (int i = graph.size() - 1; i >= 0; --i) {
+    const bool is_output = Info(graph.node(i).op).role == OpRole::kOutput;
+    if (!is_output && !reached[i]) continue;
+    reached[i] = true;
+    for (int from : graph.node(i).inputs) reached[from] = true;
+  }
+  for (int i = 0; i < kNumInputs && i < graph.size(); ++i) reached[i] = true;
+  return reached;
+}
+
+Graph Prune(const Graph& graph) {
+  const std::vector<bool> keep = ReachesOutput(graph);
+  std::vector<int> new_index(graph.size(), -1);
+  std::vector<Node> nodes;
+  for (int i = 0; i < graph.size(); ++i) {
+    if (!keep[i]) continue;
+    Node node = graph.node(i);
+    for (int& from : node.inputs) from = new_index[from];
+    new_index[i] = static_cast<int>(nodes.size());
+    nodes.push_back(std::move(node));
+  }
+  return Graph::FromNodes(std::move(nodes));
+}
+
+}  // namespace metapg

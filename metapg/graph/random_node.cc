@@ -1,0 +1,40 @@
+#include "metapg/graph/random_node.h"
+
+#include <vector>
+
+namespace metapg {
+
+std::optional<Node> RandomOpNode(std::span<const ValueType> earlier_types, Rng& rng,
+                                 const RandomNodeOptions& options) {
+  const std::vector<Op>& ops = OperationOps();
+  std::vector<int> candidates;
+  std::vector<ValueType> operand_types;
+  for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
+    const Op op = ops[rng.UniformInt(ops.size())];
+    const OpInfo& info = Info(op);
+    Node node{op, {}};
+    operand_types.clear();
+    bool feasible = true;
+    for (int slot = 0; slot < info.arity && feasible; ++slot) {
+      candidates.clear();
+      for (int i = 0; i < static_cast<int>(earlier_types.size()); ++i) {
+        if (SlotAccepts(op, slot, earlier_types[i])) candidates.push_back(i);
+      }
+      if (candidates.empty()) {
+        feasible = false;
+        break;
+      }
+      const int pick = candidates[rng.UniformInt(candidates.size())];
+      node.inputs.push_back(pick);
+      operand_types.push_back(earlier_types[pick]);
+    }
+    if (!feasible) continue;
+    TypeCheck check = CheckTypes(op, operand_types);
+    if (!check.type) continue;
+    if (options.required_type && *check.type != *options.required_type) continue;
+    return node;
+  }
+  return std::nullopt;
+}
+
+}  // namespace metapg

@@ -1,0 +1,29 @@
+#pragma once
+
+// Warm-start algorithms as graphs. SAC as the paper's App. D writes it (Eq. 8-9, α = 1):
+//   L_π = E[ log π(ã_t|s_t) − min_i Q_i(s_t, ã_t) ]
+//   L_Q = Σ_i E[ (r_t + γ·(min_i Qtarg_i(s_t+1, ã_t+1) − log π(ã_t+1|s_t+1)) − Q_i(s_t, a_t))² ]
+// with the target behind a stop-gradient, as ACME has it. The critic loss of both critics is
+// one output (their sum), since each critic's parameters only receive its own term.
+
+#include <cstdint>
+#include <string_view>
+
+#include "metapg/graph/graph.h"
+
+namespace metapg {
+
+inline constexpr int kDefaultMaxGraphSize = 60;  // App. E
+
+// SAC with no padding.
+Graph SacGraph();
+
+// Appends unconnected random type-valid op nodes (before the outputs) until the graph has
+// `max_size` nodes. Deterministic for a seed; the padding never changes what the graph
+// computes. A graph already at or above max_size is returned unchanged.
+Graph PadGraph(const Graph& graph, int max_size, uint64_t seed);
+
+// A warm start by name ("sac"), padded to max_size; throws InputError for unknown names.
+Graph WarmStart(std::string_view name, int max_size = kDefaultMaxGraphSize, uint64_t seed = 0);
+
+}  // namespace metapg
