@@ -1,0 +1,170 @@
+#include "metapg/loss/loss_program.h"
+
+#include <cstring>
+
+#include "metapg/core/check.h"
+#include "metapg/graph/canonical.h"
+
+namespace metapg {
+namespace {
+
+constexpr int kPolicyPass = 0;
+constexpr int kCriticPass = 1;
+
+bool IsDifferentiableEdge(Op op, int slot) {
+  if (op == Op::kStopGradient) return false;
+  if ((op == Op::kActionDist || op == Op::kQValue) && slot == 0) return false;  // a network
+  return true;
+}
+
+bool IsTrainedCritic(int node) {
+  return node == static_cast<int>(Op::kQ1) || node == static_cast<int>(Op::kQ2);
+}
+
+// Whether node i is where pass `pass` meets the parameters it trains.
+bool IsSource(const Node& node, int pass) {
+  if (pass == kPolicyPass) return node.op == Op::kActionDist;
+  return node.op == Op::kQValue && IsTrainedCritic(node.inputs[0]);
+}
+
+}  // namespace
+
+LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims)
+    : graph_(Canonicalize(graph)), policy_(policy), critic_(critic), dims_(dims) {
+  METAPG_CHECK(policy.shape().input_dim == dims.obs && policy.shape().output_dim == 2 * dims.action)
+      << "policy network shape does not match obs " << dims.obs << ", action " << dims.action;
+  METAPG_CHECK(critic.shape().input_dim == dims.obs + dims.action && critic.shape().output_dim == 1)
+      << "critic network shape does not match";
+  const std::vector<ValueType> types = Validate(graph_);
+  const int n = graph_.size();
+  values_.resize(n);
+  operands_.resize(n);
+  const std::vector<uint64_t> structure = StructuralHashes(graph_);
+  sample_keys_.assign(n, 0);
+  for (int i = 0; i < n; ++i) {
+    const Node& node = graph_.node(i);
+    Value& v = values_[i];
+    v.type = types[i];
+    if (v.type.is_tensor()) {
+      v.data = Matrix(RowsOf(v.type.shape, dims), ColsOf(v.type.shape, dims));
+      v.grad = Matrix(v.data.rows(), v.data.cols());
+    } else if (v.type.kind == ValueKind::kDistribution) {
+      v.data = Matrix(dims.batch, dims.action);
+      v.grad = Matrix(dims.batch, dims.action);
+      v.scale = Matrix(dims.batch, dims.action);
+      v.d_scale = Matrix(dims.batch, dims.action);
+    }
+    if (node.op == Op::kActionDist) {
+      v.workspace = std::make_unique<MlpWorkspace>(policy, dims.batch);
+      v.d_net_out = Matrix(dims.batch, 2 * dims.action);
+    } else if (node.op == Op::kQValue) {
+      v.workspace = std::make_unique<MlpWorkspace>(critic, dims.batch);
+      v.net_input = Matrix(dims.batch, dims.obs + dims.action);
+      v.d_net_input = Matrix(dims.batch, dims.obs + dims.action);
+    } else if (node.op == Op::kSample) {
+      v.noise = Matrix(dims.batch, dims.action);
+      sample_keys_[i] = structure[i];
+    }
+    for (int from : node.inputs) operands_[i].push_back(&values_[from]);
+  }
+
+  const int outputs[2] = {graph_.policy_loss_index(), graph_.critic_loss_index()};
+  for (int pass : {kPolicyPass, kCriticPass}) {
+    std::vector<bool> depends(n, false), ancestor(n, false);
+    for (int i = kNumInputs; i < n; ++i) {
+      const Node& node = graph_.node(i);
+      bool d = IsSource(node, pass);
+      for (size_t slot = 0; slot < node.inputs.size(); ++slot) {
+        d = d || (IsDifferentiableEdge(node.op, slot) && depends[node.inputs[slot]]);
+      }
+      depends[i] = d;
+    }
+    ancestor[outputs[pass]] = true;
+    for (int i = n - 1; i >= kNumInputs; --i) {
+      if (!ancestor[i]) continue;
+      const Node& node = graph_.node(i);
+      for (size_t slot = 0; slot < node.inputs.size(); ++slot) {
+        if (IsDifferentiableEdge(node.op, slot)) ancestor[node.inputs[slot]] = true;
+      }
+    }
+    needs_[pass].assign(n, false);
+    operand_needs_[pass].assign(n, {false, false, false, false});
+    for (int i = 0; i < n; ++i) needs_[pass][i] = depends[i] && ancestor[i];
+    for (int i = kNumInputs; i < n; ++i) {
+      const Node& node = graph_.node(i);
+      for (size_t slot = 0; slot < node.inputs.size(); ++slot) {
+        operand_needs_[pass][i][slot] =
+            IsDifferentiableEdge(node.op, slot) && needs_[pass][node.inputs[slot]];
+      }
+    }
+    reaches_[pass] = needs_[pass][outputs[pass]];
+  }
+  binding_.policy = &policy_;
+  binding_.critic = &critic_;
+}
+
+LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params, NoiseSource& noise,
+                            const ParamGrads& grads) {
+  auto load = [&](Op input, const float* source) {
+    Matrix& m = values_[static_cast<int>(input)].data;
+    std::memcpy(m.data(), source, m.size() * sizeof(float));
+  };
+  load(Op::kState, batch.states);
+  load(Op::kNextState, batch.next_states);
+  load(Op::kAction, batch.actions);
+  load(Op::kReward, batch.rewards);
+  values_[static_cast<int>(Op::kDiscount)].data.data()[0] = batch.discount;
+  binding_.policy_params = params.policy;
+  binding_.critic_params = {params.q1, params.q2, params.qtarg1, params.qtarg2};
+
+  const int n = graph_.size();
+  for (int i = kNumInputs; i < n; ++i) {
+    const Node& node = graph_.node(i);
+    Value& out = values_[i];
+    if (node.op == Op::kSample) {
+      noise.Fill(sample_keys_[i], std::span<float>(out.noise.data(), out.noise.size()));
+    }
+    OpContext context{out, operands_[i], node.inputs, binding_, {}, nullptr};
+    Kernel(node.op).forward(context);
+  }
+
+  std::memset(grads.policy, 0, policy_.parameter_count() * sizeof(float));
+  std::memset(grads.q1, 0, critic_.parameter_count() * sizeof(float));
+  std::memset(grads.q2, 0, critic_.parameter_count() * sizeof(float));
+  Backward(kPolicyPass, params, grads);
+  Backward(kCriticPass, params, grads);
+  return {values_[graph_.policy_loss_index()].data.data()[0],
+          values_[graph_.critic_loss_index()].data.data()[0]};
+}
+
+void LossProgram::Backward(int pass, const NetworkParams& params, const ParamGrads& grads) {
+  if (!reaches_[pass]) return;
+  const int n = graph_.size();
+  for (int i = 0; i < n; ++i) {
+    if (!needs_[pass][i]) continue;
+    values_[i].grad.SetZero();
+    if (values_[i].type.kind == ValueKind::kDistribution) values_[i].d_scale.SetZero();
+  }
+  const int output = pass == kPolicyPass ? graph_.policy_loss_index() : graph_.critic_loss_index();
+  values_[graph_.node(output).inputs[0]].grad.data()[0] = 1.0f;
+  for (int i = output - 1; i >= kNumInputs; --i) {
+    if (!needs_[pass][i]) continue;
+    const Node& node = graph_.node(i);
+    if (Info(node.op).role != OpRole::kOperation) continue;
+    float* param_grad = nullptr;
+    if (pass == kPolicyPass && node.op == Op::kActionDist) param_grad = grads.policy;
+    if (pass == kCriticPass && node.op == Op::kQValue) {
+      if (node.inputs[0] == static_cast<int>(Op::kQ1)) param_grad = grads.q1;
+      if (node.inputs[0] == static_cast<int>(Op::kQ2)) param_grad = grads.q2;
+    }
+    OpContext context{values_[i],
+                      operands_[i],
+                      node.inputs,
+                      binding_,
+                      std::span<const bool>(operand_needs_[pass][i].data(), node.inputs.size()),
+                      param_grad};
+    Kernel(node.op).backward(context);
+  }
+}
+
+}  // namespace metapg

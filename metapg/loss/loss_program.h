@@ -1,0 +1,89 @@
+#pragma once
+
+// Runs a loss graph forward and backward on the engine (reverse mode). Compiling takes the
+// graph's canonical form (metapg/graph/canonical.h), allocates every buffer for one batch
+// size, and works out which nodes each loss must differentiate. After that, Run allocates
+// nothing.
+//
+// Gradient routing (DESIGN): L_π's gradient reaches the policy parameters only — through
+// the critics into sampled actions, never into the critics' parameters; L_Q's gradient
+// reaches the parameters of Q1 and Q2 only; the target critics receive nothing.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "metapg/graph/graph.h"
+#include "metapg/loss/noise_source.h"
+#include "metapg/loss/op_kernels.h"
+#include "metapg/loss/value.h"
+#include "metapg/nn/mlp.h"
+
+namespace metapg {
+
+// One minibatch, row-major: states and next states [batch, obs], actions [batch, action],
+// rewards [batch] (already multiplied by the reward scale).
+struct LossBatch {
+  const float* states = nullptr;
+  const float* next_states = nullptr;
+  const float* actions = nullptr;
+  const float* rewards = nullptr;
+  float discount = 0.99f;
+};
+
+struct NetworkParams {
+  const float* policy = nullptr;
+  const float* q1 = nullptr;
+  const float* q2 = nullptr;
+  const float* qtarg1 = nullptr;
+  const float* qtarg2 = nullptr;
+};
+
+// Gradient buffers, each the size of its network's parameters; Run overwrites them.
+struct ParamGrads {
+  float* policy = nullptr;
+  float* q1 = nullptr;
+  float* q2 = nullptr;
+};
+
+struct LossValues {
+  float policy_loss = 0.0f;
+  float critic_loss = 0.0f;
+};
+
+class LossProgram {
+ public:
+  // `policy` maps obs -> 2·action (loc, raw scale); `critic` maps obs + action -> 1. Both
+  // must outlive the program. The graph must be valid.
+  LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims);
+
+  LossValues Run(const LossBatch& batch, const NetworkParams& params, NoiseSource& noise,
+                 const ParamGrads& grads);
+
+  // The canonical graph this program runs.
+  const Graph& graph() const { return graph_; }
+  // Whether each loss reaches the parameters it trains at all (a structural check: the
+  // values of the gradient can still be zero).
+  bool policy_loss_reaches_policy() const { return reaches_[0]; }
+  bool critic_loss_reaches_critics() const { return reaches_[1]; }
+  // The value of node i of graph() after the last Run (tests and diagnostics).
+  const Value& value(int i) const { return values_[i]; }
+
+ private:
+  void Backward(int pass, const NetworkParams& params, const ParamGrads& grads);
+
+  Graph graph_;
+  const Mlp& policy_;
+  const Mlp& critic_;
+  Dims dims_;
+  std::vector<Value> values_;
+  std::vector<std::vector<Value*>> operands_;          // per node
+  std::vector<uint64_t> sample_keys_;                  // per node (samples only)
+  std::vector<bool> needs_[2];                         // per pass: node takes an adjoint
+  std::vector<std::array<bool, 4>> operand_needs_[2];  // per pass, node and operand slot
+  bool reaches_[2] = {false, false};
+  NetworkBinding binding_;
+};
+
+}  // namespace metapg

@@ -1,0 +1,56 @@
+#pragma once
+
+// The numeric half of the op catalogue (metapg/graph/op.h): each op's forward and backward
+// kernel, in one table. Backward kernels read the node's adjoint (out.grad, and d_scale for
+// distributions) and ACCUMULATE into the adjoints of the operands that need one.
+
+#include <array>
+#include <span>
+
+#include "metapg/graph/op.h"
+#include "metapg/loss/value.h"
+
+namespace metapg {
+
+class Mlp;
+
+// The networks a graph's network inputs are bound to, with their parameters.
+struct NetworkBinding {
+  const Mlp* policy = nullptr;
+  const Mlp* critic = nullptr;  // shared shape of Q1, Q2, Qtarg1, Qtarg2
+  const float* policy_params = nullptr;
+  // indexed by Op::kQ1 .. Op::kQTarget2 minus Op::kQ1
+  std::array<const float*, 4> critic_params = {};
+};
+
+struct OpContext {
+  Value& out;
+  std::span<Value* const> in;
+  std::span<const int> operand_nodes;  // node indices of the operands (networks are inputs)
+  const NetworkBinding& networks;
+  // backward only: which operands take an adjoint, and where a network op accumulates its
+  // parameter gradient in this pass (nullptr: none).
+  std::span<const bool> operand_needs_grad;
+  float* param_grad = nullptr;
+};
+
+using KernelFn = void (*)(OpContext&);
+
+struct OpKernel {
+  Op op;
+  KernelFn forward;   // nullptr for inputs
+  KernelFn backward;  // nullptr for inputs
+};
+
+const OpKernel& Kernel(Op op);
+
+// Shapes a node's value takes for a batch, observation and action size.
+struct Dims {
+  int batch = 0;
+  int obs = 0;
+  int action = 0;
+};
+int RowsOf(Shape shape, const Dims& dims);
+int ColsOf(Shape shape, const Dims& dims);
+
+}  // namespace metapg
