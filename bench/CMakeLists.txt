@@ -1,1 +1,8 @@
 # benchmarks: one Google Benchmark program per measured piece.
+
+# engine: sgemm shapes and the critic MLP, ours against LibTorch (the only reason it links torch).
+if(TORCH_LIBRARIES)
+  add_executable(engine_bench engine_bench.cc)
+  target_include_directories(engine_bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(engine_bench PRIVATE metapg_nn benchmark::benchmark ${TORCH_LIBRARIES})
+endif()
