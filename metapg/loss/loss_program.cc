@@ -146,11 +146,10 @@ void LossProgram::Backward(int pass, const NetworkParams& params, const ParamGra
     if (values_[i].type.kind == ValueKind::kDistribution) values_[i].d_scale.SetZero();
   }
   const int output = pass == kPolicyPass ? graph_.policy_loss_index() : graph_.critic_loss_index();
-  values_[graph_.node(output).inputs[0]].grad.data()[0] = 1.0f;
-  for (int i = output - 1; i >= kNumInputs; --i) {
+  values_[output].grad.data()[0] = 1.0f;
+  for (int i = output; i >= kNumInputs; --i) {
     if (!needs_[pass][i]) continue;
     const Node& node = graph_.node(i);
-    if (Info(node.op).role != OpRole::kOperation) continue;
     float* param_grad = nullptr;
     if (pass == kPolicyPass && node.op == Op::kActionDist) param_grad = grads.policy;
     if (pass == kCriticPass && node.op == Op::kQValue) {

@@ -439,7 +439,9 @@ void LogProbBackward(OpContext& c) {
 }
 
 void OutputForward(OpContext& c) { c.out.data.data()[0] = c.in[0]->data.data()[0]; }
-void OutputBackward(OpContext&) {}  // the interpreter seeds the loss adjoint itself
+void OutputBackward(OpContext& c) {
+  if (c.operand_needs_grad[0]) c.in[0]->grad.data()[0] += c.out.grad.data()[0];
+}
 
 // ---- the table ---------------------------------------------------------------------------------
 
