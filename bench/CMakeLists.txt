@@ -6,3 +6,7 @@ if(TORCH_LIBRARIES)
   target_include_directories(engine_bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(engine_bench PRIVATE metapg_nn benchmark::benchmark ${TORCH_LIBRARIES})
 endif()
+
+# environments: batched steps/s per environment, and the MuJoCo wrapper against bare mj_step.
+add_executable(env_bench env_bench.cc)
+target_link_libraries(env_bench PRIVATE metapg_env benchmark::benchmark)

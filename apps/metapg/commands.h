@@ -9,5 +9,6 @@ class App;
 namespace metapg::cli {
 
 void AddGraphCommand(CLI::App& app);
+void AddEnvCommand(CLI::App& app);
 
 }  // namespace metapg::cli

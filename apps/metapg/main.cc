@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   CLI::App app{"metapg: evolve actor-critic loss functions (MetaPG)"};
   app.require_subcommand(1);
   metapg::cli::AddGraphCommand(app);
+  metapg::cli::AddEnvCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

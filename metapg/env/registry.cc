@@ -1,7 +1,9 @@
 #include "metapg/env/registry.h"
 
 #include "metapg/core/error.h"
+#include "metapg/env/cartpole.h"
 #include "metapg/env/pendulum.h"
+#include "metapg/env/walker.h"
 
 namespace metapg {
 namespace {
@@ -10,6 +12,10 @@ std::vector<EnvRegistration> BuildRegistry() {
   std::vector<EnvRegistration> table = {
       {.spec = PendulumSpec(), .make = &MakePendulum, .family = PendulumFamily()},
       {.spec = PendulumV1Spec(), .make = &MakePendulum, .family = PendulumFamily()},
+      {.spec = CartpoleSwingupSpec(), .make = &MakeCartpoleSwingup, .family = CartpoleFamily()},
+      {.spec = CartpoleBalanceSpec(), .make = &MakeCartpoleBalance, .family = CartpoleFamily()},
+      {.spec = WalkerWalkSpec(), .make = &MakeWalkerWalk, .family = WalkerFamily()},
+      {.spec = WalkerStandSpec(), .make = &MakeWalkerStand, .family = WalkerFamily()},
   };
   for (const EnvRegistration& entry : table) ValidateFamily(entry.spec, entry.family);
   return table;

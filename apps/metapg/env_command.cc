@@ -1,0 +1,133 @@
+// metapg env list | metapg env rollout NAME [--param KEY=VALUE ...] [--policy zero|random]
+//   [--episodes N] [--seed N] [--episode-length N]
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/metapg/commands.h"
+#include "metapg/core/error.h"
+#include "metapg/core/rng.h"
+#include "metapg/env/registry.h"
+
+namespace metapg::cli {
+namespace {
+
+struct RolloutOptions {
+  std::string name;
+  std::vector<std::string> params;
+  std::string policy = "zero";
+  int episodes = 1;
+  uint64_t seed = 0;
+  int episode_length = 0;
+};
+
+void PrintList() {
+  for (const EnvRegistration& entry : EnvRegistry()) {
+    const EnvSpec& s = entry.spec;
+    std::printf("%s\n  %s\n", s.name.c_str(), s.description.c_str());
+    std::printf("  obs %d, action %d, %d steps of %g s, returns [%g, %g]\n", s.obs_dim,
+                s.action_dim, s.episode_length, s.control_timestep, s.return_bounds.min,
+                s.return_bounds.max);
+    for (const ParamSpec& p : s.params) {
+      std::printf("  param %s = %g (accepted [%g, %g]): %s\n", p.name.c_str(), p.default_value,
+                  p.min_value, p.max_value, p.description.c_str());
+    }
+    for (const ParamSweep& sweep : entry.family.sweeps) {
+      std::printf("  sweep %s over %s: %zu values from %g to %g\n", sweep.name.c_str(),
+                  sweep.param.c_str(), sweep.values.size(), sweep.values.front(),
+                  sweep.values.back());
+    }
+  }
+}
+
+EnvParams ParseParams(const std::vector<std::string>& items) {
+  EnvParams params;
+  for (const std::string& item : items) {
+    const size_t eq = item.find('=');
+    size_t used = 0;
+    double value = 0.0;
+    bool ok = eq != std::string::npos && eq > 0;
+    if (ok) {
+      try {
+        value = std::stod(item.substr(eq + 1), &used);
+      } catch (const std::exception&) {
+        ok = false;
+      }
+      ok = ok && used == item.size() - eq - 1;
+    }
+    if (!ok) throw InputError("--param '" + item + "': expected KEY=VALUE with a number");
+    params[item.substr(0, eq)] = value;
+  }
+  return params;
+}
+
+void RunRollout(const RolloutOptions& options) {
+  if (options.episodes < 1) throw InputError("--episodes: expected at least 1");
+  const EnvParams params = ParseParams(options.params);
+  std::vector<EnvInstanceConfig> instances;
+  for (int i = 0; i < options.episodes; ++i) {
+    instances.push_back(Seeded(DeriveSeed({options.seed, static_cast<uint64_t>(i)}), params));
+  }
+  // every episode is one instance of a batch stepped in lockstep, as evaluation runs them.
+  auto env = MakeBatchedEnv(options.name, instances, {.episode_length = options.episode_length});
+  const int n = env->num_instances();
+  std::vector<float> obs(static_cast<size_t>(n) * env->obs_dim());
+  std::vector<float> actions(static_cast<size_t>(n) * env->action_dim(), 0.0f);
+  std::vector<float> rewards(n);
+  std::vector<uint8_t> faults(n), truncated(n), any_fault(n, 0);
+  std::vector<double> returns(n, 0.0);
+  Rng policy_rng(DeriveSeed({options.seed, HashString("rollout policy")}));
+  std::printf("%s %s, policy %s, %d episodes of %d steps\n", options.name.c_str(),
+              ParamsToString(env->params(0)).c_str(), options.policy.c_str(), n,
+              env->episode_length());
+  const auto start = std::chrono::steady_clock::now();
+  env->ResetAll(obs.data());
+  for (int t = 0; t < env->episode_length(); ++t) {
+    if (options.policy == "random") {
+      for (float& a : actions) a = static_cast<float>(policy_rng.Uniform(-1.0, 1.0));
+    }
+    env->Step(actions.data(), {obs.data(), rewards.data(), faults.data(), truncated.data()});
+    for (int i = 0; i < n; ++i) {
+      returns[i] += rewards[i];
+      any_fault[i] |= faults[i];
+    }
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (int i = 0; i < n; ++i) {
+    std::printf("episode %d: return %.3f  faults %s\n", i, returns[i],
+                DescribeFaults(any_fault[i]).c_str());
+  }
+  const double steps = static_cast<double>(n) * env->episode_length();
+  std::printf("%.0f steps in %.3f s: %.0f steps/s\n", steps, seconds, steps / seconds);
+}
+
+}  // namespace
+
+void AddEnvCommand(CLI::App& app) {
+  CLI::App* env = app.add_subcommand("env", "list the environments and roll them out");
+  env->require_subcommand(1);
+  CLI::App* list = env->add_subcommand("list", "names, dimensions, parameters and sweeps");
+  list->callback([] { PrintList(); });
+
+  auto options = std::make_shared<RolloutOptions>();
+  CLI::App* rollout =
+      env->add_subcommand("rollout", "run episodes with a fixed policy; print returns, steps/s");
+  rollout->add_option("name", options->name, "environment name (see 'metapg env list')")
+      ->required();
+  rollout->add_option("--param", options->params, "physical parameter, KEY=VALUE (repeatable)");
+  rollout->add_option("--policy", options->policy, "zero or random (uniform in [-1, 1])")
+      ->check(CLI::IsMember({"zero", "random"}));
+  rollout->add_option("--episodes", options->episodes, "episodes, stepped as one batch");
+  rollout->add_option("--seed", options->seed, "seed of the initial states and the policy");
+  rollout->add_option("--episode-length", options->episode_length,
+                      "steps per episode (default: the environment's)");
+  rollout->callback([options] { RunRollout(*options); });
+}
+
+}  // namespace metapg::cli
