@@ -41,10 +41,12 @@ void BatchedEnv::ResetAll(float* obs) {
   for (int i = 0; i < num_instances(); ++i) Reset(i, obs + static_cast<size_t>(i) * obs_dim());
 }
 
-void BatchedEnv::CheckSteppable(int instance) const {
-  METAPG_CHECK(elapsed_[instance] >= 0 && elapsed_[instance] < episode_length_)
-      << spec_.name << " instance " << instance << " has elapsed " << elapsed_[instance] << " of "
-      << episode_length_ << " steps: Reset it before stepping";
+void BatchedEnv::CheckSteppable() const {
+  for (size_t i = 0; i < elapsed_.size(); ++i) {
+    METAPG_CHECK(elapsed_[i] >= 0 && elapsed_[i] < episode_length_)
+        << spec_.name << " instance " << i << " has elapsed " << elapsed_[i] << " of "
+        << episode_length_ << " steps: Reset it before stepping";
+  }
 }
 
 }  // namespace metapg

@@ -72,6 +72,7 @@ class BatchedEnv {
   int num_instances() const { return static_cast<int>(params_.size()); }
   int obs_dim() const { return spec_.obs_dim; }
   int action_dim() const { return spec_.action_dim; }
+  // steps per episode of this batch: the spec's unless EnvOptions::episode_length overrode it.
   int episode_length() const { return episode_length_; }
   // every parameter of the instance, defaults filled in.
   const EnvParams& params(int instance) const { return params_.at(instance); }
@@ -94,8 +95,9 @@ class BatchedEnv {
   BatchedEnv(EnvSpec spec, std::vector<EnvInstanceConfig> instances, int episode_length);
 
   Rng& rng(int instance) { return rngs_[instance]; }
-  // Throws InternalError unless the instance has been reset and has steps left.
-  void CheckSteppable(int instance) const;
+  // Throws InternalError unless every instance has been reset and has steps left; called
+  // before a batch is stepped, so a failed check leaves every instance untouched.
+  void CheckSteppable() const;
   void MarkReset(int instance) { elapsed_[instance] = 0; }
   // Counts one step; returns 1 when it was the episode's last.
   uint8_t CountStep(int instance) {

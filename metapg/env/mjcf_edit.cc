@@ -14,7 +14,9 @@ void SetMjcfAttribute(std::string& xml, std::string_view element, std::string_vi
     throw InternalError("MJCF edit: no element " + std::string(element));
   }
   if (!child_tag.empty()) {
-    start = xml.find("<" + std::string(child_tag), start + element.size());
+    std::string open_tag = "<";
+    open_tag += child_tag;
+    start = xml.find(open_tag, start + element.size());
     if (start == std::string::npos) {
       throw InternalError("MJCF edit: no <" + std::string(child_tag) + "> after " +
                           std::string(element));
@@ -24,7 +26,7 @@ void SetMjcfAttribute(std::string& xml, std::string_view element, std::string_vi
   const std::string key = std::string(attribute) + "=\"";
   size_t at = xml.find(key, start);
   // a match must start a whole attribute name, not end a longer one.
-  while (at != std::string::npos && at < end && !std::isspace(xml[at - 1])) {
+  while (at != std::string::npos && at < end && !std::isspace(static_cast<unsigned char>(xml[at - 1]))) {
     at = xml.find(key, at + 1);
   }
   if (at == std::string::npos || at > end) {

@@ -80,8 +80,8 @@ void MujocoEnv::Step(const float* actions, const StepOutput& out) {
   const int nu = action_dim();
   const int od = obs_dim();
   const int substeps = task_->substeps();
+  CheckSteppable();
   for (int i = 0; i < num_instances(); ++i) {
-    CheckSteppable(i);
     const mjModel* model = instance_model_[i];
     mjData* data = data_[i].get();
     uint8_t faults = kFaultNone;

@@ -88,8 +88,8 @@ void PendulumEnv::Reset(int instance, float* obs) {
 }
 
 void PendulumEnv::Step(const float* actions, const StepOutput& out) {
+  CheckSteppable();
   for (int i = 0; i < num_instances(); ++i) {
-    CheckSteppable(i);
     uint8_t faults = kFaultNone;
     const double torque = kMaxTorque * SanitizeAction(actions[i], faults);
     const PendulumTransition t = PendulumStep(states_[i], torque, dynamics_[i]);
