@@ -10,3 +10,10 @@ endif()
 # environments: batched steps/s per environment, and the MuJoCo wrapper against bare mj_step.
 add_executable(env_bench env_bench.cc)
 target_link_libraries(env_bench PRIVATE metapg_env benchmark::benchmark)
+
+# loss graph: one SAC forward-backward through the interpreter against the same in LibTorch.
+if(TORCH_LIBRARIES)
+  add_executable(loss_bench loss_bench.cc)
+  target_include_directories(loss_bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(loss_bench PRIVATE metapg_loss benchmark::benchmark ${TORCH_LIBRARIES})
+endif()

@@ -1,17 +1,83 @@
+// metapg graph show|dot|check|save: inspect loss graphs and the warm start.
+
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
+#include <memory>
 
 #include "apps/metapg/commands.h"
+#include "metapg/graph/dot_printer.h"
+#include "metapg/graph/equation_printer.h"
+#include "metapg/graph/graph_file.h"
+#include "metapg/graph/warm_start.h"
+#include "metapg/loss/functional_hash.h"
 
 namespace metapg::cli {
+namespace {
+
+struct GraphArgs {
+  std::string source;  // a warm-start name or a graph file
+  std::string path;    // output file for save
+  int max_size = kDefaultMaxGraphSize;
+  uint64_t seed = 0;
+  bool dead_nodes = false;
+};
+
+// A warm-start name ("sac") or the path of a graph file.
+Graph LoadGraphArg(const GraphArgs& args) {
+  if (args.source == "sac") return WarmStart(args.source, args.max_size, args.seed);
+  return LoadGraphFile(args.source);
+}
+
+void AddSourceOptions(CLI::App* command, GraphArgs& args) {
+  command->add_option("graph", args.source, "a graph file, or 'sac' for the warm start")
+      ->required();
+  command->add_option("--max-size", args.max_size, "pad the warm start to this many nodes")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--seed", args.seed, "seed of the warm start's padding");
+}
+
+}  // namespace
 
 void AddGraphCommand(CLI::App& app) {
   CLI::App* graph = app.add_subcommand("graph", "show, check and save loss graphs");
   graph->require_subcommand(1);
+  auto args = std::make_shared<GraphArgs>();
+
   CLI::App* show = graph->add_subcommand("show", "print a graph as equations");
-  static std::string source;
-  show->add_option("graph", source, "graph file, or 'sac'")->required();
-  show->callback([] { std::cout << "graph show: not built yet\n"; });
+  AddSourceOptions(show, *args);
+  show->callback([args] { std::cout << PrintEquations(LoadGraphArg(*args)); });
+
+  CLI::App* dot = graph->add_subcommand("dot", "print a graph as Graphviz DOT");
+  AddSourceOptions(dot, *args);
+  dot->add_flag("--dead-nodes", args->dead_nodes, "also draw nodes that reach no output, greyed");
+  dot->callback([args] {
+    std::cout << PrintDot(LoadGraphArg(*args), {.include_dead_nodes = args->dead_nodes});
+  });
+
+  CLI::App* check = graph->add_subcommand(
+      "check", "validate a graph and print its functional hash; exit 1 if it cannot train");
+  AddSourceOptions(check, *args);
+  check->callback([args] {
+    const Graph graph = LoadGraphArg(*args);
+    const Graph pruned = Prune(graph);
+    const FunctionalHash hash = ComputeFunctionalHash(graph);
+    std::cout << "nodes " << graph.size() << " (" << pruned.size() - kNumInputs - kNumOutputs
+              << " operations reach an output)\n";
+    if (!hash.valid) {
+      std::cout << "invalid: " << hash.reason << "\n";
+      std::exit(1);
+    }
+    std::cout << "hash " << hash.hex() << "\n";
+  });
+
+  CLI::App* save = graph->add_subcommand("save", "write a warm start as a graph file");
+  AddSourceOptions(save, *args);
+  save->add_option("file", args->path, "where to write the graph")->required();
+  save->callback([args] {
+    SaveGraphFile(LoadGraphArg(*args), args->path);
+    std::cout << "wrote " << args->path << "\n";
+  });
 }
 
 }  // namespace metapg::cli
