@@ -30,6 +30,9 @@ TEST(DominatesTest, EqualVectorsDoNotDominate) {
 TEST(DominatesTest, NanIsWorseThanEveryNumber) {
   EXPECT_TRUE(Dominates({-kInf, 1}, {kNan, 1}));
   EXPECT_FALSE(Dominates({kNan, 1}, {-kInf, 1}));
+  // better elsewhere does not make up for a NaN: a trade-off, not dominance.
+  EXPECT_FALSE(Dominates({kNan, 2}, {0, 1}));
+  EXPECT_FALSE(Dominates({0, 1}, {kNan, 2}));
   EXPECT_TRUE(Better(-kInf, kNan));
   EXPECT_FALSE(Better(kNan, kNan));
   EXPECT_TRUE(AscendingNanFirst(kNan, -kInf));
