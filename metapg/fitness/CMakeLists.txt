@@ -1,0 +1,2 @@
+metapg_library(metapg_fitness SOURCES fitness.cc DEPS metapg_core)
+metapg_test(metapg_fitness_test SOURCES fitness_test.cc DEPS metapg_fitness)
