@@ -17,3 +17,7 @@ if(TORCH_LIBRARIES)
   target_include_directories(loss_bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(loss_bench PRIVATE metapg_loss benchmark::benchmark ${TORCH_LIBRARIES})
 endif()
+
+# NSGA-II: non-dominated sort, crowding, survival and hypervolume at MetaPG's population sizes.
+add_executable(moo_bench moo_bench.cc)
+target_link_libraries(moo_bench PRIVATE metapg_moo benchmark::benchmark)
