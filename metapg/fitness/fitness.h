@@ -11,12 +11,9 @@
 #include <string>
 #include <vector>
 
-namespace metapg {
+#include "metapg/env/env_spec.h"  // ReturnBounds
 
-struct ReturnBounds {
-  double min = 0.0;
-  double max = 1000.0;
-};
+namespace metapg {
 
 // clip(episode_return, min, max) mapped linearly to [0, 1]; NaN maps to 0.
 double NormalizeReturn(double episode_return, const ReturnBounds& bounds);
