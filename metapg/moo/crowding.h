@@ -14,8 +14,8 @@
 // Ties: within one objective, equal values are ordered by their position in `front` (a
 // stable sort), and of several points tied at an objective's minimum or maximum the one
 // listed first is the boundary, so the caller's order decides which tied point gets +inf.
-// RankAndCrowding shuffles each front with an Rng first, so no index is favoured; CrowdingDistance
-// itself is a deterministic function of its arguments.
+// RankAndCrowding and SelectSurvivors shuffle each front with an Rng first, so no index is
+// favoured; CrowdingDistance itself is a deterministic function of its arguments.
 
 #include <cstddef>
 #include <vector>
