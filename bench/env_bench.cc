@@ -6,6 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <climits>
 #include <string>
 #include <vector>
@@ -69,6 +70,44 @@ void BM_BareMjStep(benchmark::State& state, const std::string& xml, int substeps
   state.SetLabel("items/s = env steps/s");
 }
 
+// Wrapper and bare physics timed in alternating blocks of one batch, so that load from other
+// processes hits both alike; reports wrapper time / bare time per environment step.
+void BM_WrapperOverBareRatio(benchmark::State& state, const std::string& name,
+                             const std::string& xml, int substeps) {
+  constexpr int kBlock = 50;
+  auto env = MakeBatchedEnv(name, {Seeded(0)}, {.episode_length = INT_MAX});
+  MjModelPtr model = CompileModel(xml, "bench");
+  MjDataPtr data = MakeData(model.get());
+  mj_forward(model.get(), data.get());
+  const int nu = model->nu;
+  const std::vector<float> actions = RandomActions(static_cast<size_t>(nu) * kActionSets, 1);
+  std::vector<float> obs(env->obs_dim());
+  float reward;
+  uint8_t fault, truncated;
+  env->ResetAll(obs.data());
+  double wrapper_seconds = 0, bare_seconds = 0;
+  int k = 0;
+  using Clock = std::chrono::steady_clock;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    for (int b = 0; b < kBlock; ++b, k = (k + 1) % kActionSets) {
+      env->Step(actions.data() + nu * k, {obs.data(), &reward, &fault, &truncated});
+    }
+    const auto t1 = Clock::now();
+    for (int b = 0; b < kBlock; ++b, k = (k + 1) % kActionSets) {
+      for (int j = 0; j < nu; ++j) data->ctrl[j] = actions[k * nu + j];
+      for (int s = 0; s < substeps; ++s) mj_step(model.get(), data.get());
+    }
+    const auto t2 = Clock::now();
+    wrapper_seconds += std::chrono::duration<double>(t1 - t0).count();
+    bare_seconds += std::chrono::duration<double>(t2 - t1).count();
+    benchmark::DoNotOptimize(data->qpos);
+  }
+  state.counters["wrapper_us"] = 1e6 * wrapper_seconds / (state.iterations() * kBlock);
+  state.counters["bare_us"] = 1e6 * bare_seconds / (state.iterations() * kBlock);
+  state.counters["ratio"] = wrapper_seconds / bare_seconds;
+}
+
 int RegisterAll() {
   for (const std::string& name : RegisteredEnvNames()) {
     benchmark::RegisterBenchmark(("BM_BatchedStep/" + name).c_str(), BM_BatchedStep, name)
@@ -80,6 +119,10 @@ int RegisterAll() {
                                CartpoleModelXml(1.0), 1);
   benchmark::RegisterBenchmark("BM_BareMjStep/walker_walk", BM_BareMjStep, WalkerModelXml(0.225),
                                10);
+  benchmark::RegisterBenchmark("BM_WrapperOverBareRatio/cartpole_swingup", BM_WrapperOverBareRatio,
+                               "cartpole_swingup", CartpoleModelXml(1.0), 1);
+  benchmark::RegisterBenchmark("BM_WrapperOverBareRatio/walker_walk", BM_WrapperOverBareRatio,
+                               "walker_walk", WalkerModelXml(0.225), 10);
   return 0;
 }
 
