@@ -1,5 +1,12 @@
-metapg_library(metapg_nn SOURCES mlp.cc tanh_gaussian.cc DEPS metapg_tensor)
-metapg_test(metapg_nn_test SOURCES mlp_test.cc tanh_gaussian_test.cc DEPS metapg_nn)
+metapg_library(metapg_nn
+  SOURCES mlp.cc tanh_gaussian.cc adam.cc polyak.cc agent.cc
+  DEPS metapg_tensor)
+# sqrt without errno lets the fused Adam loop vectorize (v >= 0, so it never sets errno anyway).
+set_source_files_properties(adam.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+metapg_test(metapg_nn_test
+  SOURCES mlp_test.cc tanh_gaussian_test.cc adam_test.cc polyak_test.cc agent_test.cc
+  DEPS metapg_nn)
 # every LibTorch-oracle test of metapg/nn lives in this one binary (its headers are heavy).
-metapg_test(metapg_nn_torch_test SOURCES mlp_torch_test.cc tanh_gaussian_torch_test.cc
-            DEPS metapg_nn TORCH)
+metapg_test(metapg_nn_torch_test
+  SOURCES mlp_torch_test.cc tanh_gaussian_torch_test.cc adam_torch_test.cc
+  DEPS metapg_nn TORCH)

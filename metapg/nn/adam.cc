@@ -1,0 +1,58 @@
+#include "metapg/nn/adam.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "metapg/core/check.h"
+
+namespace metapg {
+namespace {
+
+constexpr uint32_t kExponentMask = 0x7f800000u;
+
+}  // namespace
+
+Adam::Adam(size_t n, AdamOptions options)
+    : n_(n), options_(options), m_(1, static_cast<int>(n)), v_(1, static_cast<int>(n)) {
+  METAPG_CHECK(n < (size_t{1} << 31)) << "Adam buffer of " << n << " parameters";
+}
+
+bool Adam::Step(float* params, const float* grads) {
+  ++step_;
+  // The scalars as torch forms them: bias corrections and step size in double, each then
+  // rounded to float where it meets a float tensor (LibTorch's scalar arguments).
+  const double beta1 = options_.beta1, beta2 = options_.beta2;
+  const double bias_correction1 = 1.0 - std::pow(beta1, static_cast<double>(step_));
+  const double bias_correction2 = 1.0 - std::pow(beta2, static_cast<double>(step_));
+  const float b1 = options_.beta1, b2 = options_.beta2;
+  const float one_minus_b1 = static_cast<float>(1.0 - beta1);
+  const float one_minus_b2 = static_cast<float>(1.0 - beta2);
+  const float sqrt_bc2 = static_cast<float>(std::sqrt(bias_correction2));
+  const float eps = options_.epsilon;
+  const float neg_step = static_cast<float>(-(options_.learning_rate / bias_correction1));
+  float* __restrict m = m_.data();
+  float* __restrict v = v_.data();
+  float* __restrict p = params;
+  const float* __restrict g = grads;
+  // an integer OR over "exponent all ones" (inf or NaN) keeps the loop vectorizable, where a
+  // float reduction would not be without -ffast-math.
+  uint32_t non_finite = 0;
+  for (size_t i = 0; i < n_; ++i) {
+    const float gi = g[i];
+    const float mi = m[i] * b1 + one_minus_b1 * gi;  // exp_avg.mul_(β1).add_(g, 1 − β1)
+    const float vi =
+        v[i] * b2 + one_minus_b2 * gi * gi;  // exp_avg_sq.mul_(β2).addcmul_(g, g, 1 − β2)
+    m[i] = mi;
+    v[i] = vi;
+    const float denom = std::sqrt(vi) / sqrt_bc2 + eps;  // (v.sqrt() / sqrt(bc2)).add_(ε)
+    const float pi = p[i] + neg_step * (mi / denom);     // p.addcdiv_(m, denom, −lr / bc1)
+    p[i] = pi;
+    uint32_t bits;
+    std::memcpy(&bits, &pi, sizeof(bits));
+    non_finite |= (bits & kExponentMask) == kExponentMask;
+  }
+  return non_finite == 0;
+}
+
+}  // namespace metapg

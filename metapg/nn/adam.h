@@ -1,0 +1,48 @@
+#pragma once
+
+// Adam over one flat parameter buffer, as torch.optim.Adam computes it (no weight decay, no
+// amsgrad), so that our updates agree with PyTorch/LibTorch to float rounding:
+//   m = β1·m + (1 − β1)·g
+//   v = β2·v + (1 − β2)·g²
+//   p -= (lr / bc1) · m / (sqrt(v) / sqrt(bc2) + ε),  bc_i = 1 − β_i^t
+// One fused loop over the buffer per step; the moments are allocated once, Step allocates
+// nothing.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "metapg/tensor/matrix.h"
+
+namespace metapg {
+
+struct AdamOptions {
+  float learning_rate = 3e-4f;
+  float beta1 = 0.9f;
+  float beta2 = 0.999f;
+  float epsilon = 1e-8f;
+};
+
+class Adam {
+ public:
+  // Moments for n parameters, zero, at step 0.
+  explicit Adam(size_t n, AdamOptions options = {});
+
+  // One update of params [n] from grads [n]. Returns whether every updated parameter is
+  // finite (checked in the same pass, so a blow-up is caught at no extra cost).
+  bool Step(float* params, const float* grads);
+
+  size_t size() const { return n_; }
+  int64_t step_count() const { return step_; }
+  const AdamOptions& options() const { return options_; }
+  const float* first_moment() const { return m_.data(); }
+  const float* second_moment() const { return v_.data(); }
+
+ private:
+  size_t n_;
+  AdamOptions options_;
+  int64_t step_ = 0;
+  Matrix m_;
+  Matrix v_;
+};
+
+}  // namespace metapg

@@ -1,0 +1,85 @@
+#include "metapg/nn/agent.h"
+
+#include "metapg/core/check.h"
+#include "metapg/nn/polyak.h"
+#include "metapg/nn/tanh_gaussian.h"
+
+namespace metapg {
+namespace {
+
+Matrix FlatBuffer(size_t n) { return Matrix(1, static_cast<int>(n)); }
+
+}  // namespace
+
+ActorWorkspace::ActorWorkspace(const Agent& agent, int max_batch)
+    : mlp_(agent.policy(), max_batch),
+      loc_(max_batch, agent.action_dim()),
+      scale_(max_batch, agent.action_dim()) {}
+
+Agent::Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng)
+    : obs_dim_(obs_dim),
+      action_dim_(action_dim),
+      options_(options),
+      policy_({obs_dim, options.hidden, 2 * action_dim}),
+      critic_({obs_dim + action_dim, options.hidden, 1}),
+      params_{FlatBuffer(policy_.parameter_count()), FlatBuffer(critic_.parameter_count()),
+              FlatBuffer(critic_.parameter_count()), FlatBuffer(critic_.parameter_count()),
+              FlatBuffer(critic_.parameter_count())},
+      grads_{FlatBuffer(policy_.parameter_count()), FlatBuffer(critic_.parameter_count()),
+             FlatBuffer(critic_.parameter_count())},
+      policy_adam_(policy_.parameter_count(), options.policy_adam),
+      q1_adam_(critic_.parameter_count(), options.critic_adam),
+      q2_adam_(critic_.parameter_count(), options.critic_adam) {
+  METAPG_CHECK(options.tau >= 0.0f && options.tau <= 1.0f) << "tau " << options.tau;
+  policy_.Initialize(params_[0].data(), rng);
+  critic_.Initialize(params_[1].data(), rng);
+  critic_.Initialize(params_[2].data(), rng);
+  params_[3] = params_[1];
+  params_[4] = params_[2];
+}
+
+std::span<const float> Agent::parameters(Network network) const {
+  const Matrix& m = params_[static_cast<int>(network)];
+  return {m.data(), m.size()};
+}
+
+std::span<float> Agent::mutable_parameters(Network network) {
+  Matrix& m = params_[static_cast<int>(network)];
+  return {m.data(), m.size()};
+}
+
+std::span<float> Agent::gradients(Network network) {
+  const int i = static_cast<int>(network);
+  METAPG_CHECK(i < 3) << "target critics have no gradient buffer";
+  return {grads_[i].data(), grads_[i].size()};
+}
+
+bool Agent::ApplyGradients() {
+  bool finite = policy_adam_.Step(params_[0].data(), grads_[0].data());
+  finite = q1_adam_.Step(params_[1].data(), grads_[1].data()) && finite;
+  finite = q2_adam_.Step(params_[2].data(), grads_[2].data()) && finite;
+  const size_t n = critic_.parameter_count();
+  PolyakUpdate(params_[1].data(), params_[3].data(), n, options_.tau);
+  PolyakUpdate(params_[2].data(), params_[4].data(), n, options_.tau);
+  return finite;
+}
+
+void Agent::PolicyHead(const float* obs, int batch, ActorWorkspace& ws) const {
+  METAPG_CHECK(batch >= 0 && batch <= ws.max_batch())
+      << "batch " << batch << " over the workspace's " << ws.max_batch();
+  MlpForward(policy_, params_[0].data(), obs, batch, ws.mlp_);
+  PolicyHeadForward(ws.mlp_.output(), batch, action_dim_, ws.loc_.data(), ws.scale_.data());
+}
+
+void Agent::Act(const float* obs, int batch, ActorWorkspace& ws, float* actions) const {
+  PolicyHead(obs, batch, ws);
+  TanhGaussianMode(ws.loc_.data(), batch * action_dim_, actions);
+}
+
+void Agent::SampleAction(const float* obs, int batch, const float* noise, ActorWorkspace& ws,
+                         float* actions) const {
+  PolicyHead(obs, batch, ws);
+  TanhGaussianSample(ws.loc_.data(), ws.scale_.data(), noise, batch * action_dim_, actions);
+}
+
+}  // namespace metapg

@@ -1,0 +1,101 @@
+#pragma once
+
+// The SAC agent's state: a tanh-Gaussian policy, two online critics and their two targets,
+// each on one flat parameter buffer, with gradient buffers and one Adam per trained network.
+// ApplyGradients follows ACME's update order (FACTS §5): Adam on the policy and both
+// critics from gradients computed on the old parameters, then the Polyak update of each
+// target towards the NEW online critic.
+//
+// Acting (Act, SampleAction) reads the policy only, through a caller-owned ActorWorkspace,
+// so several threads may act with one agent while nobody trains it; neither allocates.
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "metapg/core/rng.h"
+#include "metapg/nn/adam.h"
+#include "metapg/nn/mlp.h"
+#include "metapg/tensor/matrix.h"
+
+namespace metapg {
+
+struct AgentOptions {
+  std::vector<int> hidden = {256, 256};  // App. F: MLP(256, 256) for actor and critics
+  AdamOptions policy_adam;
+  AdamOptions critic_adam;
+  float tau = 0.005f;
+};
+
+// The five parameter buffers, in the order of the graph's network inputs.
+enum class Network { kPolicy, kQ1, kQ2, kQTarget1, kQTarget2 };
+
+class Agent;
+
+// Scratch for acting on up to max_batch observations: the policy's activations and the
+// head's loc and scale.
+class ActorWorkspace {
+ public:
+  ActorWorkspace(const Agent& agent, int max_batch);
+  int max_batch() const { return mlp_.max_batch(); }
+
+ private:
+  friend class Agent;
+  MlpWorkspace mlp_;
+  Matrix loc_;
+  Matrix scale_;
+};
+
+class Agent {
+ public:
+  // Policy obs -> hidden -> 2·action (loc, raw scale); critics obs + action -> hidden -> 1.
+  // Initializes policy, Q1, Q2 in that order from rng (Mlp::Initialize); the targets start as
+  // copies of the online critics (ACME).
+  Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng);
+
+  Agent(const Agent&) = delete;
+  Agent& operator=(const Agent&) = delete;
+
+  int obs_dim() const { return obs_dim_; }
+  int action_dim() const { return action_dim_; }
+  const AgentOptions& options() const { return options_; }
+  const Mlp& policy() const { return policy_; }
+  const Mlp& critic() const { return critic_; }
+
+  // The agent's buffers, stable for its lifetime. (metapg/loss's NetworkParams and
+  // ParamGrads are built from these in metapg/rl: nn sits below loss and cannot name them.)
+  std::span<const float> parameters(Network network) const;
+  // For tests, checkpoints and tools; training changes them only through ApplyGradients.
+  std::span<float> mutable_parameters(Network network);
+  // Gradient buffers of the policy, Q1 and Q2; the targets have none (throws for them).
+  std::span<float> gradients(Network network);
+
+  // Adam on the policy, Q1 and Q2 from the gradient buffers, then the Polyak update of both
+  // targets with the new online parameters. Returns whether every trained parameter is
+  // finite after the step.
+  bool ApplyGradients();
+
+  // Deterministic evaluation action tanh(loc) (ACME's mode()) for obs [batch, obs_dim] ->
+  // actions [batch, action_dim]; batch <= ws.max_batch().
+  void Act(const float* obs, int batch, ActorWorkspace& ws, float* actions) const;
+  // Training / warm-up action tanh(loc + scale·ε) with ε [batch, action_dim] from the caller.
+  void SampleAction(const float* obs, int batch, const float* noise, ActorWorkspace& ws,
+                    float* actions) const;
+
+ private:
+  // Runs the policy network and head on obs into ws.loc_ and ws.scale_.
+  void PolicyHead(const float* obs, int batch, ActorWorkspace& ws) const;
+
+  int obs_dim_;
+  int action_dim_;
+  AgentOptions options_;
+  Mlp policy_;
+  Mlp critic_;
+  Matrix params_[5];  // indexed by Network, each 1 x parameter_count
+  Matrix grads_[3];   // policy, Q1, Q2
+  Adam policy_adam_;
+  Adam q1_adam_;
+  Adam q2_adam_;
+};
+
+}  // namespace metapg

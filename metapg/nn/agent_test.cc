@@ -1,0 +1,105 @@
+#include "metapg/nn/agent.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "metapg/nn/adam.h"
+#include "metapg/nn/polyak.h"
+#include "metapg/nn/tanh_gaussian.h"
+
+namespace metapg {
+namespace {
+
+AgentOptions Small() {
+  AgentOptions o;
+  o.hidden = {8, 8};
+  return o;
+}
+
+std::vector<float> Copy(std::span<const float> s) { return {s.begin(), s.end()}; }
+
+TEST(AgentTest, NetworksHaveTheSacShapesAndTargetsStartAsCopies) {
+  Rng rng(1);
+  const Agent agent(3, 2, Small(), rng);
+  EXPECT_EQ(agent.policy().shape().input_dim, 3);
+  EXPECT_EQ(agent.policy().shape().output_dim, 4);
+  EXPECT_EQ(agent.critic().shape().input_dim, 5);
+  EXPECT_EQ(agent.critic().shape().output_dim, 1);
+  EXPECT_EQ(agent.parameters(Network::kPolicy).size(), agent.policy().parameter_count());
+  EXPECT_EQ(Copy(agent.parameters(Network::kQTarget1)), Copy(agent.parameters(Network::kQ1)));
+  EXPECT_EQ(Copy(agent.parameters(Network::kQTarget2)), Copy(agent.parameters(Network::kQ2)));
+  EXPECT_NE(Copy(agent.parameters(Network::kQ1)), Copy(agent.parameters(Network::kQ2)));
+}
+
+TEST(AgentTest, InitializesFromTheRngInPolicyQ1Q2Order) {
+  Rng rng(7), expected_rng(7);
+  const Agent agent(3, 2, Small(), rng);
+  std::vector<float> p(agent.policy().parameter_count()), q1(agent.critic().parameter_count());
+  agent.policy().Initialize(p.data(), expected_rng);
+  agent.critic().Initialize(q1.data(), expected_rng);
+  EXPECT_EQ(Copy(agent.parameters(Network::kPolicy)), p);
+  EXPECT_EQ(Copy(agent.parameters(Network::kQ1)), q1);
+}
+
+TEST(AgentTest, ApplyGradientsIsAdamThenPolyakWithTheNewOnlineParameters) {
+  Rng rng(2);
+  AgentOptions options = Small();
+  options.tau = 0.25f;
+  options.critic_adam.learning_rate = 0.01f;
+  Agent agent(3, 2, options, rng);
+  std::vector<float> p = Copy(agent.parameters(Network::kPolicy));
+  std::vector<float> q1 = Copy(agent.parameters(Network::kQ1));
+  std::vector<float> t1 = Copy(agent.parameters(Network::kQTarget1));
+  Adam policy_adam(p.size(), options.policy_adam), q1_adam(q1.size(), options.critic_adam);
+  for (int step = 0; step < 3; ++step) {
+    for (Network n : {Network::kPolicy, Network::kQ1, Network::kQ2}) {
+      std::span<float> g = agent.gradients(n);
+      for (size_t i = 0; i < g.size(); ++i) g[i] = std::sin(0.1f * i + step + static_cast<int>(n));
+    }
+    const std::vector<float> gp = Copy(agent.gradients(Network::kPolicy));
+    const std::vector<float> g1 = Copy(agent.gradients(Network::kQ1));
+    EXPECT_TRUE(agent.ApplyGradients());
+    policy_adam.Step(p.data(), gp.data());
+    q1_adam.Step(q1.data(), g1.data());
+    PolyakUpdate(q1.data(), t1.data(), q1.size(), options.tau);
+  }
+  EXPECT_EQ(Copy(agent.parameters(Network::kPolicy)), p);
+  EXPECT_EQ(Copy(agent.parameters(Network::kQ1)), q1);
+  EXPECT_EQ(Copy(agent.parameters(Network::kQTarget1)), t1);
+}
+
+TEST(AgentTest, ApplyGradientsReportsANonFiniteParameter) {
+  Rng rng(3);
+  Agent agent(3, 2, Small(), rng);
+  agent.gradients(Network::kQ2)[5] = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(agent.ApplyGradients());
+}
+
+TEST(AgentTest, ActIsTanhOfTheLocAndSampleActionAddsScaledNoise) {
+  Rng rng(4);
+  const Agent agent(3, 2, Small(), rng);
+  const int batch = 5;
+  std::vector<float> obs(batch * 3), noise(batch * 2);
+  for (float& x : obs) x = static_cast<float>(rng.Uniform(-1, 1));
+  for (float& x : noise) x = static_cast<float>(rng.Normal());
+  ActorWorkspace ws(agent, /*max_batch=*/8);
+  std::vector<float> act(batch * 2), sampled(batch * 2);
+  agent.Act(obs.data(), batch, ws, act.data());
+  agent.SampleAction(obs.data(), batch, noise.data(), ws, sampled.data());
+
+  MlpWorkspace mlp_ws(agent.policy(), batch);
+  MlpForward(agent.policy(), agent.parameters(Network::kPolicy).data(), obs.data(), batch, mlp_ws);
+  std::vector<float> loc(batch * 2), scale(batch * 2), expected(batch * 2);
+  PolicyHeadForward(mlp_ws.output(), batch, 2, loc.data(), scale.data());
+  for (int i = 0; i < batch * 2; ++i) {
+    EXPECT_FLOAT_EQ(act[i], std::tanh(loc[i]));
+    EXPECT_FLOAT_EQ(sampled[i], std::tanh(loc[i] + scale[i] * noise[i]));
+    EXPECT_NE(act[i], sampled[i]);
+  }
+}
+
+}  // namespace
+}  // namespace metapg
