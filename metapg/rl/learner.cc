@@ -1,0 +1,93 @@
+#include "metapg/rl/learner.h"
+
+#include <cmath>
+
+#include "metapg/core/check.h"
+
+namespace metapg {
+namespace {
+
+// Sum of squares in double: finite exactly when every entry is (a float squared cannot
+// overflow a double), so one pass gives both the norm and the finiteness check.
+// Eight independent partial sums keep the adds pipelined and let the compiler use SIMD
+// (a single running sum is one dependent add per element).
+double SumOfSquares(std::span<const float> v) {
+  constexpr size_t kLanes = 8;
+  double acc[kLanes] = {};
+  const float* x = v.data();
+  const size_t n = v.size(), body = n - n % kLanes;
+  for (size_t i = 0; i < body; i += kLanes) {
+    for (size_t j = 0; j < kLanes; ++j) acc[j] += static_cast<double>(x[i + j]) * x[i + j];
+  }
+  double s = 0.0;
+  for (size_t i = body; i < n; ++i) s += static_cast<double>(x[i]) * x[i];
+  for (double a : acc) s += a;
+  return s;
+}
+
+bool AllFinite(std::span<const float> v) {
+  for (float x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Learner::Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerOptions& options,
+                 Rng& rng)
+    : options_(options),
+      agent_(obs_dim, action_dim, options.agent, rng),
+      program_(graph, agent_.policy(), agent_.critic(), Dims{options.batch, obs_dim, action_dim}),
+      scaled_rewards_(options.batch, 1) {
+  METAPG_CHECK(options.batch > 0) << "batch " << options.batch;
+}
+
+NetworkParams Learner::Params() const {
+  return {agent_.parameters(Network::kPolicy).data(), agent_.parameters(Network::kQ1).data(),
+          agent_.parameters(Network::kQ2).data(), agent_.parameters(Network::kQTarget1).data(),
+          agent_.parameters(Network::kQTarget2).data()};
+}
+
+UpdateResult Learner::Update(const float* states, const float* actions, const float* rewards,
+                             const float* next_states, NoiseSource& noise) {
+  float* scaled = scaled_rewards_.data();
+  for (int i = 0; i < options_.batch; ++i) scaled[i] = options_.reward_scale * rewards[i];
+  const std::span<float> gp = agent_.gradients(Network::kPolicy);
+  const std::span<float> g1 = agent_.gradients(Network::kQ1);
+  const std::span<float> g2 = agent_.gradients(Network::kQ2);
+  const LossValues losses = program_.Run({states, next_states, actions, scaled, options_.discount},
+                                         Params(), noise, {gp.data(), g1.data(), g2.data()});
+
+  UpdateResult result;
+  result.policy_loss = losses.policy_loss;
+  result.critic_loss = losses.critic_loss;
+  auto fail = [&](std::string_view reason) {
+    result.diverged = true;
+    result.reason = reason;
+    return result;
+  };
+  if (std::isnan(losses.policy_loss)) return fail("policy loss is NaN");
+  if (!std::isfinite(losses.policy_loss)) return fail("policy loss is infinite");
+  if (std::isnan(losses.critic_loss)) return fail("critic loss is NaN");
+  if (!std::isfinite(losses.critic_loss)) return fail("critic loss is infinite");
+  const double sp = SumOfSquares(gp), s1 = SumOfSquares(g1), s2 = SumOfSquares(g2);
+  result.policy_grad_norm = static_cast<float>(std::sqrt(sp));
+  result.critic_grad_norm = static_cast<float>(std::sqrt(s1 + s2));
+  if (!std::isfinite(sp)) return fail("policy gradient is not finite");
+  if (!std::isfinite(s1)) return fail("Q1 gradient is not finite");
+  if (!std::isfinite(s2)) return fail("Q2 gradient is not finite");
+
+  const bool finite = agent_.ApplyGradients();
+  ++updates_;
+  if (!finite) {
+    // rare: find which network for the report.
+    if (!AllFinite(agent_.parameters(Network::kPolicy)))
+      return fail("policy parameter is not finite");
+    if (!AllFinite(agent_.parameters(Network::kQ1))) return fail("Q1 parameter is not finite");
+    return fail("Q2 parameter is not finite");
+  }
+  return result;
+}
+
+}  // namespace metapg

@@ -1,0 +1,74 @@
+#pragma once
+
+// One SAC-style gradient update driven by a loss graph: the graph's two losses (compiled once
+// by metapg/loss at the learner's batch size) give the gradients, the Agent applies them
+// (Adam, then Polyak). Divergence guards (DESIGN: "a blow-up is a result, not an error"): a
+// non-finite loss or gradient stops the update before any parameter changes; a non-finite
+// parameter after the step is reported too. Update allocates nothing after construction.
+
+#include <cstdint>
+#include <string_view>
+
+#include "metapg/graph/graph.h"
+#include "metapg/loss/loss_program.h"
+#include "metapg/loss/noise_source.h"
+#include "metapg/nn/agent.h"
+#include "metapg/tensor/matrix.h"
+
+namespace metapg {
+
+struct LearnerOptions {
+  int batch = 64;             // App. F: 64 (Cartpole, Pendulum), 128 (Walker)
+  float discount = 0.99f;     // γ
+  float reward_scale = 5.0f;  // App. F; multiplies r_t where the graph reads it
+  AgentOptions agent;
+};
+
+struct UpdateResult {
+  float policy_loss = 0.0f;
+  float critic_loss = 0.0f;
+  // L2 norms of the gradients this update computed (paper Fig. 4 tracks the actor's);
+  // the critic norm is over Q1 and Q2 together.
+  float policy_grad_norm = 0.0f;
+  float critic_grad_norm = 0.0f;
+  bool diverged = false;
+  // Which check failed, e.g. "policy loss is not finite", "Q1 gradient is not finite",
+  // "Q2 parameter is not finite"; empty unless diverged. Points to static storage.
+  std::string_view reason;
+};
+
+class Learner {
+ public:
+  // Initializes the agent from rng (Agent's order) and compiles the graph; throws GraphError
+  // for an invalid graph.
+  Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerOptions& options, Rng& rng);
+
+  Learner(const Learner&) = delete;
+  Learner& operator=(const Learner&) = delete;
+
+  // One update on a minibatch of options().batch transitions, row-major: states and
+  // next_states [batch, obs], actions [batch, action], rewards [batch] (unscaled). On a
+  // non-finite loss or gradient the parameters are left as they were and the result says
+  // diverged; on a non-finite parameter after the step they are left as stepped.
+  UpdateResult Update(const float* states, const float* actions, const float* rewards,
+                      const float* next_states, NoiseSource& noise);
+
+  Agent& agent() { return agent_; }
+  const Agent& agent() const { return agent_; }
+  // The compiled graph, with every node's value from the last Update (tests, diagnostics).
+  const LossProgram& program() const { return program_; }
+  const LearnerOptions& options() const { return options_; }
+  // Updates whose gradients were applied.
+  int64_t updates() const { return updates_; }
+
+ private:
+  NetworkParams Params() const;
+
+  LearnerOptions options_;
+  Agent agent_;  // before program_: the program keeps references to the agent's networks
+  LossProgram program_;
+  Matrix scaled_rewards_;
+  int64_t updates_ = 0;
+};
+
+}  // namespace metapg

@@ -1,0 +1,189 @@
+#include "metapg/rl/learner.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "metapg/core/rng.h"
+#include "metapg/graph/warm_start.h"
+
+// counts heap allocations, to check that an update makes none after construction.
+static std::atomic<long> g_allocations{0};
+void* operator new(size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, size_t) noexcept { std::free(p); }
+
+namespace metapg {
+namespace {
+
+constexpr int kObs = 3, kAction = 2;
+
+LearnerOptions SmallOptions() {
+  LearnerOptions o;
+  o.batch = 16;
+  o.agent.hidden = {32, 32};
+  return o;
+}
+
+// A fixed sequence of random minibatches.
+struct Batches {
+  std::vector<std::vector<float>> s, a, r, s1;
+  Batches(int count, int batch, uint64_t seed) {
+    Rng rng(seed);
+    auto fill = [&](size_t n, double lo, double hi) {
+      std::vector<float> v(n);
+      for (float& x : v) x = static_cast<float>(rng.Uniform(lo, hi));
+      return v;
+    };
+    for (int i = 0; i < count; ++i) {
+      s.push_back(fill(batch * kObs, -2, 2));
+      a.push_back(fill(batch * kAction, -1, 1));
+      r.push_back(fill(batch, 0, 1));
+      s1.push_back(fill(batch * kObs, -2, 2));
+    }
+  }
+  UpdateResult Update(Learner& learner, int i, NoiseSource& noise) const {
+    const size_t k = i % s.size();
+    return learner.Update(s[k].data(), a[k].data(), r[k].data(), s1[k].data(), noise);
+  }
+};
+
+std::vector<float> Copy(std::span<const float> s) { return {s.begin(), s.end()}; }
+
+TEST(LearnerTest, SameSeedAndInputsGiveBitIdenticalParameters) {
+  const Batches batches(5, 16, 3);
+  std::vector<std::vector<float>> results[2];
+  for (int run = 0; run < 2; ++run) {
+    Rng rng(11);
+    Learner learner(WarmStart("sac", 60, 4), kObs, kAction, SmallOptions(), rng);
+    StreamNoise noise(12);
+    for (int i = 0; i < 30; ++i) ASSERT_FALSE(batches.Update(learner, i, noise).diverged);
+    for (Network n :
+         {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kQTarget1, Network::kQTarget2}) {
+      results[run].push_back(Copy(learner.agent().parameters(n)));
+    }
+  }
+  EXPECT_EQ(results[0], results[1]);
+}
+
+TEST(LearnerTest, UpdatesChangeTheTrainedNetworksAndReportFiniteDiagnostics) {
+  const Batches batches(1, 16, 5);
+  Rng rng(1);
+  Learner learner(SacGraph(), kObs, kAction, SmallOptions(), rng);
+  const std::vector<float> p = Copy(learner.agent().parameters(Network::kPolicy));
+  const std::vector<float> t1 = Copy(learner.agent().parameters(Network::kQTarget1));
+  StreamNoise noise(2);
+  const UpdateResult r = batches.Update(learner, 0, noise);
+  EXPECT_FALSE(r.diverged);
+  EXPECT_TRUE(r.reason.empty());
+  EXPECT_GT(r.policy_grad_norm, 0.0f);
+  EXPECT_GT(r.critic_grad_norm, 0.0f);
+  EXPECT_GT(r.critic_loss, 0.0f);
+  EXPECT_EQ(learner.updates(), 1);
+  EXPECT_NE(Copy(learner.agent().parameters(Network::kPolicy)), p);
+  EXPECT_NE(Copy(learner.agent().parameters(Network::kQTarget1)), t1);
+}
+
+TEST(LearnerTest, ScalesTheRewardWhereTheGraphReadsIt) {
+  const Batches batches(1, 16, 6);
+  Rng rng(1);
+  LearnerOptions o = SmallOptions();
+  o.reward_scale = 3.0f;
+  Learner learner(SacGraph(), kObs, kAction, o, rng);
+  StreamNoise noise(2);
+  batches.Update(learner, 0, noise);
+  const Matrix& r = learner.program().value(static_cast<int>(Op::kReward)).data;
+  for (int i = 0; i < 16; ++i) EXPECT_EQ(r.data()[i], 3.0f * batches.r[0][i]);
+}
+
+TEST(LearnerTest, UpdateAllocatesNothingAfterConstruction) {
+  const Batches batches(3, 16, 7);
+  Rng rng(1);
+  Learner learner(WarmStart("sac", 60, 1), kObs, kAction, SmallOptions(), rng);
+  StreamNoise noise(3);
+  const long before = g_allocations.load();
+  for (int i = 0; i < 10; ++i) batches.Update(learner, i, noise);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+// SAC with the policy loss replaced by `policy_loss_of(graph, policy_term)`.
+template <class F>
+Graph SacWithPolicyLoss(F policy_loss_of) {
+  const Graph sac = SacGraph();
+  Graph g = Graph::WithInputs();
+  const int first_output = sac.size() - 2;
+  int policy_term = -1;
+  for (int i = kNumInputs; i < first_output; ++i) {
+    g.Add(sac.node(i).op, sac.node(i).inputs);
+    if (sac.node(i).op == Op::kSub && policy_term < 0) policy_term = i;  // log π − min Q
+  }
+  const int critic_source = sac.node(sac.critic_loss_index()).inputs[0];
+  g.AddOutputs(policy_loss_of(g, policy_term), critic_source);
+  return g;
+}
+
+// exp applied five times to a non-negative value overflows: e^e^e^e^1 > FLT_MAX.
+int ExpTower(Graph& g, int from) {
+  int x = g.Add(Op::kAbs, {from});
+  for (int k = 0; k < 5; ++k) x = g.Add(Op::kExp, {x});
+  return x;
+}
+
+TEST(LearnerTest, AnInfiniteLossIsReportedAsDivergedAndLeavesTheParameters) {
+  const Graph g = SacWithPolicyLoss(
+      [](Graph& g, int term) { return g.Add(Op::kMeanAll, {ExpTower(g, term)}); });
+  const Batches batches(1, 16, 8);
+  Rng rng(1);
+  Learner learner(g, kObs, kAction, SmallOptions(), rng);
+  const std::vector<float> p = Copy(learner.agent().parameters(Network::kPolicy));
+  StreamNoise noise(2);
+  const UpdateResult r = batches.Update(learner, 0, noise);
+  EXPECT_TRUE(r.diverged);
+  EXPECT_EQ(r.reason, "policy loss is infinite");
+  EXPECT_EQ(Copy(learner.agent().parameters(Network::kPolicy)), p);
+  EXPECT_EQ(learner.updates(), 0);
+  // and it can be asked again without crashing.
+  EXPECT_TRUE(batches.Update(learner, 0, noise).diverged);
+}
+
+TEST(LearnerTest, ANonFiniteGradientWithAFiniteLossIsReportedAsDiverged) {
+  // min(x, inf) = x forward; backward sends 0 into the tower and 0·inf = NaN out of it.
+  const Graph g = SacWithPolicyLoss([](Graph& g, int term) {
+    const int m = g.Add(Op::kMin2, {term, ExpTower(g, term)});
+    return g.Add(Op::kMeanAll, {m});
+  });
+  const Batches batches(1, 16, 9);
+  Rng rng(1);
+  Learner learner(g, kObs, kAction, SmallOptions(), rng);
+  StreamNoise noise(2);
+  const UpdateResult r = batches.Update(learner, 0, noise);
+  EXPECT_TRUE(std::isfinite(r.policy_loss));
+  EXPECT_TRUE(r.diverged);
+  EXPECT_EQ(r.reason, "policy gradient is not finite");
+}
+
+TEST(LearnerTest, AnInfiniteCriticLossIsNamed) {
+  const Graph sac = SacGraph();
+  Graph g = Graph::WithInputs();
+  for (int i = kNumInputs; i < sac.size() - 2; ++i) g.Add(sac.node(i).op, sac.node(i).inputs);
+  const int critic = ExpTower(g, sac.node(sac.critic_loss_index()).inputs[0]);
+  g.AddOutputs(sac.node(sac.policy_loss_index()).inputs[0], critic);
+  const Batches batches(1, 16, 10);
+  Rng rng(1);
+  Learner learner(g, kObs, kAction, SmallOptions(), rng);
+  StreamNoise noise(2);
+  const UpdateResult r = batches.Update(learner, 0, noise);
+  EXPECT_TRUE(r.diverged);
+  EXPECT_EQ(r.reason, "critic loss is infinite");
+}
+
+}  // namespace
+}  // namespace metapg
