@@ -10,5 +10,6 @@ namespace metapg::cli {
 
 void AddGraphCommand(CLI::App& app);
 void AddEnvCommand(CLI::App& app);
+void AddTrainCommand(CLI::App& app);
 
 }  // namespace metapg::cli

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   metapg::cli::AddGraphCommand(app);
   metapg::cli::AddEnvCommand(app);
+  metapg::cli::AddTrainCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

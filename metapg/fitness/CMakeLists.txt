@@ -1,2 +1,4 @@
-metapg_library(metapg_fitness SOURCES fitness.cc DEPS metapg_env)
-metapg_test(metapg_fitness_test SOURCES fitness_test.cc DEPS metapg_fitness)
+metapg_library(metapg_fitness SOURCES fitness.cc candidate.cc training_settings.cc result_json.cc
+  DEPS metapg_rl nlohmann_json::nlohmann_json)
+metapg_test(metapg_fitness_test SOURCES fitness_test.cc candidate_test.cc training_settings_test.cc
+  DEPS metapg_fitness)

@@ -35,7 +35,7 @@ double NormalizeReturn(double episode_return, const ReturnBounds& bounds) {
   return (clipped - bounds.min) / (bounds.max - bounds.min);
 }
 
-SeedScore ScoreSeed(const SeedReturns& returns, const ReturnBounds& bounds) {
+SeedScore ScoreSeed(const EvaluationReturns& returns, const ReturnBounds& bounds) {
   SeedScore score;
   score.perf = MeanNormalized(returns.train, bounds);
   std::vector<double> per_sweep;

@@ -12,18 +12,12 @@
 #include <vector>
 
 #include "metapg/env/env_spec.h"  // ReturnBounds
+#include "metapg/rl/evaluation.h"
 
 namespace metapg {
 
 // clip(episode_return, min, max) mapped linearly to [0, 1]; NaN maps to 0.
 double NormalizeReturn(double episode_return, const ReturnBounds& bounds);
-
-// Deterministic-policy returns of one trained seed.
-struct SeedReturns {
-  std::vector<double> train;  // N_eval episodes on the training configuration
-  // [sweep][configuration][episode]
-  std::vector<std::vector<std::vector<double>>> sweeps;
-};
 
 struct SeedScore {
   double perf = 0.0;
@@ -31,7 +25,7 @@ struct SeedScore {
 };
 
 // Eq. 1 and Eq. 2 for one seed.
-SeedScore ScoreSeed(const SeedReturns& returns, const ReturnBounds& bounds);
+SeedScore ScoreSeed(const EvaluationReturns& returns, const ReturnBounds& bounds);
 
 struct StabilityAdjusted {
   double perf = 0.0;  // mean − κ·std over seeds

@@ -18,7 +18,7 @@ TEST(FitnessTest, NormalizesClippedReturns) {
 }
 
 TEST(FitnessTest, PerformanceIsTheMeanOverEpisodesAndGeneralizationAveragesSweeps) {
-  SeedReturns r;
+  EvaluationReturns r;
   r.train = {800, 900};
   // sweep 1: two configs with means 0.2 and 0.4 -> 0.3; sweep 2: one config -> 1.0.
   r.sweeps = {{{100, 300}, {400}}, {{1000, 2000}}};

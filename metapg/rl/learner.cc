@@ -1,6 +1,9 @@
 #include "metapg/rl/learner.h"
 
 #include <cmath>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 #include "metapg/core/check.h"
 
@@ -11,7 +14,8 @@ namespace {
 // overflow a double), so one pass gives both the norm and the finiteness check.
 // Eight independent partial sums keep the adds pipelined and let the compiler use SIMD
 // (a single running sum is one dependent add per element).
-double SumOfSquares(std::span<const float> v) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) double SumOfSquares(
+    std::span<const float> v) {
   constexpr size_t kLanes = 8;
   double acc[kLanes] = {};
   const float* x = v.data();
@@ -24,6 +28,22 @@ double SumOfSquares(std::span<const float> v) {
   for (double a : acc) s += a;
   return s;
 }
+
+// Flush-to-zero and denormals-are-zero for the calling thread while an update runs, restored
+// after. Adam's moments of parameters whose gradient is exactly 0 (dead ReLU units) decay
+// geometrically through the denormal range, where each operation costs ~100 cycles: measured,
+// ApplyGradients went from 0.22 ms to 2.6 ms after ~2,000 updates on a repeated batch.
+class FlushDenormals {
+ public:
+#if defined(__SSE__)
+  FlushDenormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | kFlushToZero | kDenormalsAreZero); }
+  ~FlushDenormals() { _mm_setcsr(saved_); }
+
+ private:
+  static constexpr unsigned kFlushToZero = 0x8000, kDenormalsAreZero = 0x0040;
+  unsigned saved_;
+#endif
+};
 
 bool AllFinite(std::span<const float> v) {
   for (float x : v) {
@@ -51,6 +71,7 @@ NetworkParams Learner::Params() const {
 
 UpdateResult Learner::Update(const float* states, const float* actions, const float* rewards,
                              const float* next_states, NoiseSource& noise) {
+  const FlushDenormals flush_denormals;
   float* scaled = scaled_rewards_.data();
   for (int i = 0; i < options_.batch; ++i) scaled[i] = options_.reward_scale * rewards[i];
   const std::span<float> gp = agent_.gradients(Network::kPolicy);

@@ -1,0 +1,247 @@
+#include "metapg/fitness/training_settings.h"
+
+#include <charconv>
+#include <functional>
+#include <sstream>
+
+#include "metapg/core/error.h"
+#include "metapg/env/registry.h"
+
+namespace metapg {
+namespace {
+
+using Setter = std::function<void(CandidateOptions&, std::string_view)>;
+using Getter = std::function<std::string(const CandidateOptions&)>;
+
+struct Setting {
+  SettingInfo info;
+  Setter set;
+  Getter get;
+};
+
+[[noreturn]] void Bad(std::string_view key, std::string_view value, std::string_view expected) {
+  throw InputError("setting '" + std::string(key) + "': got '" + std::string(value) +
+                   "', expected " + std::string(expected));
+}
+
+long long ParseInt(std::string_view key, std::string_view value, long long min) {
+  long long v = 0;
+  auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+  if (ec != std::errc() || end != value.data() + value.size()) Bad(key, value, "an integer");
+  if (v < min) Bad(key, value, "an integer >= " + std::to_string(min));
+  return v;
+}
+
+double ParseDouble(std::string_view key, std::string_view value, double min, double max) {
+  double v = 0;
+  auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+  if (ec != std::errc() || end != value.data() + value.size()) Bad(key, value, "a number");
+  if (!(v >= min && v <= max)) {
+    std::ostringstream range;
+    range << "a number in [" << min << ", " << max << "]";
+    Bad(key, value, range.str());
+  }
+  return v;
+}
+
+bool ParseBool(std::string_view key, std::string_view value) {
+  if (value == "true" || value == "1") return true;
+  if (value == "false" || value == "0") return false;
+  Bad(key, value, "true or false");
+}
+
+std::vector<long long> ParseIntList(std::string_view key, std::string_view value, long long min) {
+  std::vector<long long> out;
+  size_t start = 0;
+  while (start <= value.size()) {
+    const size_t comma = value.find(',', start);
+    const std::string_view item = value.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    if (item.empty()) Bad(key, value, "a comma-separated list of integers");
+    out.push_back(ParseInt(key, item, min));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+template <typename T>
+std::string Join(const std::vector<T>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + std::to_string(v[i]);
+  return s;
+}
+
+std::string Num(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+std::vector<Setting> BuildSettings() {
+  std::vector<Setting> s;
+  auto add = [&](std::string_view key, std::string_view description, Setter set, Getter get) {
+    s.push_back({{key, description}, std::move(set), std::move(get)});
+  };
+  add(
+      "env.episode_length", "steps per episode; 0 keeps the environment's (Pendulum: 2000)",
+      [](auto& o, auto v) {
+        o.train.env_options.episode_length = ParseInt("env.episode_length", v, 0);
+      },
+      [](auto& o) { return std::to_string(o.train.env_options.episode_length); });
+  add(
+      "train.episodes", "training episodes per seed (Table 2)",
+      [](auto& o, auto v) { o.train.training_episodes = ParseInt("train.episodes", v, 1); },
+      [](auto& o) { return std::to_string(o.train.training_episodes); });
+  add(
+      "train.min_replay", "transitions collected before learning starts (Table 3: 10,000)",
+      [](auto& o, auto v) { o.train.min_replay_size = ParseInt("train.min_replay", v, 1); },
+      [](auto& o) { return std::to_string(o.train.min_replay_size); });
+  add(
+      "train.replay_capacity", "replay buffer size (Table 3: 1e6)",
+      [](auto& o, auto v) { o.train.replay_capacity = ParseInt("train.replay_capacity", v, 1); },
+      [](auto& o) { return std::to_string(o.train.replay_capacity); });
+  add(
+      "train.updates_per_step", "gradient updates per environment step (Table 3: 1)",
+      [](auto& o, auto v) { o.train.updates_per_step = ParseInt("train.updates_per_step", v, 1); },
+      [](auto& o) { return std::to_string(o.train.updates_per_step); });
+  add(
+      "learner.batch", "minibatch size (Table 3: 64; Walker 128)",
+      [](auto& o, auto v) { o.train.learner.batch = ParseInt("learner.batch", v, 1); },
+      [](auto& o) { return std::to_string(o.train.learner.batch); });
+  add(
+      "learner.discount", "γ (Table 3: 0.99)",
+      [](auto& o, auto v) { o.train.learner.discount = ParseDouble("learner.discount", v, 0, 1); },
+      [](auto& o) { return Num(o.train.learner.discount); });
+  add(
+      "learner.reward_scale", "multiplies r_t where the graph reads it (Table 3: 5)",
+      [](auto& o, auto v) {
+        o.train.learner.reward_scale = ParseDouble("learner.reward_scale", v, -1e6, 1e6);
+      },
+      [](auto& o) { return Num(o.train.learner.reward_scale); });
+  add(
+      "agent.hidden", "hidden layer sizes of actor and critics, e.g. 256,256",
+      [](auto& o, auto v) {
+        o.train.learner.agent.hidden.clear();
+        for (long long h : ParseIntList("agent.hidden", v, 1)) {
+          o.train.learner.agent.hidden.push_back(static_cast<int>(h));
+        }
+      },
+      [](auto& o) { return Join(o.train.learner.agent.hidden); });
+  add(
+      "agent.learning_rate", "Adam learning rate of actor and critics (Table 3: 3e-4)",
+      [](auto& o, auto v) {
+        const float lr = static_cast<float>(ParseDouble("agent.learning_rate", v, 0, 1));
+        o.train.learner.agent.policy_adam.learning_rate = lr;
+        o.train.learner.agent.critic_adam.learning_rate = lr;
+      },
+      [](auto& o) { return Num(o.train.learner.agent.policy_adam.learning_rate); });
+  add(
+      "agent.tau", "Polyak rate of the target critics (Table 3: 0.005)",
+      [](auto& o, auto v) { o.train.learner.agent.tau = ParseDouble("agent.tau", v, 0, 1); },
+      [](auto& o) { return Num(o.train.learner.agent.tau); });
+  add(
+      "eval.episodes", "N_eval: deterministic evaluation episodes per configuration (20)",
+      [](auto& o, auto v) { o.train.evaluation.episodes = ParseInt("eval.episodes", v, 1); },
+      [](auto& o) { return std::to_string(o.train.evaluation.episodes); });
+  add(
+      "eval.sweeps", "evaluate on the generalization sweeps too (true)",
+      [](auto& o, auto v) { o.train.evaluation.sweeps = ParseBool("eval.sweeps", v); },
+      [](auto& o) { return std::string(o.train.evaluation.sweeps ? "true" : "false"); });
+  add(
+      "seeds", "training seeds, e.g. 0,1,2 (S_train: 0..9)",
+      [](auto& o, auto v) {
+        o.seeds.clear();
+        for (long long x : ParseIntList("seeds", v, 0)) o.seeds.push_back(static_cast<uint64_t>(x));
+      },
+      [](auto& o) { return Join(o.seeds); });
+  add(
+      "threads", "seeds trained side by side; 0 is one per core",
+      [](auto& o, auto v) { o.threads = ParseInt("threads", v, 0); },
+      [](auto& o) { return std::to_string(o.threads); });
+  add(
+      "early_stop.enabled", "stop a candidate whose first chunk of seeds scores low (true)",
+      [](auto& o, auto v) { o.early_stop.enabled = ParseBool("early_stop.enabled", v); },
+      [](auto& o) { return std::string(o.early_stop.enabled ? "true" : "false"); });
+  add(
+      "early_stop.first_chunk", "seeds in the first chunk (App. E: 3)",
+      [](auto& o, auto v) { o.early_stop.first_chunk = ParseInt("early_stop.first_chunk", v, 1); },
+      [](auto& o) { return std::to_string(o.early_stop.first_chunk); });
+  add(
+      "early_stop.threshold", "mean normalized f_perf below which it stops (0.1)",
+      [](auto& o, auto v) {
+        o.early_stop.threshold = ParseDouble("early_stop.threshold", v, 0, 1);
+      },
+      [](auto& o) { return Num(o.early_stop.threshold); });
+  add(
+      "kappa", "κ of the stability adjustment mean − κ·std (Eq. 3: 1)",
+      [](auto& o, auto v) { o.kappa = ParseDouble("kappa", v, 0, 100); },
+      [](auto& o) { return Num(o.kappa); });
+  return s;
+}
+
+const std::vector<Setting>& Settings() {
+  static const std::vector<Setting> settings = BuildSettings();
+  return settings;
+}
+
+const Setting& Find(std::string_view key) {
+  for (const Setting& s : Settings()) {
+    if (s.info.key == key) return s;
+  }
+  std::string known;
+  for (const Setting& s : Settings())
+    known += (known.empty() ? "" : ", ") + std::string(s.info.key);
+  throw InputError("unknown setting '" + std::string(key) + "'; known: " + known);
+}
+
+// Training episodes of Table 2.
+int PaperEpisodes(const std::string& env) {
+  if (env.starts_with("cartpole")) return 150;
+  if (env.starts_with("walker")) return 225;
+  return 100;
+}
+
+}  // namespace
+
+const std::vector<SettingInfo>& TrainingSettings() {
+  static const std::vector<SettingInfo> infos = [] {
+    std::vector<SettingInfo> v;
+    for (const Setting& s : Settings()) v.push_back(s.info);
+    return v;
+  }();
+  return infos;
+}
+
+void ApplySetting(CandidateOptions& options, std::string_view key, std::string_view value) {
+  Find(key).set(options, value);
+}
+
+std::string GetSetting(const CandidateOptions& options, std::string_view key) {
+  return Find(key).get(options);
+}
+
+CandidateOptions PresetOptions(std::string_view preset, const std::string& env) {
+  FindEnv(env);  // unknown names fail here, naming the known ones
+  CandidateOptions o;
+  o.train.env = env;
+  o.train.training_episodes = PaperEpisodes(env);
+  o.train.learner.batch = env.starts_with("walker") ? 128 : 64;
+  if (preset == "paper") return o;
+  if (preset != "quick") {
+    throw InputError("unknown preset '" + std::string(preset) + "'; known: paper, quick");
+  }
+  o.train.learner.agent.hidden = {64, 64};
+  o.train.min_replay_size = 1000;
+  o.train.evaluation.episodes = 5;
+  o.seeds = {0, 1, 2};
+  if (env.starts_with("pendulum")) {
+    o.train.env_options.episode_length = 200;
+    o.train.training_episodes = 40;
+  } else {
+    o.train.training_episodes = 10;
+  }
+  return o;
+}
+
+}  // namespace metapg

@@ -1,0 +1,74 @@
+#include "metapg/fitness/training_settings.h"
+
+#include <gtest/gtest.h>
+
+#include "metapg/core/error.h"
+
+namespace metapg {
+namespace {
+
+std::string ErrorOf(std::string_view key, std::string_view value) {
+  CandidateOptions o;
+  try {
+    ApplySetting(o, key, value);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TrainingSettingsTest, EveryKeyRoundTripsThroughItsText) {
+  const CandidateOptions quick = PresetOptions("quick", "pendulum");
+  for (const SettingInfo& s : TrainingSettings()) {
+    CandidateOptions o;
+    ApplySetting(o, s.key, GetSetting(quick, s.key));
+    EXPECT_EQ(GetSetting(o, s.key), GetSetting(quick, s.key)) << s.key;
+    EXPECT_FALSE(s.description.empty()) << s.key;
+  }
+}
+
+TEST(TrainingSettingsTest, AppliesValues) {
+  CandidateOptions o;
+  ApplySetting(o, "agent.hidden", "32,16");
+  ApplySetting(o, "learner.batch", "128");
+  ApplySetting(o, "seeds", "4,5");
+  ApplySetting(o, "eval.sweeps", "false");
+  EXPECT_EQ(o.train.learner.agent.hidden, (std::vector<int>{32, 16}));
+  EXPECT_EQ(o.train.learner.batch, 128);
+  EXPECT_EQ(o.seeds, (std::vector<uint64_t>{4, 5}));
+  EXPECT_FALSE(o.train.evaluation.sweeps);
+}
+
+TEST(TrainingSettingsTest, BadValuesNameTheKeyAndWhatWasExpected) {
+  EXPECT_NE(ErrorOf("learner.batchsize", "1").find("unknown setting 'learner.batchsize'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("learner.batch", "big").find("'learner.batch': got 'big', expected an integer"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("learner.batch", "0").find("expected an integer >= 1"), std::string::npos);
+  EXPECT_NE(ErrorOf("learner.discount", "1.5").find("in [0, 1]"), std::string::npos);
+  EXPECT_NE(ErrorOf("eval.sweeps", "maybe").find("true or false"), std::string::npos);
+  EXPECT_NE(ErrorOf("agent.hidden", "64,,64").find("comma-separated"), std::string::npos);
+}
+
+TEST(TrainingSettingsTest, PresetsFollowThePaperAndScaleItDown) {
+  const CandidateOptions paper = PresetOptions("paper", "walker_walk");
+  EXPECT_EQ(paper.train.learner.batch, 128);
+  EXPECT_EQ(paper.train.training_episodes, 225);
+  EXPECT_EQ(paper.train.learner.agent.hidden, (std::vector<int>{256, 256}));
+  EXPECT_EQ(paper.train.min_replay_size, 10000);
+  EXPECT_FLOAT_EQ(paper.train.learner.reward_scale, 5.0f);
+  EXPECT_EQ(paper.seeds.size(), 10u);
+  EXPECT_EQ(paper.train.evaluation.episodes, 20);
+  EXPECT_EQ(PresetOptions("paper", "cartpole_swingup").train.training_episodes, 150);
+  EXPECT_EQ(PresetOptions("paper", "pendulum").train.training_episodes, 100);
+
+  const CandidateOptions quick = PresetOptions("quick", "pendulum");
+  EXPECT_EQ(quick.train.learner.agent.hidden, (std::vector<int>{64, 64}));
+  EXPECT_EQ(quick.train.env_options.episode_length, 200);
+  EXPECT_FLOAT_EQ(quick.train.learner.reward_scale, 5.0f);  // scaled down, same algorithm
+  EXPECT_THROW(PresetOptions("fast", "pendulum"), InputError);
+  EXPECT_THROW(PresetOptions("paper", "mountaincar"), InputError);
+}
+
+}  // namespace
+}  // namespace metapg

@@ -1,0 +1,157 @@
+#include "metapg/rl/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "metapg/core/rng.h"
+#include "metapg/loss/noise_source.h"
+#include "metapg/nn/tanh_gaussian.h"
+#include "metapg/rl/replay_buffer.h"
+#include "metapg/tensor/gemm.h"
+
+namespace metapg {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// −E[log π(ã|s)] with ã ~ π(·|s) over a batch of states: the policy's entropy (Fig. 4a).
+class EntropyProbe {
+ public:
+  EntropyProbe(const Agent& agent, int batch)
+      : batch_(batch),
+        ws_(agent.policy(), batch),
+        loc_(batch, agent.action_dim()),
+        scale_(batch, agent.action_dim()),
+        noise_(batch, agent.action_dim()),
+        action_(batch, agent.action_dim()),
+        log_prob_(batch, 1) {}
+
+  double Estimate(const Agent& agent, const float* states, Rng& rng) {
+    MlpForward(agent.policy(), agent.parameters(Network::kPolicy).data(), states, batch_, ws_);
+    PolicyHeadForward(ws_.output(), batch_, agent.action_dim(), loc_.data(), scale_.data());
+    for (size_t i = 0; i < noise_.size(); ++i) noise_.data()[i] = static_cast<float>(rng.Normal());
+    TanhGaussianSample(loc_.data(), scale_.data(), noise_.data(), static_cast<int>(loc_.size()),
+                       action_.data());
+    TanhGaussianLogProb(loc_.data(), scale_.data(), action_.data(), batch_, agent.action_dim(),
+                        log_prob_.data());
+    double sum = 0.0;
+    for (int i = 0; i < batch_; ++i) sum += log_prob_.data()[i];
+    return -sum / batch_;
+  }
+
+ private:
+  int batch_;
+  MlpWorkspace ws_;
+  Matrix loc_, scale_, noise_, action_, log_prob_;
+};
+
+}  // namespace
+
+PerturbationFamily ResolveFamily(const TrainOptions& options) {
+  if (options.use_registry_family) return FindEnv(options.env).family;
+  return options.family;
+}
+
+SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t seed,
+                     const EpisodeCallback& on_episode) {
+  UseOneThreadInThisThread();
+  const auto start = std::chrono::steady_clock::now();
+  SeedResult result;
+  result.seed = seed;
+  const PerturbationFamily family = ResolveFamily(options);
+  std::unique_ptr<BatchedEnv> env = MakeBatchedEnv(
+      options.env, {Seeded(DeriveSeed({seed, HashString("train-env")}), family.train)},
+      options.env_options);
+  const int obs_dim = env->obs_dim(), action_dim = env->action_dim();
+  const int batch = options.learner.batch;
+
+  Rng init_rng(DeriveSeed({seed, HashString("init")}));
+  Learner learner(graph, obs_dim, action_dim, options.learner, init_rng);
+  const Agent& agent = learner.agent();
+  StreamNoise act_noise(DeriveSeed({seed, HashString("act")}));
+  StreamNoise update_noise(DeriveSeed({seed, HashString("update")}));
+  Rng replay_rng(DeriveSeed({seed, HashString("replay")}));
+  Rng probe_rng(DeriveSeed({seed, HashString("entropy")}));
+
+  const int64_t total_steps =
+      static_cast<int64_t>(options.training_episodes) * env->episode_length();
+  ReplayBuffer replay(static_cast<int>(std::min<int64_t>(options.replay_capacity, total_steps)),
+                      obs_dim, action_dim);
+  const int min_replay = std::max(options.min_replay_size, batch);
+  const int rows = std::max(batch, options.entropy_batch);  // minibatches and entropy probes
+  std::vector<float> s(rows * obs_dim), a(rows * action_dim), r(rows), s1(rows * obs_dim);
+  std::vector<float> obs(obs_dim), next_obs(obs_dim), action(action_dim), noise(action_dim);
+  float reward = 0.0f;
+  uint8_t fault = 0, truncated = 0;
+  ActorWorkspace actor(agent, 1);
+  EntropyProbe probe(agent, options.entropy_batch);
+
+  for (int episode = 0; episode < options.training_episodes; ++episode) {
+    env->Reset(0, obs.data());
+    EpisodeRecord record;
+    record.episode = episode;
+    int episode_updates = 0;
+    for (int t = 0; t < env->episode_length(); ++t) {
+      act_noise.Fill(0, noise);
+      agent.SampleAction(obs.data(), 1, noise.data(), actor, action.data());
+      env->Step(action.data(), {next_obs.data(), &reward, &fault, &truncated});
+      ++result.env_steps;
+      if (fault != kFaultNone) {
+        result.status = SeedStatus::kDiverged;
+        result.reason = "environment fault at step " + std::to_string(result.env_steps) + ": " +
+                        DescribeFaults(fault);
+        break;
+      }
+      replay.Add(obs.data(), action.data(), reward, next_obs.data());
+      record.episode_return += reward;
+      obs.swap(next_obs);
+      if (replay.size() < min_replay) continue;
+      for (int u = 0; u < options.updates_per_step; ++u) {
+        replay.Sample(batch, replay_rng, s.data(), a.data(), r.data(), s1.data());
+        const UpdateResult update =
+            learner.Update(s.data(), a.data(), r.data(), s1.data(), update_noise);
+        if (update.diverged) {
+          result.status = SeedStatus::kDiverged;
+          result.reason =
+              std::string(update.reason) + " at update " + std::to_string(learner.updates() + 1);
+          break;
+        }
+        record.policy_loss += update.policy_loss;
+        record.critic_loss += update.critic_loss;
+        record.policy_grad_norm += update.policy_grad_norm;
+        ++episode_updates;
+      }
+      if (result.status == SeedStatus::kDiverged) break;
+    }
+    if (episode_updates > 0) {
+      record.policy_loss /= episode_updates;
+      record.critic_loss /= episode_updates;
+      record.policy_grad_norm /= episode_updates;
+    }
+    if (replay.size() >= options.entropy_batch) {
+      replay.Sample(options.entropy_batch, probe_rng, s.data(), a.data(), r.data(), s1.data());
+      record.policy_entropy = probe.Estimate(agent, s.data(), probe_rng);
+    }
+    record.env_steps = result.env_steps;
+    record.updates = learner.updates();
+    result.episodes.push_back(record);
+    if (on_episode) on_episode(seed, record, options.training_episodes);
+    if (result.status == SeedStatus::kDiverged) break;
+  }
+  result.updates = learner.updates();
+  result.train_seconds = SecondsSince(start);
+  if (result.status == SeedStatus::kOk) {
+    const auto eval_start = std::chrono::steady_clock::now();
+    EvaluationOptions eval = options.evaluation;
+    eval.env = options.env_options;
+    result.evaluation =
+        EvaluatePolicy(agent, options.env, family, eval, DeriveSeed({seed, HashString("eval")}));
+    result.eval_seconds = SecondsSince(eval_start);
+  }
+  return result;
+}
+
+}  // namespace metapg

@@ -1,0 +1,76 @@
+#pragma once
+
+// Trains one agent from scratch with a candidate's loss graph on one seed, then evaluates it
+// (paper §3.1, App. F). Single-threaded; owns its environment, replay buffer, networks and
+// random streams, all derived from the seed, so a seed gives the same result on any thread.
+//
+// Warm-up: the untrained stochastic policy acts until the replay holds min_replay_size
+// transitions (ACME's behaviour, FACTS §5); then updates_per_step gradient updates follow each
+// environment step. A non-finite loss, gradient or parameter, or an environment fault, stops
+// the seed and marks it diverged with the reason: a blow-up is a result, never a crash.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "metapg/env/perturbation.h"
+#include "metapg/env/registry.h"
+#include "metapg/graph/graph.h"
+#include "metapg/rl/evaluation.h"
+#include "metapg/rl/learner.h"
+
+namespace metapg {
+
+struct TrainOptions {
+  std::string env = "pendulum";
+  EnvOptions env_options;       // e.g. the episode length
+  int training_episodes = 100;  // Table 2: Cartpole 150, Walker 225, Pendulum 100
+  int min_replay_size = 10000;  // Table 3
+  int replay_capacity = 1000000;
+  int updates_per_step = 1;
+  LearnerOptions learner;
+  EvaluationOptions evaluation;
+  // E_train and the sweeps; empty train params and no sweeps mean the registry's family.
+  PerturbationFamily family;
+  bool use_registry_family = true;
+  int entropy_batch = 64;  // states per entropy estimate (one per episode)
+};
+
+// Per training episode (paper Fig. 4 diagnostics and progress).
+struct EpisodeRecord {
+  int episode = 0;
+  int64_t env_steps = 0;  // after the episode
+  double episode_return = 0.0;
+  // means over the episode's updates (0 before learning starts)
+  double policy_loss = 0.0, critic_loss = 0.0, policy_grad_norm = 0.0;
+  // −E[log π(ã|s)] on a replay sample at the episode's end
+  double policy_entropy = 0.0;
+  int64_t updates = 0;  // total so far
+};
+
+enum class SeedStatus { kOk, kDiverged };
+
+struct SeedResult {
+  uint64_t seed = 0;
+  SeedStatus status = SeedStatus::kOk;
+  std::string reason;  // why it diverged
+  int64_t env_steps = 0;
+  int64_t updates = 0;
+  double train_seconds = 0.0;
+  double eval_seconds = 0.0;
+  std::vector<EpisodeRecord> episodes;
+  EvaluationReturns evaluation;  // empty when diverged
+};
+
+// Called after every training episode, from the training thread.
+using EpisodeCallback =
+    std::function<void(uint64_t seed, const EpisodeRecord&, int total_episodes)>;
+
+// The family the options name: the registry's for the environment unless overridden.
+PerturbationFamily ResolveFamily(const TrainOptions& options);
+
+SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t seed,
+                     const EpisodeCallback& on_episode = nullptr);
+
+}  // namespace metapg

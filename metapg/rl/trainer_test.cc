@@ -1,0 +1,96 @@
+#include "metapg/rl/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "metapg/graph/warm_start.h"
+
+namespace metapg {
+namespace {
+
+// Tiny networks and short runs: seconds, not minutes.
+TrainOptions TinyPendulum() {
+  TrainOptions o;
+  o.env = "pendulum_v1";  // 200-step episodes
+  o.training_episodes = 6;
+  o.min_replay_size = 400;
+  o.learner.batch = 32;
+  o.learner.agent.hidden = {32, 32};
+  o.evaluation.episodes = 2;
+  o.evaluation.sweeps = false;
+  return o;
+}
+
+TEST(TrainerTest, SameSeedGivesTheSameRun) {
+  const TrainOptions o = TinyPendulum();
+  const SeedResult a = TrainSeed(SacGraph(), o, 3);
+  const SeedResult b = TrainSeed(SacGraph(), o, 3);
+  ASSERT_EQ(a.status, SeedStatus::kOk) << a.reason;
+  EXPECT_EQ(a.env_steps, 6 * 200);
+  EXPECT_EQ(a.updates, 6 * 200 - 400 + 1);
+  ASSERT_EQ(a.episodes.size(), b.episodes.size());
+  for (size_t i = 0; i < a.episodes.size(); ++i) {
+    EXPECT_EQ(a.episodes[i].episode_return, b.episodes[i].episode_return);
+    EXPECT_EQ(a.episodes[i].policy_loss, b.episodes[i].policy_loss);
+  }
+  EXPECT_EQ(a.evaluation.train, b.evaluation.train);
+  const SeedResult c = TrainSeed(SacGraph(), o, 4);
+  EXPECT_NE(a.episodes[0].episode_return, c.episodes[0].episode_return);
+}
+
+TEST(TrainerTest, RecordsDiagnosticsOnceLearningStarts) {
+  const SeedResult r = TrainSeed(SacGraph(), TinyPendulum(), 1);
+  ASSERT_EQ(r.episodes.size(), 6u);
+  EXPECT_EQ(r.episodes[0].updates, 0);  // 200 steps < 400 warm-up samples
+  EXPECT_EQ(r.episodes[0].policy_grad_norm, 0.0);
+  EXPECT_GT(r.episodes[5].policy_grad_norm, 0.0);
+  for (const EpisodeRecord& e : r.episodes) {
+    EXPECT_TRUE(std::isfinite(e.policy_entropy));
+    EXPECT_LE(e.episode_return, 0.0);  // Pendulum's reward is a cost
+  }
+  EXPECT_EQ(r.evaluation.train.size(), 2u);
+  EXPECT_TRUE(r.evaluation.sweeps.empty());
+}
+
+TEST(TrainerTest, EvaluatesEverySweepConfiguration) {
+  TrainOptions o = TinyPendulum();
+  o.training_episodes = 2;
+  o.min_replay_size = 10000;  // no learning: only the evaluation's layout matters here
+  o.evaluation.sweeps = true;
+  o.env_options.episode_length = 20;
+  const SeedResult r = TrainSeed(SacGraph(), o, 1);
+  ASSERT_EQ(r.evaluation.sweeps.size(), 2u);  // mass and length
+  for (const auto& sweep : r.evaluation.sweeps) {
+    ASSERT_EQ(sweep.size(), 12u);
+    for (const auto& config : sweep) EXPECT_EQ(config.size(), 2u);
+  }
+}
+
+TEST(TrainerTest, ABlowUpIsADivergedSeedWithAReason) {
+  // L_π = E[exp(exp(2·(log π − min Q)))]: the double exponential overflows as soon as
+  // the critics move.
+  Graph g = Graph::WithInputs();
+  const Graph sac = SacGraph();
+  for (int i = kNumInputs; i < 17; ++i) g.Add(sac.node(i).op, sac.node(i).inputs);
+  const int scaled = g.Add(Op::kScale2, {16});
+  int blown = g.Add(Op::kExp, {scaled});
+  for (int k = 0; k < 3; ++k) blown = g.Add(Op::kExp, {blown});
+  const int policy_loss = g.Add(Op::kMeanAll, {blown});
+  std::vector<int> remap(sac.size());
+  for (int i = 0; i < sac.size(); ++i) remap[i] = i < 17 ? i : -1;
+  for (int i = 17; i < sac.size() - kNumOutputs; ++i) {
+    std::vector<int> inputs = sac.node(i).inputs;
+    for (int& from : inputs) from = remap[from];
+    remap[i] = g.Add(sac.node(i).op, inputs);
+  }
+  g.AddOutputs(policy_loss, remap[34]);
+  Validate(g);
+  const SeedResult r = TrainSeed(g, TinyPendulum(), 2);
+  EXPECT_EQ(r.status, SeedStatus::kDiverged);
+  EXPECT_NE(r.reason.find("policy loss"), std::string::npos) << r.reason;
+  EXPECT_TRUE(r.evaluation.train.empty());
+}
+
+}  // namespace
+}  // namespace metapg
