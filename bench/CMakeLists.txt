@@ -18,6 +18,13 @@ if(TORCH_LIBRARIES)
   target_link_libraries(loss_bench PRIVATE metapg_loss benchmark::benchmark ${TORCH_LIBRARIES})
 endif()
 
+# SAC update: the graph-driven Learner against the same update in LibTorch, 1 and 2 threads.
+if(TORCH_LIBRARIES)
+  add_executable(update_bench update_bench.cc)
+  target_include_directories(update_bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(update_bench PRIVATE metapg_rl benchmark::benchmark ${TORCH_LIBRARIES})
+endif()
+
 # NSGA-II: non-dominated sort, crowding, survival and hypervolume at MetaPG's population sizes.
 add_executable(moo_bench moo_bench.cc)
 target_link_libraries(moo_bench PRIVATE metapg_moo benchmark::benchmark)

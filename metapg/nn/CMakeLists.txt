@@ -1,8 +1,10 @@
 metapg_library(metapg_nn
   SOURCES mlp.cc tanh_gaussian.cc adam.cc polyak.cc agent.cc
   DEPS metapg_tensor)
-# sqrt without errno lets the fused Adam loop vectorize (v >= 0, so it never sets errno anyway).
-set_source_files_properties(adam.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# sqrt without errno lets the fused Adam loop vectorize (v >= 0, so it never sets errno anyway);
+# no FMA contraction keeps its AVX-512/AVX2/baseline clones bit-identical to each other.
+set_source_files_properties(adam.cc polyak.cc PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-ffp-contract=off")
 metapg_test(metapg_nn_test
   SOURCES mlp_test.cc tanh_gaussian_test.cc adam_test.cc polyak_test.cc agent_test.cc
   DEPS metapg_nn)

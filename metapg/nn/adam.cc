@@ -11,6 +11,33 @@ namespace {
 
 constexpr uint32_t kExponentMask = 0x7f800000u;
 
+// One pass over the buffer. Built for AVX-512, AVX2 and baseline x86-64, chosen at load time:
+// every lane does the same correctly rounded IEEE operations (no contraction into FMA, see
+// CMakeLists.txt), so each variant gives bit-identical results.
+__attribute__((target_clones("avx512f", "avx2", "default"))) uint32_t AdamLoop(
+    size_t n, float b1, float b2, float one_minus_b1, float one_minus_b2, float sqrt_bc2, float eps,
+    float neg_step, float* __restrict m, float* __restrict v, float* __restrict p,
+    const float* __restrict g) {
+  // an integer OR over "exponent all ones" (inf or NaN) keeps the loop vectorizable, where a
+  // float reduction would not be without -ffast-math.
+  uint32_t non_finite = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const float gi = g[i];
+    const float mi = m[i] * b1 + one_minus_b1 * gi;  // exp_avg.mul_(β1).add_(g, 1 − β1)
+    const float vi =
+        v[i] * b2 + one_minus_b2 * gi * gi;  // exp_avg_sq.mul_(β2).addcmul_(g, g, 1 − β2)
+    m[i] = mi;
+    v[i] = vi;
+    const float denom = std::sqrt(vi) / sqrt_bc2 + eps;  // (v.sqrt() / sqrt(bc2)).add_(ε)
+    const float pi = p[i] + neg_step * (mi / denom);     // p.addcdiv_(m, denom, −lr / bc1)
+    p[i] = pi;
+    uint32_t bits;
+    std::memcpy(&bits, &pi, sizeof(bits));
+    non_finite |= (bits & kExponentMask) == kExponentMask;
+  }
+  return non_finite;
+}
+
 }  // namespace
 
 Adam::Adam(size_t n, AdamOptions options)
@@ -31,28 +58,8 @@ bool Adam::Step(float* params, const float* grads) {
   const float sqrt_bc2 = static_cast<float>(std::sqrt(bias_correction2));
   const float eps = options_.epsilon;
   const float neg_step = static_cast<float>(-(options_.learning_rate / bias_correction1));
-  float* __restrict m = m_.data();
-  float* __restrict v = v_.data();
-  float* __restrict p = params;
-  const float* __restrict g = grads;
-  // an integer OR over "exponent all ones" (inf or NaN) keeps the loop vectorizable, where a
-  // float reduction would not be without -ffast-math.
-  uint32_t non_finite = 0;
-  for (size_t i = 0; i < n_; ++i) {
-    const float gi = g[i];
-    const float mi = m[i] * b1 + one_minus_b1 * gi;  // exp_avg.mul_(β1).add_(g, 1 − β1)
-    const float vi =
-        v[i] * b2 + one_minus_b2 * gi * gi;  // exp_avg_sq.mul_(β2).addcmul_(g, g, 1 − β2)
-    m[i] = mi;
-    v[i] = vi;
-    const float denom = std::sqrt(vi) / sqrt_bc2 + eps;  // (v.sqrt() / sqrt(bc2)).add_(ε)
-    const float pi = p[i] + neg_step * (mi / denom);     // p.addcdiv_(m, denom, −lr / bc1)
-    p[i] = pi;
-    uint32_t bits;
-    std::memcpy(&bits, &pi, sizeof(bits));
-    non_finite |= (bits & kExponentMask) == kExponentMask;
-  }
-  return non_finite == 0;
+  return AdamLoop(n_, b1, b2, one_minus_b1, one_minus_b2, sqrt_bc2, eps, neg_step, m_.data(),
+                  v_.data(), params, grads) == 0;
 }
 
 }  // namespace metapg

@@ -7,6 +7,9 @@
 #include <cstdlib>
 #include <new>
 #include <vector>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
@@ -113,6 +116,18 @@ TEST(LearnerTest, UpdateAllocatesNothingAfterConstruction) {
   for (int i = 0; i < 10; ++i) batches.Update(learner, i, noise);
   EXPECT_EQ(g_allocations.load() - before, 0);
 }
+
+#if defined(__SSE__)
+TEST(LearnerTest, RestoresTheCallersFloatingPointModeAfterAnUpdate) {
+  const Batches batches(1, 16, 7);
+  Rng rng(1);
+  Learner learner(SacGraph(), kObs, kAction, SmallOptions(), rng);
+  StreamNoise noise(3);
+  const unsigned before = _mm_getcsr();
+  batches.Update(learner, 0, noise);
+  EXPECT_EQ(_mm_getcsr(), before);
+}
+#endif
 
 // SAC with the policy loss replaced by `policy_loss_of(graph, policy_term)`.
 template <class F>

@@ -1,0 +1,247 @@
+// One SAC gradient update (forward, backward, Adam on policy and both critics, Polyak on both
+// targets), graph-driven through metapg/rl's Learner, against the same update written in
+// LibTorch (float, autograd, torch::optim::Adam, in-place Polyak) in the same process. Also
+// two learners side by side on two threads. Figures are updates/s, achieved GFLOP/s of the
+// update's matrix products, and that against the single-thread dnnl_sgemm peak measured first.
+//
+//   OMP_NUM_THREADS=1 build-rl/bench/update_bench --benchmark_min_time=1 \
+//       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+#include <torch/torch.h>
+
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench/bench_util.h"
+#include "metapg/core/rng.h"
+#include "metapg/graph/warm_start.h"
+#include "metapg/loss/torch_sac_reference.h"
+#include "metapg/rl/learner.h"
+#include "metapg/tensor/gemm.h"
+
+namespace metapg {
+namespace {
+
+struct Preset {
+  const char* name;
+  int obs, action, batch, hidden;
+};
+
+// App. F sizes (hidden 256x256), plus a small-network preset.
+constexpr Preset kPresets[] = {
+    {"cartpole", 5, 1, 64, 256},
+    {"walker", 24, 6, 128, 256},
+    {"cartpole_h64", 5, 1, 64, 64},
+    {"walker_h64", 24, 6, 128, 64},
+};
+
+// Flops of the matrix products in one SAC update: 2·batch·in·out per layer for each forward,
+// and for each weight gradient and input gradient that the gradient routing asks for.
+double UpdateFlops(const Preset& p) {
+  auto layer_flops = [&](int in, int out) {
+    return std::vector<double>{2.0 * p.batch * in * p.hidden, 2.0 * p.batch * p.hidden * p.hidden,
+                               2.0 * p.batch * p.hidden * out};
+  };
+  auto sum = [](const std::vector<double>& f) { return f[0] + f[1] + f[2]; };
+  const auto policy = layer_flops(p.obs, 2 * p.action);
+  const auto critic = layer_flops(p.obs + p.action, 1);
+  const double forward = 2 * sum(policy) + 6 * sum(critic);  // π(s), π(s'); 6 critic calls
+  // L_π: policy at s_t (weights and hidden inputs), Q1, Q2 at (s_t, ã_t) (inputs only, down
+  // to the action). L_Q: Q1, Q2 at (s_t, a_t) (weights and hidden inputs).
+  const double policy_backward = sum(policy) + policy[1] + policy[2];
+  const double critic_through_action = 2 * sum(critic);
+  const double critic_train = 2 * (sum(critic) + critic[1] + critic[2]);
+  return forward + policy_backward + critic_through_action + critic_train;
+}
+
+// A few fixed random minibatches, cycled (the update's cost does not depend on the values).
+struct Batches {
+  static constexpr int kCount = 8;
+  std::vector<float> s[kCount], a[kCount], r[kCount], s1[kCount];
+  explicit Batches(const Preset& p, uint64_t seed) {
+    Rng rng(seed);
+    auto fill = [&](size_t n, double lo, double hi) {
+      std::vector<float> v(n);
+      for (float& x : v) x = static_cast<float>(rng.Uniform(lo, hi));
+      return v;
+    };
+    for (int i = 0; i < kCount; ++i) {
+      s[i] = fill(p.batch * p.obs, -1, 1);
+      a[i] = fill(p.batch * p.action, -1, 1);
+      r[i] = fill(p.batch, 0, 1);
+      s1[i] = fill(p.batch * p.obs, -1, 1);
+    }
+  }
+};
+
+void SetCounters(benchmark::State& state, const Preset& p, double peak, bool per_thread_rate) {
+  state.SetItemsProcessed(state.iterations());  // summed over threads: aggregate updates/s
+  if (per_thread_rate) {
+    state.counters["GFLOP/s"] =
+        benchmark::Counter(UpdateFlops(p) * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  }
+  state.counters["peak_GFLOP/s"] = benchmark::Counter(peak, benchmark::Counter::kAvgThreads);
+}
+
+// The graph-driven update (SAC warm start padded to 60 nodes, as evolution runs it). Each
+// benchmark thread owns its learner and sets oneDNN to one thread for itself.
+void BenchOurs(benchmark::State& state, const Preset& p, double peak) {
+  UseOneThreadInThisThread();
+  LearnerOptions o;
+  o.batch = p.batch;
+  o.agent.hidden = {p.hidden, p.hidden};
+  Rng rng(DeriveSeed({1, static_cast<uint64_t>(state.thread_index())}));
+  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, o, rng);
+  const Batches b(p, 2 + state.thread_index());
+  StreamNoise noise(3 + state.thread_index());
+  int i = 0, diverged = 0;
+  for (auto _ : state) {
+    const int k = i++ % Batches::kCount;
+    const UpdateResult r =
+        learner.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise);
+    diverged += r.diverged;
+    benchmark::DoNotOptimize(r);
+  }
+  if (diverged > 0) state.SkipWithError("an update diverged");
+  SetCounters(state, p, peak, /*per_thread_rate=*/state.threads() == 1);
+}
+
+torch::Tensor FlatParams(const Mlp& mlp, Rng& rng) {
+  std::vector<float> v(mlp.parameter_count());
+  mlp.Initialize(v.data(), rng);
+  return torch::from_blob(v.data(), {static_cast<int64_t>(v.size())}, torch::kFloat32).clone();
+}
+
+// The same update as a LibTorch user writes it: SAC's losses (torch_reference::SacLossesOf,
+// the oracle of the tests), gradients routed per loss with autograd::grad, torch::optim::Adam
+// per network, Polyak with in-place mul_/add_.
+void BenchTorch(benchmark::State& state, const Preset& p, double peak) {
+  torch::set_num_threads(1);
+  const Mlp policy({p.obs, {p.hidden, p.hidden}, 2 * p.action});
+  const Mlp critic({p.obs + p.action, {p.hidden, p.hidden}, 1});
+  Rng rng(1);
+  torch::Tensor pi = FlatParams(policy, rng).requires_grad_(true);
+  torch::Tensor q1 = FlatParams(critic, rng).requires_grad_(true);
+  torch::Tensor q2 = FlatParams(critic, rng).requires_grad_(true);
+  torch::Tensor t1 = q1.detach().clone(), t2 = q2.detach().clone();
+  const LearnerOptions defaults;
+  auto adam = [](torch::Tensor x) {
+    const AdamOptions a;
+    return torch::optim::Adam(
+        {x}, torch::optim::AdamOptions(a.learning_rate).betas({a.beta1, a.beta2}).eps(a.epsilon));
+  };
+  torch::optim::Adam pi_adam = adam(pi), q1_adam = adam(q1), q2_adam = adam(q2);
+  const Batches b(p, 2);
+  auto view = [](const std::vector<float>& v, std::vector<int64_t> shape) {
+    return torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32);
+  };
+  int i = 0;
+  for (auto _ : state) {
+    const int k = i++ % Batches::kCount;
+    torch_reference::SacInputs in{.policy = pi,
+                                  .q1 = q1,
+                                  .q2 = q2,
+                                  .qtarg1 = t1,
+                                  .qtarg2 = t2,
+                                  .states = view(b.s[k], {p.batch, p.obs}),
+                                  .next_states = view(b.s1[k], {p.batch, p.obs}),
+                                  .actions = view(b.a[k], {p.batch, p.action}),
+                                  .rewards = view(b.r[k], {p.batch}) * defaults.reward_scale,
+                                  .noise = torch::randn({p.batch, p.action}),
+                                  .next_noise = torch::randn({p.batch, p.action}),
+                                  .discount = defaults.discount};
+    const auto losses = torch_reference::SacLossesOf(policy, critic, in);
+    pi.mutable_grad() = torch::autograd::grad({losses.policy_loss}, {pi})[0];
+    const auto g = torch::autograd::grad({losses.critic_loss}, {q1, q2});
+    q1.mutable_grad() = g[0];
+    q2.mutable_grad() = g[1];
+    pi_adam.step();
+    q1_adam.step();
+    q2_adam.step();
+    torch::NoGradGuard no_grad;
+    const double tau = defaults.agent.tau;
+    t1.mul_(1.0 - tau).add_(q1, tau);
+    t2.mul_(1.0 - tau).add_(q2, tau);
+    benchmark::DoNotOptimize(t2.data_ptr());
+  }
+  SetCounters(state, p, peak, /*per_thread_rate=*/true);
+}
+
+// Prints the console table and keeps each run's updates/s: the median when repetitions are
+// asked for, else the single run.
+class RecordingReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      const std::string name = run.run_name.function_name;
+      const auto it = run.counters.find("items_per_second");
+      if (it == run.counters.end() || run.error_occurred) continue;
+      if (run.run_type == Run::RT_Iteration && !medians_.contains(name)) {
+        rate_[name] = it->second.value;
+      } else if (run.run_type == Run::RT_Aggregate && run.aggregate_name == "median") {
+        rate_[name] = it->second.value;
+        medians_[name] = true;
+      }
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  const std::map<std::string, double>& rates() const { return rate_; }
+
+ private:
+  std::map<std::string, double> rate_;
+  std::map<std::string, bool> medians_;
+};
+
+std::string Name(const Preset& p, const char* who) {
+  return std::string("SacUpdate/") + p.name + "/" + who;
+}
+
+int Main(int argc, char** argv) {
+  UseOneThreadInThisThread();
+  torch::set_num_threads(1);
+  const double peak = bench::MeasureSgemmPeakGflops();
+  std::printf("single-thread sgemm peak (1024^3, best of 10): %.1f GFLOP/s\n", peak);
+  for (const Preset& p : kPresets) {
+    benchmark::RegisterBenchmark(Name(p, "ours").c_str(), [p, peak](benchmark::State& s) {
+      BenchOurs(s, p, peak);
+    })->UseRealTime();
+    benchmark::RegisterBenchmark(Name(p, "libtorch").c_str(), [p, peak](benchmark::State& s) {
+      BenchTorch(s, p, peak);
+    })->UseRealTime();
+    benchmark::RegisterBenchmark(Name(p, "ours_2threads").c_str(),
+                                 [p, peak](benchmark::State& s) { BenchOurs(s, p, peak); })
+        ->Threads(2)
+        ->UseRealTime();
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RecordingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+
+  const auto& r = reporter.rates();
+  auto rate = [&](const std::string& name) {
+    const auto it = r.find(name);
+    return it == r.end() ? 0.0 : it->second;
+  };
+  std::printf("\n%-13s %10s %7s %8s %10s %8s %12s %7s\n", "preset", "ours up/s", "GFLOP/s",
+              "of peak", "torch up/s", "ours/tch", "2 thr up/s", "scaling");
+  for (const Preset& p : kPresets) {
+    const double ours = rate(Name(p, "ours")), torch_rate = rate(Name(p, "libtorch"));
+    const double two = rate(Name(p, "ours_2threads"));
+    if (ours == 0.0) continue;
+    const double gflops = ours * UpdateFlops(p) * 1e-9;
+    std::printf("%-13s %10.0f %7.1f %7.0f%% %10.0f %7.2fx %12.0f %6.2fx\n", p.name, ours, gflops,
+                100.0 * gflops / peak, torch_rate, torch_rate > 0 ? ours / torch_rate : 0.0, two,
+                two / ours);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace metapg
+
+int main(int argc, char** argv) { return metapg::Main(argc, argv); }
