@@ -237,7 +237,7 @@ CandidateOptions PresetOptions(std::string_view preset, const std::string& env) 
   o.seeds = {0, 1, 2};
   if (env.starts_with("pendulum")) {
     o.train.env_options.episode_length = 200;
-    o.train.training_episodes = 40;
+    o.train.training_episodes = 100;
   } else {
     o.train.training_episodes = 10;
   }

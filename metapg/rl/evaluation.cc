@@ -1,17 +1,25 @@
 #include "metapg/rl/evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "metapg/core/rng.h"
 
 namespace metapg {
 
-std::vector<std::vector<double>> EvaluateConfigs(const Agent& agent, const std::string& env_name,
-                                                 const std::vector<EnvParams>& configs,
-                                                 int episodes, const EnvOptions& env_options,
-                                                 uint64_t seed) {
+namespace {
+
+// MuJoCo instances cost ~3 MB each: a sweep of 30 configurations × 20 episodes runs in
+// batches of at most this many.
+constexpr int kMaxInstancesPerBatch = 120;
+
+// Runs configs [first, last) × episodes in one batch; appends their returns to `result`.
+void EvaluateBatch(const Agent& agent, const std::string& env_name,
+                   const std::vector<EnvParams>& configs, size_t first, size_t last, int episodes,
+                   const EnvOptions& env_options, uint64_t seed,
+                   std::vector<std::vector<double>>& result) {
   std::vector<EnvInstanceConfig> instances;
-  for (size_t c = 0; c < configs.size(); ++c) {
+  for (size_t c = first; c < last; ++c) {
     for (int e = 0; e < episodes; ++e) {
       instances.push_back(Seeded(DeriveSeed({seed, c, static_cast<uint64_t>(e)}), configs[c]));
     }
@@ -34,8 +42,23 @@ std::vector<std::vector<double>> EvaluateConfigs(const Agent& agent, const std::
       if (faults[i] != kFaultNone) faulted[i] = true;
     }
   }
+  for (int i = 0; i < n; ++i) {
+    result[first + i / episodes].push_back(faulted[i] ? NAN : returns[i]);
+  }
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> EvaluateConfigs(const Agent& agent, const std::string& env_name,
+                                                 const std::vector<EnvParams>& configs,
+                                                 int episodes, const EnvOptions& env_options,
+                                                 uint64_t seed) {
   std::vector<std::vector<double>> result(configs.size());
-  for (int i = 0; i < n; ++i) result[i / episodes].push_back(faulted[i] ? NAN : returns[i]);
+  const size_t per_batch = std::max<size_t>(1, kMaxInstancesPerBatch / std::max(episodes, 1));
+  for (size_t first = 0; first < configs.size(); first += per_batch) {
+    const size_t last = std::min(configs.size(), first + per_batch);
+    EvaluateBatch(agent, env_name, configs, first, last, episodes, env_options, seed, result);
+  }
   return result;
 }
 

@@ -94,3 +94,41 @@ TEST(TrainerTest, ABlowUpIsADivergedSeedWithAReason) {
 
 }  // namespace
 }  // namespace metapg
+
+namespace metapg {
+namespace {
+
+double MeanReturn(const SeedResult& r) {
+  double sum = 0;
+  for (double x : r.evaluation.train) sum += x;
+  return sum / r.evaluation.train.size();
+}
+
+// The easy case: SAC with 64×64 networks on 200-step Pendulum, 10,000 steps (~2 s a seed).
+TEST(TrainerTest, SacLearnsPendulumWithSmallNetworks) {
+  TrainOptions o;
+  o.env = "pendulum_v1";
+  o.training_episodes = 50;
+  o.min_replay_size = 1000;
+  o.learner.agent.hidden = {64, 64};
+  o.evaluation.episodes = 5;
+  o.evaluation.sweeps = false;
+  TrainOptions untrained = o;
+  untrained.training_episodes = 1;  // 200 steps, all of them warm-up: no update
+  double trained_sum = 0, untrained_sum = 0;
+  for (uint64_t seed : {0, 1}) {
+    const SeedResult before = TrainSeed(SacGraph(), untrained, seed);
+    const SeedResult after = TrainSeed(SacGraph(), o, seed);
+    ASSERT_EQ(before.updates, 0);
+    ASSERT_EQ(after.status, SeedStatus::kOk) << after.reason;
+    untrained_sum += MeanReturn(before);
+    trained_sum += MeanReturn(after);
+  }
+  std::printf("pendulum_v1 mean deterministic return: untrained %.0f, after 10k steps %.0f\n",
+              untrained_sum / 2, trained_sum / 2);
+  EXPECT_GT(trained_sum / 2, untrained_sum / 2 + 300);
+  EXPECT_GT(trained_sum / 2, -1000);
+}
+
+}  // namespace
+}  // namespace metapg
