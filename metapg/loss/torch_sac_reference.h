@@ -44,9 +44,15 @@ inline torch::Tensor TanhGaussianLogProb(const torch::Tensor& loc, const torch::
   const auto normal = -0.5 * z * z - torch::log(scale) - 0.5 * std::log(2.0 * M_PI);
   const auto log_det = 2.0 * (std::log(2.0) - u - torch::softplus(-2.0 * u));
   const auto inside = normal - log_det;
-  const auto left = LogNormalCdf((-inverse_clip - loc) / scale) - std::log(1.0 - clip);
-  const auto right = LogNormalCdf(-(inverse_clip - loc) / scale) - std::log(1.0 - clip);
-  auto result = torch::where(action <= -clip, left, torch::where(action >= clip, right, inside));
+  // the tail branches get a harmless argument where they are not selected: an underflowing
+  // erfc there would give log(0) and a 0·inf NaN in the backward pass.
+  const auto in_left = action <= -clip, in_right = action >= clip;
+  const auto zero = torch::zeros_like(loc);
+  const auto left = LogNormalCdf(torch::where(in_left, (-inverse_clip - loc) / scale, zero)) -
+                    std::log(1.0 - clip);
+  const auto right = LogNormalCdf(torch::where(in_right, -(inverse_clip - loc) / scale, zero)) -
+                     std::log(1.0 - clip);
+  auto result = torch::where(in_left, left, torch::where(in_right, right, inside));
   return result.sum(-1);
 }
 

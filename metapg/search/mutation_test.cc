@@ -1,0 +1,76 @@
+#include "metapg/search/mutation.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "metapg/graph/warm_start.h"
+
+namespace metapg {
+namespace {
+
+TEST(MutationTest, NodeEdgeSplitAndNodeCountsFollowAppendixE) {
+  const Graph parent = WarmStart("sac", 60, 1);
+  Rng rng(12345);
+  const int draws = 10000;
+  int node = 0;
+  std::map<int, int> counts;
+  int changed = 0;
+  for (int i = 0; i < draws; ++i) {
+    const MutationResult r = Mutate(parent, rng);
+    ASSERT_NO_THROW(Validate(r.child));
+    for (int k = 0; k < kNumInputs; ++k) ASSERT_EQ(r.child.node(k), parent.node(k));
+    ASSERT_EQ(r.child.node(r.child.policy_loss_index()).op, Op::kPolicyLoss);
+    ASSERT_EQ(r.child.node(r.child.critic_loss_index()).op, Op::kCriticLoss);
+    changed += !(r.child == parent);
+    if (r.kind == MutationKind::kNode) {
+      ++node;
+      ++counts[r.count];
+    } else {
+      EXPECT_EQ(r.count, 1);
+    }
+  }
+  // chi-square against 1/2 : 1/2 (1 dof; 10.83 is the 0.1% critical value)
+  const double expected = draws / 2.0;
+  const double split = 2 * (node - expected) * (node - expected) / expected;
+  EXPECT_LT(split, 10.83) << node << " node mutations of " << draws;
+  // chi-square of the node counts against 1/2, 1/4, 1/8, 1/16, 1/16 (4 dof; 18.47 at 0.1%)
+  const std::map<int, double> p = {{1, .5}, {2, .25}, {4, .125}, {8, .0625}, {16, .0625}};
+  double chi = 0;
+  for (const auto& [k, pk] : p) {
+    const double e = node * pk;
+    chi += (counts[k] - e) * (counts[k] - e) / e;
+  }
+  EXPECT_LT(chi, 18.47);
+  EXPECT_EQ(counts.size(), 5u);
+  EXPECT_GT(changed, draws * 0.9);  // almost every child differs from its parent
+}
+
+TEST(MutationTest, IsDeterministicForASeed) {
+  const Graph parent = WarmStart("sac", 60, 2);
+  Rng a(7), b(7);
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(Mutate(parent, a).child, Mutate(parent, b).child);
+}
+
+TEST(MutationTest, EdgeMutationsKeepEveryTypeAndMoveOneEdge) {
+  const Graph parent = WarmStart("sac", 60, 3);
+  const std::vector<ValueType> before = Validate(parent);
+  Rng rng(9);
+  MutationOptions edges_only;
+  edges_only.node_probability = 0.0;
+  for (int i = 0; i < 500; ++i) {
+    const MutationResult r = Mutate(parent, rng, edges_only);
+    EXPECT_EQ(Validate(r.child), before);
+    int moved = 0;
+    for (int n = 0; n < parent.size(); ++n) {
+      for (size_t s = 0; s < parent.node(n).inputs.size(); ++s) {
+        moved += parent.node(n).inputs[s] != r.child.node(n).inputs[s];
+      }
+      EXPECT_EQ(parent.node(n).op, r.child.node(n).op);
+    }
+    EXPECT_EQ(moved, 1);
+  }
+}
+
+}  // namespace
+}  // namespace metapg
