@@ -1,0 +1,12 @@
+# config module: the experiment file of `metapg evolve` (TOML), resolved, hashed and compared.
+metapg_library(metapg_config
+  SOURCES config_fields.cc experiment_config.cc
+  DEPS metapg_fitness tomlplusplus::tomlplusplus)
+
+metapg_test(metapg_config_test
+  SOURCES experiment_config_test.cc
+  DEPS metapg_config)
+if(TARGET metapg_config_test)
+  # the preset files and docs are read from the source tree.
+  target_compile_definitions(metapg_config_test PRIVATE METAPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,300 @@
+#include "metapg/config/experiment_config.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "metapg/config/config_fields.h"
+#include "metapg/core/error.h"
+#include "metapg/fitness/training_settings.h"
+#include "metapg/graph/warm_start.h"
+
+namespace metapg {
+namespace {
+
+const std::string kSourceDir = METAPG_SOURCE_DIR;
+const char* const kPresets[] = {"configs/quick/pendulum.toml", "configs/paper/pendulum.toml",
+                                "configs/paper/cartpole.toml", "configs/paper/walker.toml"};
+
+ExperimentConfig LoadPreset(const std::string& relative) {
+  return LoadExperimentConfig(kSourceDir + "/" + relative);
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseExperimentConfig(text, "bad.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// The one-line message names the file, the line and the key.
+void ExpectError(const std::string& text, int line, const std::string& key,
+                 const std::string& expected = "") {
+  const std::string message = ErrorOf(text);
+  SCOPED_TRACE(text);
+  EXPECT_NE(message.find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << message;
+  EXPECT_NE(message.find(key), std::string::npos) << message;
+  EXPECT_NE(message.find(expected), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+TEST(ExperimentConfigTest, EveryPresetFileParses) {
+  for (const char* preset : kPresets) {
+    SCOPED_TRACE(preset);
+    const ExperimentConfig c = LoadPreset(preset);
+    EXPECT_EQ(c.source, kSourceDir + "/" + preset);
+    EXPECT_EQ(c.training.train.env, c.env);
+  }
+}
+
+TEST(ExperimentConfigTest, PaperFilesHoldThePaperNumbers) {
+  for (const char* preset : {"configs/paper/pendulum.toml", "configs/paper/cartpole.toml",
+                             "configs/paper/walker.toml"}) {
+    SCOPED_TRACE(preset);
+    const ExperimentConfig c = LoadPreset(preset);
+    EXPECT_EQ(c.preset, "paper");
+    EXPECT_EQ(c.evolution.population, 1000);
+    EXPECT_EQ(c.evolution.offspring, 1000);
+    EXPECT_EQ(c.evolution.max_graph_size, 60);
+    EXPECT_EQ(c.evolution.repeats, 10);
+    EXPECT_EQ(c.evolution.node_mutation_probability, 0.5);
+    EXPECT_EQ(c.evolution.validation_seeds,
+              (std::vector<uint64_t>{1000, 1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009}));
+    EXPECT_EQ(c.training.seeds, (std::vector<uint64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+    EXPECT_EQ(c.training.train.evaluation.episodes, 20);
+    EXPECT_EQ(c.training.kappa, 1.0);
+    EXPECT_EQ(c.training.train.learner.agent.hidden, (std::vector<int>{256, 256}));
+    EXPECT_EQ(c.training.train.learner.reward_scale, 5.0);
+    // the explicit values in the file agree with the paper preset of the fitness module.
+    ExperimentConfig preset_only = c;
+    preset_only.training = PresetOptions("paper", c.env);
+    EXPECT_EQ(ConfigDifferences(preset_only, c), std::vector<std::string>{});
+  }
+  EXPECT_EQ(LoadPreset("configs/paper/pendulum.toml").env, "pendulum");
+  EXPECT_EQ(LoadPreset("configs/paper/cartpole.toml").env, "cartpole_swingup");
+  const ExperimentConfig walker = LoadPreset("configs/paper/walker.toml");
+  EXPECT_EQ(walker.env, "walker_walk");
+  EXPECT_EQ(walker.training.train.learner.batch, 128);
+  EXPECT_EQ(walker.training.train.training_episodes, 225);
+}
+
+TEST(ExperimentConfigTest, QuickFileIsScaledDown) {
+  const ExperimentConfig c = LoadPreset("configs/quick/pendulum.toml");
+  EXPECT_EQ(c.preset, "quick");
+  EXPECT_EQ(c.env, "pendulum");
+  EXPECT_LE(c.evolution.population, 32);
+  EXPECT_LE(c.evolution.generations, 4);
+  EXPECT_EQ(c.training.seeds.size(), 3u);
+  EXPECT_EQ(c.evolution.validation_seeds.size(), 3u);
+  EXPECT_EQ(c.training.train.env_options.episode_length, 200);
+  EXPECT_EQ(c.training.train.learner.agent.hidden, (std::vector<int>{64, 64}));
+  EXPECT_TRUE(c.training.train.evaluation.sweeps);
+  EXPECT_LE(c.training.train.evaluation.episodes, 5);
+}
+
+TEST(ExperimentConfigTest, EmptyFileIsThePaperPendulumDefaults) {
+  const ExperimentConfig c = ParseExperimentConfig("", "empty.toml");
+  EXPECT_EQ(ConfigHash(c), ConfigHash(ExperimentConfig{}));
+  EXPECT_EQ(c.evolution.population, 1000);
+  EXPECT_EQ(c.preset, "paper");
+  EXPECT_EQ(c.workers.max_attempts, 2);
+}
+
+TEST(ExperimentConfigTest, ResolvedTextRoundTrips) {
+  for (const char* preset : kPresets) {
+    SCOPED_TRACE(preset);
+    const ExperimentConfig c = LoadPreset(preset);
+    const std::string text = ResolvedConfigToml(c);
+    const ExperimentConfig back = ParseExperimentConfig(text, c.source);
+    EXPECT_EQ(ConfigHash(back), ConfigHash(c));
+    EXPECT_EQ(ConfigDifferences(c, back), std::vector<std::string>{});
+    EXPECT_EQ(ResolvedConfigToml(back), text);
+  }
+}
+
+TEST(ExperimentConfigTest, ResolvedTextHasEveryFieldWithItsComment) {
+  const std::string text = ResolvedConfigToml(ExperimentConfig{});
+  for (const ConfigField& f : ConfigFields()) {
+    const std::string key(f.key);
+    EXPECT_NE(text.find("\n" + key + " = "), std::string::npos) << f.key;
+    EXPECT_NE(text.find("# " + std::string(f.description) + "\n"), std::string::npos) << f.key;
+  }
+  for (const SettingInfo& s : TrainingSettings()) {
+    const std::string key(s.key);
+    EXPECT_TRUE(text.find("\n" + key + " = ") != std::string::npos ||
+                text.find("\n\"" + key + "\" = ") != std::string::npos)
+        << s.key;
+    EXPECT_NE(text.find("# " + std::string(s.description) + "\n"), std::string::npos) << s.key;
+  }
+}
+
+TEST(ExperimentConfigTest, NestedAndDottedTrainingKeysAreTheSame) {
+  const ExperimentConfig quoted =
+      ParseExperimentConfig("[training]\n\"learner.batch\" = 32\n\"agent.hidden\" = [8, 4]\n", "a");
+  const ExperimentConfig nested = ParseExperimentConfig(
+      "[training.learner]\nbatch = 32\n[training.agent]\nhidden = [8, 4]\n", "b");
+  const ExperimentConfig dotted =
+      ParseExperimentConfig("[training]\nlearner.batch = 32\nagent.hidden = [8, 4]\n", "c");
+  EXPECT_EQ(quoted.training.train.learner.batch, 32);
+  EXPECT_EQ(quoted.training.train.learner.agent.hidden, (std::vector<int>{8, 4}));
+  EXPECT_EQ(ConfigHash(quoted), ConfigHash(nested));
+  EXPECT_EQ(ConfigHash(quoted), ConfigHash(dotted));
+}
+
+TEST(ExperimentConfigTest, TrainingValuesAreTypedNaturally) {
+  const ExperimentConfig c = ParseExperimentConfig(
+      "[training]\n\"eval.sweeps\" = false\n\"learner.reward_scale\" = 1\n"
+      "\"agent.learning_rate\" = 1e-3\nseeds = [3, 4]\n",
+      "t.toml");
+  EXPECT_FALSE(c.training.train.evaluation.sweeps);
+  EXPECT_EQ(c.training.train.learner.reward_scale, 1.0);
+  EXPECT_FLOAT_EQ(c.training.train.learner.agent.policy_adam.learning_rate, 1e-3f);
+  EXPECT_EQ(c.training.seeds, (std::vector<uint64_t>{3, 4}));
+  EXPECT_EQ(TrainingSettingType("eval.sweeps"), FieldType::kBoolean);
+  EXPECT_EQ(TrainingSettingType("agent.hidden"), FieldType::kIntegerList);
+  EXPECT_EQ(TrainingSettingType("kappa"), FieldType::kFloat);
+  EXPECT_EQ(TrainingSettingType("learner.batch"), FieldType::kInteger);
+}
+
+TEST(ExperimentConfigTest, PresetAppliesBeforeOverrides) {
+  const ExperimentConfig c = ParseExperimentConfig(
+      "[experiment]\nenv = \"walker_walk\"\npreset = \"quick\"\n[training]\n\"train.episodes\" = "
+      "7\n",
+      "p.toml");
+  EXPECT_EQ(c.training.train.env, "walker_walk");
+  EXPECT_EQ(c.training.train.learner.batch, 128);  // the walker preset
+  EXPECT_EQ(c.training.train.learner.agent.hidden, (std::vector<int>{64, 64}));  // quick
+  EXPECT_EQ(c.training.train.training_episodes, 7);                              // the override
+}
+
+TEST(ExperimentConfigTest, DifferencesNameTheChangedKeys) {
+  const ExperimentConfig a =
+      ParseExperimentConfig("[experiment]\npopulation = 20\n[workers]\ncount = 2\n", "a.toml");
+  const ExperimentConfig b = ParseExperimentConfig(
+      "[experiment]\npopulation = 30\n[workers]\ncount = 2\n[training]\n\"learner.batch\" = 128\n",
+      "b.toml");
+  EXPECT_EQ(ConfigDifferences(a, b),
+            (std::vector<std::string>{"experiment.population: 20 -> 30",
+                                      "training.learner.batch: 64 -> 128"}));
+  EXPECT_NE(ConfigHash(a), ConfigHash(b));
+  // the source name is not part of the identity.
+  EXPECT_EQ(ConfigHash(a), ConfigHash(ParseExperimentConfig(
+                               "[workers]\ncount = 2\n[experiment]\npopulation = 20\n", "c.toml")));
+}
+
+TEST(ExperimentConfigTest, DocsListEveryField) {
+  std::ifstream in(kSourceDir + "/docs/CONFIG.md");
+  ASSERT_TRUE(in) << "docs/CONFIG.md";
+  std::ostringstream docs;
+  docs << in.rdbuf();
+  // docs/CONFIG.md embeds the generated tables; paste this when a field changes.
+  EXPECT_NE(docs.str().find(ConfigFieldsMarkdown()), std::string::npos) << ConfigFieldsMarkdown();
+}
+
+// Malformed configs: one test per kind of mistake.
+
+TEST(ExperimentConfigErrorTest, UnknownKeyInExperiment) {
+  ExpectError("[experiment]\npopulation = 10\npopulaton = 10\n", 3, "experiment.populaton",
+              "unknown key");
+}
+
+TEST(ExperimentConfigErrorTest, UnknownKeyInTraining) {
+  ExpectError("[training]\n\n\"learner.bach\" = 10\n", 3, "training.learner.bach", "unknown key");
+  ExpectError("[training.learner]\nbach = 10\n", 2, "training.learner.bach", "unknown key");
+}
+
+TEST(ExperimentConfigErrorTest, UnknownKeyInWorkers) {
+  ExpectError("[workers]\ncount = 1\ncores = 2\n", 3, "workers.cores", "unknown key");
+}
+
+TEST(ExperimentConfigErrorTest, UnknownSection) {
+  ExpectError("[experiment]\nseed = 1\n[evolution]\npopulation = 10\n", 3, "evolution",
+              "unknown section");
+  ExpectError("population = 10\n", 1, "population", "unknown key");
+  ExpectError("training = 10\n", 1, "training", "expected a section");
+}
+
+TEST(ExperimentConfigErrorTest, WrongType) {
+  ExpectError("[experiment]\npopulation = \"ten\"\n", 2, "experiment.population",
+              "expected an integer, got a string");
+  ExpectError("[experiment]\npopulation = 10.0\n", 2, "experiment.population",
+              "expected an integer");
+  ExpectError("[experiment]\nvalidation_seeds = [1000, \"x\"]\n", 2, "experiment.validation_seeds",
+              "expected an array of integers");
+  ExpectError("[workers]\ncount = true\n", 2, "workers.count", "expected an integer");
+  ExpectError("[training]\n\"learner.batch\" = 1.5\n", 2, "training.learner.batch",
+              "expected an integer, got a float");
+  ExpectError("[training]\n\"eval.sweeps\" = \"yes\"\n", 2, "training.eval.sweeps",
+              "expected true or false");
+  ExpectError("[experiment]\nenv = 3\n", 2, "experiment.env", "expected a string");
+}
+
+TEST(ExperimentConfigErrorTest, OutOfRange) {
+  ExpectError("[experiment]\npopulation = 1\n", 2, "experiment.population", ">= 2");
+  ExpectError("[experiment]\noffspring = 0\n", 2, "experiment.offspring", ">= 1");
+  ExpectError("[experiment]\ngenerations = -1\n", 2, "experiment.generations", ">= 0");
+  ExpectError("[experiment]\nrepeats = 0\n", 2, "experiment.repeats", ">= 1");
+  ExpectError("[experiment]\nseed = -1\n", 2, "experiment.seed", ">= 0");
+  ExpectError("[experiment]\nnode_mutation_probability = 1.5\n", 2,
+              "experiment.node_mutation_probability", "[0, 1]");
+  ExpectError("[experiment]\nvalidate = \"some\"\n", 2, "experiment.validate",
+              "expected 'final' or 'all'");
+  ExpectError("[experiment]\nvalidation_seeds = [1000, -1]\n", 2, "experiment.validation_seeds",
+              ">= 0");
+  ExpectError("[experiment]\nvalidation_seeds = []\n", 2, "experiment.validation_seeds",
+              "non-empty");
+  ExpectError("[workers]\ncount = -1\n", 2, "workers.count", ">= 0");
+  ExpectError("[workers]\nmemory_limit_mb = -5\n", 2, "workers.memory_limit_mb", ">= 0");
+  ExpectError("[workers]\nmax_attempts = 0\n", 2, "workers.max_attempts", ">= 1");
+  ExpectError("[workers]\nevaluation_timeout_seconds = 0\n", 2,
+              "workers.evaluation_timeout_seconds", "> 0");
+  ExpectError("[workers]\nlease_seconds = -1.0\n", 2, "workers.lease_seconds", "> 0");
+  ExpectError("[training]\n\"learner.batch\" = 0\n", 2, "training.learner.batch", ">= 1");
+  ExpectError("[training]\n\"learner.discount\" = 2\n", 2, "training.learner.discount", "[0, 1]");
+}
+
+TEST(ExperimentConfigErrorTest, MaxGraphSizeBelowTheWarmStart) {
+  const int sac = SacGraph().size();
+  ExpectError("[experiment]\nmax_graph_size = " + std::to_string(sac - 1) + "\n", 2,
+              "experiment.max_graph_size", "at least " + std::to_string(sac));
+  EXPECT_EQ(ParseExperimentConfig("[experiment]\nmax_graph_size = " + std::to_string(sac) + "\n",
+                                  "ok.toml")
+                .evolution.max_graph_size,
+            sac);
+}
+
+TEST(ExperimentConfigErrorTest, ValidationSeedsOverlapTrainingSeeds) {
+  ExpectError("[experiment]\nvalidation_seeds = [2, 1000]\n", 2, "experiment.validation_seeds",
+              "validation seed 2 is also a training seed");
+  ExpectError("[training]\nseeds = [0, 1000]\n", 2, "training.seeds",
+              "validation seed 1000 is also a training seed");
+  ExpectError("[experiment]\nvalidation_seeds = [1000, 1000]\n", 2, "experiment.validation_seeds",
+              "twice");
+}
+
+TEST(ExperimentConfigErrorTest, UnknownEnvPresetOrWarmStart) {
+  ExpectError("[experiment]\nseed = 1\nenv = \"pendulun\"\n", 3, "experiment.env", "pendulum");
+  ExpectError("[experiment]\npreset = \"fast\"\n", 2, "experiment.preset", "paper, quick");
+  ExpectError("[experiment]\nwarm_start = \"ppo\"\n", 2, "experiment.warm_start", "sac");
+}
+
+TEST(ExperimentConfigErrorTest, MissingFile) {
+  try {
+    LoadExperimentConfig("/nonexistent/dir/exp.toml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/exp.toml"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ExperimentConfigErrorTest, SyntaxError) {
+  ExpectError("[experiment]\npopulation = 10\nseed = = 3\n", 3, "TOML syntax error");
+  ExpectError("[experiment]\npopulation = 10\npopulation = 12\n", 3, "TOML syntax error");
+}
+
+}  // namespace
+}  // namespace metapg
