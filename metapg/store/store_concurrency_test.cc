@@ -1,0 +1,143 @@
+// Two claims never return the same job: several threads, and several processes, each with
+// its own connection, claim and complete until the queue is empty.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "metapg/store/experiment_store.h"
+#include "metapg/store/temp_dir_for_test.h"
+
+namespace metapg {
+namespace {
+
+constexpr int kJobs = 200;
+
+std::string Hash(int i) { return "h" + std::to_string(i); }
+
+void FillQueue(const std::string& path) {
+  auto store = ExperimentStore::Open(path);
+  for (int i = 0; i < kJobs; ++i) {
+    const int64_t g = store->PutGraph("{\"g\":" + std::to_string(i) + "}", Hash(i), true, "");
+    ASSERT_TRUE(store->EnqueueJob(Hash(i), EvaluationPhase::kTrain, g));
+  }
+}
+
+// Claims and completes until the queue is empty; returns the ids it claimed.
+std::vector<int64_t> Work(const std::string& path, const std::string& worker) {
+  auto store = ExperimentStore::Open(path);
+  std::vector<int64_t> claimed;
+  while (std::optional<Job> job = store->ClaimJob(worker, 600)) {
+    claimed.push_back(job->id);
+    EvaluationRecord record;
+    record.functional_hash = job->functional_hash;
+    record.phase = job->phase;
+    record.result_json = "{\"worker\":\"" + worker + "\"}";
+    METAPG_CHECK(store->CompleteJob(job->id, worker, record)) << "lost job " << job->id;
+  }
+  return claimed;
+}
+
+// Every job was claimed exactly once, and the store agrees.
+void ExpectEachJobOnce(const std::string& path, const std::vector<int64_t>& claimed) {
+  std::map<int64_t, int> times;
+  for (int64_t id : claimed) ++times[id];
+  EXPECT_EQ(times.size(), static_cast<size_t>(kJobs));
+  for (const auto& [id, n] : times) EXPECT_EQ(n, 1) << "job " << id;
+  auto store = ExperimentStore::Open(path);
+  EXPECT_EQ(store->CountJobs().done, kJobs);
+  EXPECT_EQ(store->AllEvaluations(EvaluationPhase::kTrain).size(), static_cast<size_t>(kJobs));
+}
+
+TEST(StoreConcurrencyTest, ThreadsNeverClaimTheSameJob) {
+  TempDirForTest dir;
+  const std::string path = dir.File("run.db");
+  FillQueue(path);
+  constexpr int kThreads = 4;
+  std::vector<std::vector<int64_t>> claimed(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] { claimed[t] = Work(path, "thread" + std::to_string(t)); });
+  }
+  for (std::thread& thread : threads) thread.join();
+  std::vector<int64_t> all;
+  for (const auto& ids : claimed) all.insert(all.end(), ids.begin(), ids.end());
+  ExpectEachJobOnce(path, all);
+}
+
+TEST(StoreConcurrencyTest, SharedStoreObjectIsThreadSafe) {
+  TempDirForTest dir;
+  const std::string path = dir.File("run.db");
+  FillQueue(path);
+  auto store = ExperimentStore::Open(path);
+  std::vector<std::vector<int64_t>> claimed(3);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 3; ++t) {
+    threads.emplace_back([&, t] {
+      while (std::optional<Job> job = store->ClaimJob("t" + std::to_string(t), 600)) {
+        claimed[t].push_back(job->id);
+        EvaluationRecord record;
+        record.functional_hash = job->functional_hash;
+        store->CompleteJob(job->id, "t" + std::to_string(t), record);
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  std::vector<int64_t> all;
+  for (const auto& ids : claimed) all.insert(all.end(), ids.begin(), ids.end());
+  ExpectEachJobOnce(path, all);
+}
+
+TEST(StoreConcurrencyTest, ProcessesNeverClaimTheSameJob) {
+  TempDirForTest dir;
+  const std::string path = dir.File("run.db");
+  FillQueue(path);  // the parent's connection is closed before fork
+  constexpr int kProcesses = 4;
+  std::vector<pid_t> children;
+  for (int p = 0; p < kProcesses; ++p) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      // the child writes the ids it claimed, one a line, and leaves without destructors.
+      int code = 0;
+      try {
+        std::vector<int64_t> claimed = Work(path, "proc" + std::to_string(p));
+        std::ofstream out(dir.File("claimed" + std::to_string(p)));
+        for (int64_t id : claimed) out << id << "\n";
+        code = out.good() ? 0 : 2;
+      } catch (...) {
+        code = 1;
+      }
+      _exit(code);
+    }
+    children.push_back(pid);
+  }
+  for (pid_t pid : children) {
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+  }
+  std::vector<int64_t> all;
+  int workers_with_jobs = 0;
+  for (int p = 0; p < kProcesses; ++p) {
+    std::ifstream in(dir.File("claimed" + std::to_string(p)));
+    int64_t id = 0;
+    int n = 0;
+    while (in >> id) {
+      all.push_back(id);
+      ++n;
+    }
+    workers_with_jobs += n > 0;
+  }
+  ExpectEachJobOnce(path, all);
+  RecordProperty("workers_with_jobs", workers_with_jobs);
+}
+
+}  // namespace
+}  // namespace metapg
