@@ -60,11 +60,19 @@ TEST(StoreConcurrencyTest, ThreadsNeverClaimTheSameJob) {
   FillQueue(path);
   constexpr int kThreads = 4;
   std::vector<std::vector<int64_t>> claimed(kThreads);
+  std::vector<std::string> errors(kThreads);
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t) {
-    threads.emplace_back([&, t] { claimed[t] = Work(path, "thread" + std::to_string(t)); });
+    threads.emplace_back([&, t] {
+      try {
+        claimed[t] = Work(path, "thread" + std::to_string(t));
+      } catch (const std::exception& e) {
+        errors[t] = e.what();
+      }
+    });
   }
   for (std::thread& thread : threads) thread.join();
+  for (const std::string& error : errors) EXPECT_EQ(error, "");
   std::vector<int64_t> all;
   for (const auto& ids : claimed) all.insert(all.end(), ids.begin(), ids.end());
   ExpectEachJobOnce(path, all);
@@ -76,18 +84,25 @@ TEST(StoreConcurrencyTest, SharedStoreObjectIsThreadSafe) {
   FillQueue(path);
   auto store = ExperimentStore::Open(path);
   std::vector<std::vector<int64_t>> claimed(3);
+  std::vector<std::string> errors(3);
   std::vector<std::thread> threads;
   for (int t = 0; t < 3; ++t) {
     threads.emplace_back([&, t] {
-      while (std::optional<Job> job = store->ClaimJob("t" + std::to_string(t), 600)) {
-        claimed[t].push_back(job->id);
-        EvaluationRecord record;
-        record.functional_hash = job->functional_hash;
-        store->CompleteJob(job->id, "t" + std::to_string(t), record);
+      try {
+        const std::string worker = "t" + std::to_string(t);
+        while (std::optional<Job> job = store->ClaimJob(worker, 600)) {
+          claimed[t].push_back(job->id);
+          EvaluationRecord record;
+          record.functional_hash = job->functional_hash;
+          if (!store->CompleteJob(job->id, worker, record)) errors[t] = "lost a job";
+        }
+      } catch (const std::exception& e) {
+        errors[t] = e.what();
       }
     });
   }
   for (std::thread& thread : threads) thread.join();
+  for (const std::string& error : errors) EXPECT_EQ(error, "");
   std::vector<int64_t> all;
   for (const auto& ids : claimed) all.insert(all.end(), ids.begin(), ids.end());
   ExpectEachJobOnce(path, all);
