@@ -11,5 +11,6 @@ namespace metapg::cli {
 void AddGraphCommand(CLI::App& app);
 void AddEnvCommand(CLI::App& app);
 void AddTrainCommand(CLI::App& app);
+void AddEvolveCommands(CLI::App& app);  // evolve, show, worker
 
 }  // namespace metapg::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   metapg::cli::AddGraphCommand(app);
   metapg::cli::AddEnvCommand(app);
   metapg::cli::AddTrainCommand(app);
+  metapg::cli::AddEvolveCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,2 +1,5 @@
-metapg_library(metapg_search SOURCES mutation.cc DEPS metapg_graph)
-    metapg_test(metapg_search_test SOURCES mutation_test.cc DEPS metapg_search)
+metapg_library(metapg_search
+  SOURCES mutation.cc evaluate_job.cc job_runner.cc evolution.cc worker_pool.cc worker.cc
+          results_output.cc
+  DEPS metapg_graph metapg_moo metapg_loss metapg_fitness metapg_store metapg_config)
+metapg_test(metapg_search_test SOURCES mutation_test.cc evolution_test.cc DEPS metapg_search)

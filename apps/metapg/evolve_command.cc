@@ -1,0 +1,196 @@
+// metapg evolve: Algorithm 1 end to end, on a crash-safe store with worker processes.
+// metapg worker: one worker process (started by evolve, not by hand).
+// metapg show: the Pareto table of a finished or running experiment.
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "apps/metapg/commands.h"
+#include "metapg/config/experiment_config.h"
+#include "metapg/core/error.h"
+#include "metapg/search/evolution.h"
+#include "metapg/search/results_output.h"
+#include "metapg/search/worker.h"
+#include "metapg/search/worker_pool.h"
+#include "metapg/store/experiment_store.h"
+
+namespace metapg::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kStoreFile = "experiment.db";
+
+struct EvolveArgs {
+  std::string config_path;
+  std::string out;
+  int workers = -1;
+  bool resume = false;
+};
+
+std::string StatusLine(const EvolutionProgress& p) {
+  char line[512];
+  const std::string eta =
+      p.eta_seconds < 0 ? "?" : std::to_string(static_cast<int>(p.eta_seconds)) + "s";
+  std::snprintf(line, sizeof line,
+                "[%s] repeat %d/%d  generation %d/%d  evaluations done %d, running %d, queued %d, "
+                "failed %d  children %d (cache hits %d, invalid %d)  diverged %d  front %d  "
+                "hypervolume %.4f  elapsed %ds  ETA %s",
+                p.stage.c_str(), p.repeat + 1, p.repeats, p.generation, p.generations, p.jobs.done,
+                p.jobs.running, p.jobs.queued, p.jobs.failed, p.children, p.cache_hits, p.invalid,
+                p.diverged, p.front_size, p.hypervolume, static_cast<int>(p.elapsed_seconds),
+                eta.c_str());
+  return line;
+}
+
+// A live status line on a terminal; plain log lines, at most one every 10 s or on a change of
+// generation, when the output is a file or a pipe.
+class StatusPrinter {
+ public:
+  StatusPrinter() : tty_(isatty(STDOUT_FILENO)) {}
+  void operator()(const EvolutionProgress& p) {
+    const std::string line = StatusLine(p);
+    if (tty_) {
+      std::printf("\r\033[K%s", line.c_str());
+    } else if (p.generation != last_generation_ || p.stage != last_stage_ ||
+               p.elapsed_seconds - last_print_ >= 10) {
+      std::printf("%s\n", line.c_str());
+      last_print_ = p.elapsed_seconds;
+    }
+    last_generation_ = p.generation;
+    last_stage_ = p.stage;
+    std::fflush(stdout);
+  }
+  ~StatusPrinter() {
+    if (tty_) std::printf("\n");
+  }
+
+ private:
+  bool tty_;
+  int last_generation_ = -1;
+  std::string last_stage_;
+  double last_print_ = -1e9;
+};
+
+void Evolve(const EvolveArgs& args) {
+  if (args.config_path.empty() && !args.resume) {
+    throw InputError("evolve: give a config file, or --resume DIR");
+  }
+  std::string out = args.out;
+  if (out.empty()) {
+    if (args.config_path.empty())
+      throw InputError("evolve --resume: give the experiment's --out DIR");
+    out = "runs/" + fs::path(args.config_path).stem().string();
+  }
+  const fs::path store_path = fs::path(out) / kStoreFile;
+  const bool exists = fs::exists(store_path);
+  if (exists && !args.resume) {
+    throw InputError(out +
+                     ": already holds an experiment; pass --resume to continue it, or "
+                     "choose another --out");
+  }
+  if (!exists && args.resume) throw InputError(store_path.string() + ": no experiment to resume");
+  fs::create_directories(out);
+  std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
+
+  ExperimentConfig config;
+  if (args.resume) {
+    const std::optional<std::string> stored = store->GetMeta("config");
+    if (!stored) throw InputError(store_path.string() + ": holds no config");
+    config = ParseExperimentConfig(*stored, store_path.string() + " (stored config)");
+    if (!args.config_path.empty()) {
+      const ExperimentConfig given = LoadExperimentConfig(args.config_path);
+      std::vector<std::string> differences;
+      for (const std::string& d : ConfigDifferences(config, given)) {
+        if (d.rfind("workers.", 0) != 0) differences.push_back(d);  // workers do not change results
+      }
+      if (!differences.empty()) {
+        std::string list;
+        for (const std::string& d : differences) list += "\n  " + d;
+        throw InputError("refusing to resume " + out + " with a changed config (" +
+                         args.config_path + "):" + list);
+      }
+      config.workers = given.workers;
+    }
+  } else {
+    config = LoadExperimentConfig(args.config_path);
+    store->SetMeta("config", ResolvedConfigToml(config));
+    store->SetMeta("config_hash", ConfigHash(config));
+  }
+  if (args.workers >= 0) config.workers.count = args.workers;
+  {
+    std::ofstream resolved(fs::path(out) / "config.toml");
+    resolved << ResolvedConfigToml(config);
+  }
+  // the workers read the config from the store: keep their settings current there
+  store->SetMeta("config", ResolvedConfigToml(config));
+
+  std::printf("%s %s -> %s (store %s)\n", args.resume ? "resuming" : "starting",
+              config.source.c_str(), out.c_str(), store_path.string().c_str());
+  WorkerPool pool(config, CurrentExecutable(), store_path.string());
+  std::printf("%d worker processes, population %d, offspring %d, %d generations, %d repeat(s)\n",
+              pool.size(), config.evolution.population, config.evolution.offspring,
+              config.evolution.generations, config.evolution.repeats);
+  StatusPrinter printer;
+  Evolution evolution(config, *store, pool, [&](const EvolutionProgress& p) { printer(p); });
+  evolution.Run();
+  const std::vector<ParetoEntry> results = evolution.Results();
+  WriteResults(out, results, *store);
+  std::printf("\n%s", FormatParetoTable(results).c_str());
+  std::printf("\nwrote %s/pareto.json, %s/pareto.csv and %s/graphs/\n", out.c_str(), out.c_str(),
+              out.c_str());
+}
+
+void Show(const std::string& dir) {
+  const fs::path store_path = fs::path(dir) / kStoreFile;
+  if (!fs::exists(store_path)) throw InputError(store_path.string() + ": no experiment here");
+  std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
+  const std::optional<std::string> config_text = store->GetMeta("config");
+  if (!config_text) throw InputError(store_path.string() + ": holds no config");
+  const ExperimentConfig config = ParseExperimentConfig(*config_text, store_path.string());
+  const JobCounts jobs = store->CountJobs();
+  std::printf("%s: evaluations done %d, running %d, queued %d, failed %d\n", dir.c_str(), jobs.done,
+              jobs.running, jobs.queued, jobs.failed);
+  InProcessRunner unused(config);
+  Evolution evolution(config, *store, unused);
+  const std::vector<ParetoEntry> results = evolution.Results();
+  if (results.empty()) {
+    std::printf("meta-validation has not run yet.\n%s", FormatTrainingFront(*store).c_str());
+    return;
+  }
+  std::printf("%s", FormatParetoTable(results).c_str());
+}
+
+}  // namespace
+
+void AddEvolveCommands(CLI::App& app) {
+  auto args = std::make_shared<EvolveArgs>();
+  CLI::App* evolve = app.add_subcommand("evolve", "run MetaPG's evolution (Algorithm 1)");
+  evolve->add_option("config", args->config_path,
+                     "experiment file (TOML), e.g. configs/quick/pendulum.toml");
+  evolve->add_option("--out", args->out, "output directory (default runs/<config name>)");
+  evolve->add_option("--workers", args->workers, "worker processes (0: one per core)")
+      ->check(CLI::NonNegativeNumber);
+  evolve->add_flag("--resume", args->resume, "continue the experiment stored in --out");
+  evolve->callback([args] { Evolve(*args); });
+
+  auto show_dir = std::make_shared<std::string>();
+  CLI::App* show = app.add_subcommand("show", "print the Pareto table of an experiment");
+  show->add_option("dir", *show_dir, "the experiment's output directory")->required();
+  show->callback([show_dir] { Show(*show_dir); });
+
+  auto worker_args = std::make_shared<std::pair<std::string, std::string>>();
+  CLI::App* worker = app.add_subcommand("worker", "a worker process (started by evolve)");
+  worker->add_option("--store", worker_args->first, "the experiment store")->required();
+  worker->add_option("--name", worker_args->second, "this worker's lease name")->required();
+  worker->group("");  // internal: hidden from --help
+  worker->callback([worker_args] { RunWorker(worker_args->first, worker_args->second); });
+}
+
+}  // namespace metapg::cli

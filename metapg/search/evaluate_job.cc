@@ -1,0 +1,58 @@
+#include "metapg/search/evaluate_job.h"
+
+#include "metapg/core/rng.h"
+#include "metapg/fitness/result_json.h"
+#include "metapg/graph/graph_file.h"
+
+namespace metapg {
+
+CandidateOptions PhaseOptions(const ExperimentConfig& config, EvaluationPhase phase) {
+  CandidateOptions options = config.training;
+  const std::vector<uint64_t>& listed =
+      phase == EvaluationPhase::kTrain ? config.training.seeds : config.evolution.validation_seeds;
+  options.seeds.clear();
+  for (uint64_t s : listed) options.seeds.push_back(DeriveSeed({config.evolution.seed, s}));
+  // a worker process trains its candidate's seeds one after another, so that early stop can
+  // cut them short; parallelism comes from running several workers.
+  options.threads = 1;
+  return options;
+}
+
+EvaluationRecord RecordOf(const CandidateResult& result, const CandidateOptions& options,
+                          const std::string& functional_hash, EvaluationPhase phase) {
+  EvaluationRecord record;
+  record.functional_hash = functional_hash;
+  record.phase = phase;
+  record.status = result.status == CandidateStatus::kEarlyStopped ? EvaluationStatus::kEarlyStopped
+                                                                  : EvaluationStatus::kOk;
+  if (result.diverged_seeds == static_cast<int>(result.seeds.size()) && !result.seeds.empty()) {
+    record.status = EvaluationStatus::kDiverged;
+  }
+  for (const SeedOutcome& s : result.seeds) {
+    if (!s.run.reason.empty()) {
+      record.reason = "seed " + std::to_string(s.run.seed) + ": " + s.run.reason;
+      break;
+    }
+  }
+  const StabilityAdjusted& f = result.fitness;
+  record.perf = f.perf;
+  record.gen = f.gen;
+  record.perf_mean = f.perf_mean;
+  record.perf_std = f.perf_std;
+  record.gen_mean = f.gen_mean;
+  record.gen_std = f.gen_std;
+  record.seeds = f.seeds;
+  record.seconds = result.seconds;
+  record.result_json = CandidateResultToJson(result, options).dump();
+  return record;
+}
+
+EvaluationRecord EvaluateJob(const ExperimentConfig& config, const Job& job,
+                             const std::string& graph_json) {
+  const Graph graph = GraphFromJson(graph_json, "job " + std::to_string(job.id));
+  const CandidateOptions options = PhaseOptions(config, job.phase);
+  const CandidateResult result = EvaluateCandidate(graph, options);
+  return RecordOf(result, options, job.functional_hash, job.phase);
+}
+
+}  // namespace metapg

@@ -1,0 +1,132 @@
+#include "metapg/search/evolution.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "metapg/config/experiment_config.h"
+
+namespace metapg {
+namespace {
+
+// A whole evolution in about a second: tiny networks, 50-step Pendulum, 4 + 4 individuals.
+ExperimentConfig TinyConfig() {
+  return ParseExperimentConfig(R"(
+[experiment]
+env = "pendulum_v1"
+preset = "quick"
+population = 4
+offspring = 4
+generations = 2
+validation_seeds = [100, 101]
+[training]
+"env.episode_length" = 50
+"train.episodes" = 3
+"train.min_replay" = 64
+"learner.batch" = 16
+"agent.hidden" = [8, 8]
+"eval.episodes" = 2
+"seeds" = [0, 1]
+"early_stop.enabled" = false
+)",
+                               "tiny.toml");
+}
+
+std::string TempStore(const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("metapg_evolution_" + name + ".db");
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
+  return path.string();
+}
+
+std::vector<std::tuple<std::string, double, double, bool>> Summary(
+    const std::vector<ParetoEntry>& entries) {
+  std::vector<std::tuple<std::string, double, double, bool>> out;
+  for (const ParetoEntry& e : entries) {
+    out.emplace_back(e.functional_hash, e.validation.perf, e.validation.gen, e.on_front);
+  }
+  return out;
+}
+
+// Stops the run (as a kill would) after a number of evaluations.
+class CrashingRunner : public JobRunner {
+ public:
+  CrashingRunner(const ExperimentConfig& config, int jobs) : config_(config), left_(jobs) {}
+  void Drain(ExperimentStore& store, const std::function<void()>&) override {
+    while (RunOneJobOrCrash(store)) {
+    }
+  }
+
+ private:
+  bool RunOneJobOrCrash(ExperimentStore& store) {
+    if (left_-- == 0) throw std::runtime_error("simulated crash");
+    return RunOneJob(config_, store, "crashing");
+  }
+  const ExperimentConfig& config_;
+  int left_;
+};
+
+TEST(EvolutionTest, RunsAlgorithmOneAndValidatesTheFinalPopulation) {
+  const ExperimentConfig config = TinyConfig();
+  auto store = ExperimentStore::Open(TempStore("run"));
+  InProcessRunner runner(config);
+  int reports = 0;
+  Evolution evolution(config, *store, runner, [&](const EvolutionProgress&) { ++reports; });
+  evolution.Run();
+  EXPECT_GT(reports, 0);
+  // P0 is four copies of SAC: one functional hash, trained once.
+  const std::vector<EvaluationRecord> train = store->AllEvaluations(EvaluationPhase::kTrain);
+  ASSERT_FALSE(train.empty());
+  EXPECT_EQ(store->LastGeneration(0), 2);
+  const std::vector<ParetoEntry> results = evolution.Results();
+  ASSERT_FALSE(results.empty());
+  int warm = 0, front = 0;
+  for (const ParetoEntry& e : results) {
+    warm += e.warm_start;
+    front += e.on_front;
+    EXPECT_EQ(e.validation.seeds, 2) << e.functional_hash;
+  }
+  EXPECT_EQ(warm, 1);
+  EXPECT_GE(front, 1);
+  const JobCounts jobs = store->CountJobs();
+  EXPECT_EQ(jobs.queued + jobs.running, 0);
+}
+
+TEST(EvolutionTest, SameConfigGivesTheSameResults) {
+  const ExperimentConfig config = TinyConfig();
+  auto a = ExperimentStore::Open(TempStore("a"));
+  auto b = ExperimentStore::Open(TempStore("b"));
+  InProcessRunner runner(config);
+  Evolution ea(config, *a, runner), eb(config, *b, runner);
+  ea.Run();
+  eb.Run();
+  EXPECT_EQ(Summary(ea.Results()), Summary(eb.Results()));
+}
+
+TEST(EvolutionTest, AResumedRunEndsWithTheUninterruptedParetoSet) {
+  const ExperimentConfig config = TinyConfig();
+  auto reference_store = ExperimentStore::Open(TempStore("reference"));
+  InProcessRunner runner(config);
+  Evolution reference(config, *reference_store, runner);
+  reference.Run();
+  const size_t total_jobs = reference_store->AllEvaluations(EvaluationPhase::kTrain).size() +
+                            reference_store->AllEvaluations(EvaluationPhase::kValidate).size();
+
+  const std::string path = TempStore("resumed");
+  for (int crash_after : {1, 3}) {
+    auto store = ExperimentStore::Open(path);
+    CrashingRunner crashing(config, crash_after);
+    Evolution interrupted(config, *store, crashing);
+    EXPECT_THROW(interrupted.Run(), std::runtime_error);
+  }
+  auto store = ExperimentStore::Open(path);
+  Evolution resumed(config, *store, runner);
+  resumed.Run();
+  EXPECT_EQ(Summary(resumed.Results()), Summary(reference.Results()));
+  // nothing was evaluated twice: one evaluation per (hash, phase), as many as uninterrupted
+  EXPECT_EQ(store->AllEvaluations(EvaluationPhase::kTrain).size() +
+                store->AllEvaluations(EvaluationPhase::kValidate).size(),
+            total_jobs);
+}
+
+}  // namespace
+}  // namespace metapg

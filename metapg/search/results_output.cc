@@ -1,0 +1,134 @@
+#include "metapg/search/results_output.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "metapg/core/error.h"
+#include "metapg/graph/dot_printer.h"
+#include "metapg/graph/equation_printer.h"
+#include "metapg/graph/graph_file.h"
+#include "metapg/moo/non_dominated_sort.h"
+
+namespace metapg {
+namespace {
+
+using nlohmann::json;
+
+json Scores(const EvaluationRecord& r) {
+  return {{"perf", r.perf},           {"gen", r.gen},
+          {"perf_mean", r.perf_mean}, {"perf_std", r.perf_std},
+          {"gen_mean", r.gen_mean},   {"gen_std", r.gen_std},
+          {"seeds", r.seeds},         {"status", std::string(StatusName(r.status))},
+          {"reason", r.reason},       {"seconds", r.seconds}};
+}
+
+void WriteFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path.string() + ": cannot write");
+  out << text;
+}
+
+std::string Name(const ParetoEntry& e, int rank) {
+  return (e.warm_start ? std::string("warm_start") : "pareto_" + std::to_string(rank)) + "_" +
+         e.functional_hash;
+}
+
+}  // namespace
+
+void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entries,
+                  ExperimentStore& store) {
+  namespace fs = std::filesystem;
+  const fs::path root(dir);
+  fs::create_directories(root / "graphs");
+  json list = json::array();
+  std::ostringstream csv;
+  csv << "rank,functional_hash,warm_start,pareto,valid_perf,valid_gen,valid_perf_mean,"
+         "valid_perf_std,valid_gen_mean,valid_gen_std,train_perf,train_gen,train_perf_mean,"
+         "train_perf_std,train_gen_mean,train_gen_std,train_status,graph_file\n";
+  int rank = 0;
+  for (const ParetoEntry& e : entries) {
+    ++rank;
+    std::string file;
+    if (e.on_front || e.warm_start) {
+      const std::string name = Name(e, rank);
+      const Graph graph = GraphFromJson(store.GraphJson(e.graph_id), store.path());
+      WriteFile(root / "graphs" / (name + ".json"), GraphToJson(graph));
+      WriteFile(root / "graphs" / (name + ".txt"), PrintEquations(graph));
+      WriteFile(root / "graphs" / (name + ".dot"), PrintDot(graph));
+      file = "graphs/" + name + ".json";
+    }
+    list.push_back(
+        {{"rank", rank},
+         {"functional_hash", e.functional_hash},
+         {"warm_start", e.warm_start},
+         {"pareto", e.on_front},
+         {"graph_file", file},
+         {"equations", PrintEquations(GraphFromJson(store.GraphJson(e.graph_id), "store"))},
+         {"validation", Scores(e.validation)},
+         {"training", Scores(e.train)}});
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "%d,%s,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%s\n",
+                  rank, e.functional_hash.c_str(), e.warm_start, e.on_front, e.validation.perf,
+                  e.validation.gen, e.validation.perf_mean, e.validation.perf_std,
+                  e.validation.gen_mean, e.validation.gen_std, e.train.perf, e.train.gen,
+                  e.train.perf_mean, e.train.perf_std, e.train.gen_mean, e.train.gen_std,
+                  std::string(StatusName(e.train.status)).c_str(), file.c_str());
+    csv << line;
+  }
+  WriteFile(root / "pareto.json", list.dump(1) + "\n");
+  WriteFile(root / "pareto.csv", csv.str());
+}
+
+std::string FormatParetoTable(const std::vector<ParetoEntry>& entries) {
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-4s %-6s %-16s %-22s %-22s %-22s %-22s\n", "rank", "front",
+                "hash", "valid perf (mean±std)", "valid gen (mean±std)", "train perf", "train gen");
+  out << line;
+  int rank = 0;
+  for (const ParetoEntry& e : entries) {
+    ++rank;
+    auto cell = [](double adjusted, double mean, double std) {
+      char c[64];
+      std::snprintf(c, sizeof c, "%.3f (%.3f±%.3f)", adjusted, mean, std);
+      return std::string(c);
+    };
+    std::snprintf(line, sizeof line, "%-4d %-6s %-16s %-22s %-22s %-22s %-22s%s\n", rank,
+                  e.on_front ? "*" : "", e.functional_hash.c_str(),
+                  cell(e.validation.perf, e.validation.perf_mean, e.validation.perf_std).c_str(),
+                  cell(e.validation.gen, e.validation.gen_mean, e.validation.gen_std).c_str(),
+                  cell(e.train.perf, e.train.perf_mean, e.train.perf_std).c_str(),
+                  cell(e.train.gen, e.train.gen_mean, e.train.gen_std).c_str(),
+                  e.warm_start ? "  <- warm start" : "");
+    out << line;
+  }
+  return out.str();
+}
+
+std::string FormatTrainingFront(ExperimentStore& store) {
+  const std::vector<EvaluationRecord> all = store.AllEvaluations(EvaluationPhase::kTrain);
+  std::vector<Objectives> points;
+  for (const EvaluationRecord& e : all) points.push_back({e.perf, e.gen});
+  std::ostringstream out;
+  out << all.size() << " algorithms meta-trained so far; first front on training fitness:\n";
+  if (points.empty()) return out.str();
+  char line[256];
+  std::snprintf(line, sizeof line, "%-16s %-22s %-22s %s\n", "hash", "train perf", "train gen",
+                "status");
+  out << line;
+  for (size_t i : NonDominatedSort(points).fronts[0]) {
+    const EvaluationRecord& e = all[i];
+    std::snprintf(line, sizeof line, "%-16s %.3f (%.3f±%.3f)   %.3f (%.3f±%.3f)   %s\n",
+                  e.functional_hash.c_str(), e.perf, e.perf_mean, e.perf_std, e.gen, e.gen_mean,
+                  e.gen_std, std::string(StatusName(e.status)).c_str());
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace metapg

@@ -1,0 +1,87 @@
+#include "metapg/search/worker.h"
+
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "metapg/config/experiment_config.h"
+#include "metapg/core/error.h"
+#include "metapg/search/evaluate_job.h"
+#include "metapg/store/experiment_store.h"
+
+namespace metapg {
+namespace {
+
+void MaybeInjectFault(const Job& job) {
+  const char* fault = std::getenv("METAPG_TEST_FAULT");
+  const char* hash = std::getenv("METAPG_TEST_FAULT_HASH");
+  if (!fault || !hash || job.functional_hash.rfind(hash, 0) != 0) return;
+  const std::string kind = fault;
+  if (kind == "segfault") {
+    raise(SIGSEGV);
+  } else if (kind == "hang") {
+    for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+  } else if (kind == "alloc") {
+    std::vector<std::vector<char>> hog;
+    for (;;) hog.emplace_back(64 << 20, 1);  // touched, so it is really used
+  }
+}
+
+}  // namespace
+
+void RunWorker(const std::string& store_path, const std::string& name) {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the coordinator
+  std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path);
+  const std::optional<std::string> text = store->GetMeta("config");
+  if (!text) throw InputError(store_path + ": the store holds no experiment config");
+  const ExperimentConfig config = ParseExperimentConfig(*text, store_path + " (stored config)");
+  if (config.workers.memory_limit_mb > 0) {
+    const rlim_t bytes = static_cast<rlim_t>(config.workers.memory_limit_mb) << 20;
+    const rlimit limit{bytes, bytes};
+    setrlimit(RLIMIT_AS, &limit);
+  }
+  // the heartbeat renews the lease of whatever job the loop holds
+  std::mutex mutex;
+  std::atomic<int64_t> current{0};
+  std::thread heartbeat([&] {
+    std::unique_ptr<ExperimentStore> own = ExperimentStore::Open(store_path);
+    for (;;) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(config.workers.lease_seconds / 4));
+      const int64_t job = current.load();
+      if (job != 0) own->RenewLease(job, name, config.workers.lease_seconds);
+    }
+  });
+  heartbeat.detach();
+  for (;;) {
+    std::optional<Job> job = store->ClaimJob(name, config.workers.lease_seconds);
+    if (!job) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
+    current = job->id;
+    try {
+      MaybeInjectFault(*job);
+      const EvaluationRecord record = EvaluateJob(config, *job, store->GraphJson(job->graph_id));
+      store->CompleteJob(job->id, name, record);
+    } catch (const std::bad_alloc&) {
+      store->FailJob(
+          job->id, name,
+          "out of memory (limit " + std::to_string(config.workers.memory_limit_mb) + " MB)",
+          config.workers.max_attempts);
+    } catch (const std::exception& e) {
+      store->FailJob(job->id, name, std::string("evaluation failed: ") + e.what(),
+                     config.workers.max_attempts);
+    }
+    current = 0;
+  }
+}
+
+}  // namespace metapg

@@ -1,0 +1,52 @@
+#pragma once
+
+// Evaluations in worker processes (DESIGN: "the store coordinates the work"). Each worker is
+// `metapg worker --store PATH --name NAME`, single-threaded, claiming jobs from the store
+// under a lease. The pool restarts a worker that dies and fails its job's attempt with the
+// reason; it kills a worker whose evaluation exceeds the time limit; the memory limit is the
+// worker's address-space limit. A failed attempt is retried up to max_attempts, then the job
+// is recorded as failed with the minimum fitness, and the run goes on.
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+#include "metapg/search/job_runner.h"
+
+namespace metapg {
+
+class WorkerPool : public JobRunner {
+ public:
+  // `executable` is the metapg binary; `store_path` the store the workers open.
+  WorkerPool(const ExperimentConfig& config, std::string executable, std::string store_path);
+  ~WorkerPool() override;  // kills and reaps every worker
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  void Drain(ExperimentStore& store, const std::function<void()>& tick) override;
+  int size() const { return static_cast<int>(workers_.size()); }
+
+ private:
+  struct Worker {
+    pid_t pid = -1;
+    std::string name;
+    int64_t job_id = 0;      // the job it was last seen holding
+    double job_since = 0.0;  // when it was first seen holding it
+    bool timed_out = false;
+  };
+  void Spawn(Worker& worker);
+  void Reap(ExperimentStore& store);
+  void EnforceTimeLimit(ExperimentStore& store);
+
+  const ExperimentConfig& config_;
+  std::string executable_;
+  std::string store_path_;
+  std::vector<Worker> workers_;
+  int spawned_ = 0;
+};
+
+// The path of the running executable (/proc/self/exe).
+std::string CurrentExecutable();
+
+}  // namespace metapg
