@@ -8,6 +8,7 @@
 #include "metapg/core/rng.h"
 #include "metapg/loss/loss_program.h"
 #include "metapg/nn/mlp.h"
+#include "metapg/tensor/gemm.h"
 
 namespace metapg {
 namespace {
@@ -45,6 +46,8 @@ std::string FunctionalHash::hex() const {
 }
 
 FunctionalHash ComputeFunctionalHash(const Graph& graph, const FunctionalHashOptions& o) {
+  // one oneDNN thread: the hash must not depend on how many threads the caller runs
+  UseOneThreadInThisThread();
   const Dims dims{o.batch, o.obs_dim, o.action_dim};
   const Mlp policy({o.obs_dim, {o.hidden, o.hidden}, 2 * o.action_dim});
   const Mlp critic({o.obs_dim + o.action_dim, {o.hidden, o.hidden}, 1});

@@ -9,6 +9,7 @@
 
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
+#include "metapg/tensor/gemm.h"
 
 // counts heap allocations, to check that a forward-backward pass makes none after the first.
 static std::atomic<long> g_allocations{0};
@@ -63,6 +64,7 @@ TEST(LossProgramTest, ForwardBackwardAllocatesNothingAfterTheFirstCall) {
   Fixture f;
   LossProgram program(WarmStart("sac", 60, 1), f.policy, f.critic, f.dims);
   StreamNoise noise(1);
+  UseOneThreadInThisThread();  // as in training
   f.Run(program, noise);
   const long before = g_allocations.load();
   for (int i = 0; i < 10; ++i) f.Run(program, noise);

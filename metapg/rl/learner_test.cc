@@ -13,6 +13,7 @@
 
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
+#include "metapg/tensor/gemm.h"
 
 // counts heap allocations, to check that an update makes none after construction.
 static std::atomic<long> g_allocations{0};
@@ -112,8 +113,12 @@ TEST(LearnerTest, UpdateAllocatesNothingAfterConstruction) {
   Rng rng(1);
   Learner learner(WarmStart("sac", 60, 1), kObs, kAction, SmallOptions(), rng);
   StreamNoise noise(3);
+  // as in training: one oneDNN thread, and a first update that lets oneDNN generate its
+  // kernels (start-up); every later update must allocate nothing.
+  UseOneThreadInThisThread();
+  batches.Update(learner, 0, noise);
   const long before = g_allocations.load();
-  for (int i = 0; i < 10; ++i) batches.Update(learner, i, noise);
+  for (int i = 1; i < 10; ++i) batches.Update(learner, i, noise);
   EXPECT_EQ(g_allocations.load() - before, 0);
 }
 
