@@ -7,19 +7,10 @@
 #include <cstdlib>
 #include <new>
 
+#include "metapg/core/allocation_counter_for_test.h"
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/tensor/gemm.h"
-
-// counts heap allocations, to check that a forward-backward pass makes none after the first.
-static std::atomic<long> g_allocations{0};
-void* operator new(size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace metapg {
 namespace {
@@ -66,9 +57,9 @@ TEST(LossProgramTest, ForwardBackwardAllocatesNothingAfterTheFirstCall) {
   StreamNoise noise(1);
   UseOneThreadInThisThread();  // as in training
   f.Run(program, noise);
-  const long before = g_allocations.load();
+  const long before = testing_util::AllocationCount();
   for (int i = 0; i < 10; ++i) f.Run(program, noise);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing_util::AllocationCount() - before, 0);
 }
 
 TEST(LossProgramTest, SameInputsAndNoiseGiveBitIdenticalResults) {

@@ -11,19 +11,10 @@
 #include <xmmintrin.h>
 #endif
 
+#include "metapg/core/allocation_counter_for_test.h"
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/tensor/gemm.h"
-
-// counts heap allocations, to check that an update makes none after construction.
-static std::atomic<long> g_allocations{0};
-void* operator new(size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace metapg {
 namespace {
@@ -117,9 +108,9 @@ TEST(LearnerTest, UpdateAllocatesNothingAfterConstruction) {
   // kernels (start-up); every later update must allocate nothing.
   UseOneThreadInThisThread();
   batches.Update(learner, 0, noise);
-  const long before = g_allocations.load();
+  const long before = testing_util::AllocationCount();
   for (int i = 1; i < 10; ++i) batches.Update(learner, i, noise);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing_util::AllocationCount() - before, 0);
 }
 
 #if defined(__SSE__)

@@ -181,7 +181,9 @@ void Evolution::Run() {
     if (config_.evolution.validate == "all") {
       // every child ever made sits in some saved generation
       for (int g = 0; g <= config_.evolution.generations; ++g) {
-        for (int64_t id : store_.LoadGeneration(r, g)->population) candidates.push_back(Load(id));
+        // a named copy: ranging over a member of a temporary optional would dangle
+        const std::optional<ExperimentStore::Generation> saved = store_.LoadGeneration(r, g);
+        for (int64_t id : saved->population) candidates.push_back(Load(id));
       }
     }
   }

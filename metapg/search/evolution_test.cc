@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
 
 #include "metapg/config/experiment_config.h"
 
@@ -126,6 +127,37 @@ TEST(EvolutionTest, AResumedRunEndsWithTheUninterruptedParetoSet) {
   EXPECT_EQ(store->AllEvaluations(EvaluationPhase::kTrain).size() +
                 store->AllEvaluations(EvaluationPhase::kValidate).size(),
             total_jobs);
+}
+
+}  // namespace
+}  // namespace metapg
+
+namespace metapg {
+namespace {
+
+TEST(EvolutionTest, RepeatsAreMergedAndValidateAllCoversEveryHash) {
+  ExperimentConfig config = TinyConfig();
+  config.evolution.repeats = 2;
+  config.evolution.generations = 1;
+  config.evolution.validate = "all";
+  auto store = ExperimentStore::Open(TempStore("repeats"));
+  InProcessRunner runner(config);
+  Evolution evolution(config, *store, runner);
+  evolution.Run();
+  EXPECT_EQ(store->LastGeneration(0), 1);
+  EXPECT_EQ(store->LastGeneration(1), 1);
+  // every meta-trained algorithm of both repeats is meta-validated, and reported once
+  std::set<std::string> trained, validated, reported;
+  for (const EvaluationRecord& e : store->AllEvaluations(EvaluationPhase::kTrain)) {
+    trained.insert(e.functional_hash);
+  }
+  for (const EvaluationRecord& e : store->AllEvaluations(EvaluationPhase::kValidate)) {
+    validated.insert(e.functional_hash);
+  }
+  const std::vector<ParetoEntry> results = evolution.Results();
+  for (const ParetoEntry& e : results) EXPECT_TRUE(reported.insert(e.functional_hash).second);
+  EXPECT_EQ(validated, trained);
+  EXPECT_EQ(reported, trained);
 }
 
 }  // namespace
