@@ -44,13 +44,18 @@ class Progress {
     const int64_t updates_before = last_updates_[seed];
     last_updates_[seed] = e.updates;
     total_updates_ += e.updates - updates_before;
+    // the rate counts from the episode in which learning started, not through the warm-up
+    if (learning_since_ < 0 && total_updates_ > 0) learning_since_ = previous_elapsed_;
+    previous_elapsed_ = elapsed;
+    const double learning_seconds = learning_since_ < 0 ? 0.0 : elapsed - learning_since_;
     const double eta = done_ > 0 ? elapsed * (total_ - done_) / done_ : 0.0;
     std::printf(
         "seed %llu  episode %d/%d  steps %lld  return %.1f  L_pi %.3g  L_Q %.3g  "
         "entropy %.2f  updates/s %.0f  elapsed %.0fs  ETA %.0fs\n",
         static_cast<unsigned long long>(seed), e.episode + 1, episodes,
         static_cast<long long>(e.env_steps), e.episode_return, e.policy_loss, e.critic_loss,
-        e.policy_entropy, elapsed > 0 ? total_updates_ / elapsed : 0.0, elapsed, eta);
+        e.policy_entropy, learning_seconds > 0 ? total_updates_ / learning_seconds : 0.0, elapsed,
+        eta);
     std::fflush(stdout);
   }
 
@@ -63,6 +68,8 @@ class Progress {
   int64_t total_;
   int64_t done_ = 0;
   int64_t total_updates_ = 0;
+  double learning_since_ = -1.0;
+  double previous_elapsed_ = 0.0;
   std::map<uint64_t, int64_t> last_updates_;
 };
 

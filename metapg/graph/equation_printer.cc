@@ -27,6 +27,9 @@ class EquationPrinter {
     return Expand(i);
   }
 
+  // A loss prints in full even when its expression also has a where-clause name.
+  std::string Loss(int output) { return Expand(graph_.node(output).inputs[0]).text; }
+
   std::string Definitions() {
     std::ostringstream out;
     bool first = true;
@@ -124,10 +127,8 @@ std::string PrintEquations(const Graph& input) {
   const Graph graph = Prune(input);
   EquationPrinter printer(graph, /*use_names=*/true);
   std::ostringstream out;
-  out << "L_π = " << printer.Expression(graph.node(graph.policy_loss_index()).inputs[0]).text
-      << "\n";
-  out << "L_Q = " << printer.Expression(graph.node(graph.critic_loss_index()).inputs[0]).text
-      << "\n";
+  out << "L_π = " << printer.Loss(graph.policy_loss_index()) << "\n";
+  out << "L_Q = " << printer.Loss(graph.critic_loss_index()) << "\n";
   out << printer.Definitions();
   return out.str();
 }

@@ -39,3 +39,23 @@ TEST(EquationPrinterTest, ParenthesizesOnlyWhereNeeded) {
 
 }  // namespace
 }  // namespace metapg
+
+namespace metapg {
+namespace {
+
+TEST(EquationPrinterTest, ALossPrintsInFullEvenWhenItsExpressionIsNamed) {
+  const Graph sac = SacGraph();
+  Graph g = Graph::WithInputs();
+  for (int i = kNumInputs; i < sac.size() - kNumOutputs; ++i)
+    g.Add(sac.node(i).op, sac.node(i).inputs);
+  const int both = g.Add(Op::kAdd2, {34, 17});  // L_Q reads L_π's expression too
+  g.AddOutputs(17, both);
+  const std::string printed = PrintEquations(g);
+  EXPECT_NE(printed.find("L_π = E[log π(ã_t|s_t) − min(Q1(s_t, ã_t), Q2(s_t, ã_t))]\n"),
+            std::string::npos)
+      << printed;
+  EXPECT_NE(printed.find("y1 = E[log π(ã_t|s_t)"), std::string::npos) << printed;
+}
+
+}  // namespace
+}  // namespace metapg
