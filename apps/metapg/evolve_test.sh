@@ -61,6 +61,8 @@ kill -9 $pid; wait $pid 2>/dev/null
 sleep 0.5
 pgrep -f "worker --store $tmp/killed" >/dev/null && fail "workers outlived their coordinator"
 before=$(done_count "$tmp/killed")
+"$metapg" show "$tmp/killed" | grep -q "first front on training fitness" \
+  || fail "show on an unfinished run printed no training front"
 "$metapg" evolve --resume --out "$tmp/killed" >"$tmp/resume.log" 2>&1 || fail "resume exited $?: $(tail -5 "$tmp/resume.log")"
 cmp -s "$tmp/killed/pareto.csv" "$tmp/two/pareto.csv" || fail "resumed run ended with another Pareto set"
 [ "$(dump "$tmp/killed")" = "$(dump "$tmp/two")" ] || fail "resumed store differs (an evaluation lost or repeated)"

@@ -121,7 +121,9 @@ std::string FormatTrainingFront(ExperimentStore& store) {
   std::snprintf(line, sizeof line, "%-16s %-22s %-22s %s\n", "hash", "train perf", "train gen",
                 "status");
   out << line;
-  for (size_t i : NonDominatedSort(points).fronts[0]) {
+  // a named result: ranging over fronts[0] of a temporary would dangle
+  const NonDominatedSorting sorted = NonDominatedSort(points);
+  for (size_t i : sorted.fronts[0]) {
     const EvaluationRecord& e = all[i];
     std::snprintf(line, sizeof line, "%-16s %.3f (%.3f±%.3f)   %.3f (%.3f±%.3f)   %s\n",
                   e.functional_hash.c_str(), e.perf, e.perf_mean, e.perf_std, e.gen, e.gen_mean,
