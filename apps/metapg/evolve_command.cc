@@ -96,6 +96,9 @@ void Evolve(const EvolveArgs& args) {
                      "choose another --out");
   }
   if (!exists && args.resume) throw InputError(store_path.string() + ": no experiment to resume");
+  // a bad config must not leave an empty experiment behind that blocks the corrected rerun
+  std::optional<ExperimentConfig> fresh;
+  if (!args.resume) fresh = LoadExperimentConfig(args.config_path);
   fs::create_directories(out);
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
 
@@ -119,7 +122,7 @@ void Evolve(const EvolveArgs& args) {
       config.workers = given.workers;
     }
   } else {
-    config = LoadExperimentConfig(args.config_path);
+    config = *fresh;
     store->SetMeta("config", ResolvedConfigToml(config));
     store->SetMeta("config_hash", ConfigHash(config));
   }

@@ -53,6 +53,12 @@ cmp -s "$tmp/one/pareto.csv" "$tmp/two/pareto.csv" || fail "1 and 2 workers gave
 
 "$metapg" evolve "$config" --out "$tmp/two" >/dev/null 2>&1 && fail "a second run into the same --out was not refused"
 
+printf '[experiment]\npopulaton = 3\n' >"$tmp/typo.toml"
+err=$("$metapg" evolve "$tmp/typo.toml" --out "$tmp/typo" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "a config with an unknown key: exit $rc, expected 2"
+grep -q "typo.toml:2:1: experiment.populaton: unknown key" <<<"$err" || fail "config error message: $err"
+[ -e "$tmp/typo" ] && fail "a rejected config left an output directory behind"
+
 # kill -9 of the coordinator mid-run, then resume
 "$metapg" evolve "$config" --out "$tmp/killed" --workers 2 >"$tmp/killed.log" 2>&1 &
 pid=$!
