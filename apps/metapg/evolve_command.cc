@@ -134,6 +134,11 @@ void Evolve(const EvolveArgs& args) {
   // the workers read the config from the store: keep their settings current there
   store->SetMeta("config", ResolvedConfigToml(config));
 
+  // only one coordinator runs on a store: jobs still marked running belong to workers of a
+  // coordinator that died (they died with it), so they go back to the queue at once
+  if (const int requeued = store->RequeueRunningJobs(); requeued > 0) {
+    std::printf("requeued %d evaluation(s) left running by the previous coordinator\n", requeued);
+  }
   std::printf("%s %s -> %s (store %s)\n", args.resume ? "resuming" : "starting",
               config.source.c_str(), out.c_str(), store_path.string().c_str());
   WorkerPool pool(config, CurrentExecutable(), store_path.string());

@@ -460,6 +460,18 @@ int ExperimentStore::ExpireLeases(int max_attempts) {
   return static_cast<int>(expired.size());
 }
 
+int ExperimentStore::RequeueRunningJobs() {
+  std::lock_guard lock(mutex_);
+  sqlite::Transaction txn(db_);
+  db_.Prepare(
+         "UPDATE jobs SET state = 'queued', lease_owner = NULL, lease_expiry = NULL "
+         "WHERE state = 'running'")
+      .Step();
+  const int changed = sqlite3_changes(db_.handle());
+  txn.Commit();
+  return changed;
+}
+
 std::vector<Job> ExperimentStore::JobsLeasedBy(std::string_view worker) {
   std::lock_guard lock(mutex_);
   sqlite::Statement stmt =

@@ -114,6 +114,10 @@ class ExperimentStore {
   // Running jobs whose lease is past its expiry (a killed or hung worker) fail as in
   // FailJob with the reason "lease expired (worker <name>)". Returns how many.
   int ExpireLeases(int max_attempts);
+  // Puts every running job back in the queue without counting an attempt: for a coordinator
+  // starting on a store whose previous coordinator (and so its workers) died; the job was
+  // not at fault. Returns how many. Only one coordinator may use a store at a time.
+  int RequeueRunningJobs();
   // Running jobs leased by `worker`, by id.
   std::vector<Job> JobsLeasedBy(std::string_view worker);
   JobCounts CountJobs();

@@ -219,6 +219,20 @@ TEST_F(ExperimentStoreTest, FailJobRequeuesThenRecordsFailure) {
   EXPECT_FALSE(store_->FailJob(job->id, "w2", "again", 2)) << "a failed job stays failed";
 }
 
+TEST_F(ExperimentStoreTest, RequeueRunningJobsCountsNoAttempt) {
+  store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, Graph(1));
+  store_->EnqueueJob(Hash(2), EvaluationPhase::kTrain, Graph(2));
+  std::optional<Job> job = store_->ClaimJob("dead-coordinators-worker", 60);
+  EXPECT_EQ(store_->RequeueRunningJobs(), 1);
+  EXPECT_EQ(store_->CountJobs().queued, 2);
+  EXPECT_FALSE(store_->CompleteJob(job->id, "dead-coordinators-worker", Result(Hash(1), 1)));
+  std::optional<Job> again = store_->ClaimJob("w", 60);
+  EXPECT_EQ(again->id, job->id);
+  EXPECT_EQ(again->attempts, 0);
+  EXPECT_EQ(store_->RequeueRunningJobs(), 1);
+  EXPECT_EQ(store_->RequeueRunningJobs(), 0);
+}
+
 TEST_F(ExperimentStoreTest, GenerationsRoundTripAndNeverOverwrite) {
   EXPECT_EQ(store_->LastGeneration(0), std::nullopt);
   const std::vector<int64_t> population = {Graph(2), Graph(0), Graph(1), Graph(0)};
