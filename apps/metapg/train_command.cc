@@ -13,6 +13,7 @@
 
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
+#include "metapg/env/quiet_mujoco_warnings.h"
 #include "metapg/fitness/candidate.h"
 #include "metapg/fitness/result_json.h"
 #include "metapg/fitness/training_settings.h"
@@ -123,6 +124,8 @@ void PrintSummary(const CandidateResult& r, const CandidateOptions& o) {
 }
 
 void Run(const TrainArgs& args) {
+  // environment faults are reported per seed; MuJoCo's own log file would only pile up
+  const QuietMujocoWarnings quiet;
   CandidateOptions options = PresetOptions(args.preset, args.env);
   for (const std::string& setting : args.settings) {
     const size_t eq = setting.find('=');

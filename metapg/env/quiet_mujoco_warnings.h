@@ -1,9 +1,9 @@
 #pragma once
 
-// For tests that provoke MuJoCo warnings on purpose: MuJoCo prints each warning and appends
-// it to MUJOCO_LOG.TXT in the working directory. The environments report every warning as a
-// fault, so tests silence MuJoCo's own handler for their duration. Not for library code: the
-// handler is process-wide.
+// MuJoCo prints each warning and appends it to MUJOCO_LOG.TXT in the working directory. The
+// environments report every warning as a fault (a diverged seed, with the reason), so tests
+// that provoke warnings, worker processes and `metapg train` silence MuJoCo's own handler
+// for their duration. Not for library code: the handler is process-wide.
 
 #include <mujoco/mujoco.h>
 

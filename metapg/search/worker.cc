@@ -14,6 +14,7 @@
 
 #include "metapg/config/experiment_config.h"
 #include "metapg/core/error.h"
+#include "metapg/env/quiet_mujoco_warnings.h"
 #include "metapg/search/evaluate_job.h"
 #include "metapg/store/experiment_store.h"
 
@@ -39,6 +40,8 @@ void MaybeInjectFault(const Job& job) {
 
 void RunWorker(const std::string& store_path, const std::string& name) {
   prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the coordinator
+  // faults reach the store as diverged seeds; MuJoCo's own log file would only pile up
+  const QuietMujocoWarnings quiet;
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path);
   const std::optional<std::string> text = store->GetMeta("config");
   if (!text) throw InputError(store_path + ": the store holds no experiment config");
