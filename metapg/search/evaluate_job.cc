@@ -1,5 +1,7 @@
 #include "metapg/search/evaluate_job.h"
 
+#include <algorithm>
+
 #include "metapg/core/rng.h"
 #include "metapg/fitness/result_json.h"
 #include "metapg/graph/graph_file.h"
@@ -48,10 +50,13 @@ EvaluationRecord RecordOf(const CandidateResult& result, const CandidateOptions&
 }
 
 EvaluationRecord EvaluateJob(const ExperimentConfig& config, const Job& job,
-                             const std::string& graph_json) {
+                             const std::string& graph_json, int threads) {
   const Graph graph = GraphFromJson(graph_json, "job " + std::to_string(job.id));
-  const CandidateOptions options = PhaseOptions(config, job.phase);
+  CandidateOptions options = PhaseOptions(config, job.phase);
+  options.threads = std::max(1, threads);
   const CandidateResult result = EvaluateCandidate(graph, options);
+  // the record describes the experiment, not how many threads happened to run it
+  options.threads = 1;
   return RecordOf(result, options, job.functional_hash, job.phase);
 }
 

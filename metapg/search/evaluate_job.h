@@ -21,7 +21,9 @@ EvaluationRecord RecordOf(const CandidateResult& result, const CandidateOptions&
                           const std::string& functional_hash, EvaluationPhase phase);
 
 // Trains and scores; never throws for a numerical blow-up (that is a diverged result).
+// `threads` trains that many of the job's seeds side by side; the result is the same for any
+// count (EvaluateCandidate's guarantee), so a worker may use cores that sit idle.
 EvaluationRecord EvaluateJob(const ExperimentConfig& config, const Job& job,
-                             const std::string& graph_json);
+                             const std::string& graph_json, int threads = 1);
 
 }  // namespace metapg

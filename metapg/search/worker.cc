@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -51,6 +52,9 @@ void RunWorker(const std::string& store_path, const std::string& name) {
     const rlimit limit{bytes, bytes};
     setrlimit(RLIMIT_AS, &limit);
   }
+  const int workers = config.workers.count > 0
+                          ? config.workers.count
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // the heartbeat renews the lease of whatever job the loop holds
   std::mutex mutex;
   std::atomic<int64_t> current{0};
@@ -72,7 +76,12 @@ void RunWorker(const std::string& store_path, const std::string& name) {
     current = job->id;
     try {
       MaybeInjectFault(*job);
-      const EvaluationRecord record = EvaluateJob(config, *job, store->GraphJson(job->graph_id));
+      // with nothing else queued, the cores of idle workers train this job's seeds too (the
+      // warm start alone in generation 0, the tail of a generation); results do not change
+      const JobCounts counts = store->CountJobs();
+      const int threads = counts.queued == 0 ? 1 + std::max(0, workers - counts.running) : 1;
+      const EvaluationRecord record =
+          EvaluateJob(config, *job, store->GraphJson(job->graph_id), threads);
       store->CompleteJob(job->id, name, record);
     } catch (const std::bad_alloc&) {
       store->FailJob(
