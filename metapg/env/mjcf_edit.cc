@@ -26,7 +26,8 @@ void SetMjcfAttribute(std::string& xml, std::string_view element, std::string_vi
   const std::string key = std::string(attribute) + "=\"";
   size_t at = xml.find(key, start);
   // a match must start a whole attribute name, not end a longer one.
-  while (at != std::string::npos && at < end && !std::isspace(static_cast<unsigned char>(xml[at - 1]))) {
+  while (at != std::string::npos && at < end &&
+         !std::isspace(static_cast<unsigned char>(xml[at - 1]))) {
     at = xml.find(key, at + 1);
   }
   if (at == std::string::npos || at > end) {
