@@ -1,30 +1,27 @@
 # benchmarks: one Google Benchmark program per measured piece.
 
-# engine: sgemm shapes and the critic MLP, ours against LibTorch (the only reason it links torch).
-if(TORCH_LIBRARIES)
-  add_executable(engine_bench engine_bench.cc)
-  target_include_directories(engine_bench PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(engine_bench PRIVATE metapg_nn benchmark::benchmark ${TORCH_LIBRARIES})
-endif()
+# metapg_bench(NAME DEPS ... [TORCH]): TORCH links LibTorch for an in-process baseline; such a
+# benchmark is skipped when the tests (and so LibTorch) are not configured.
+function(metapg_bench name)
+  cmake_parse_arguments(ARG "TORCH" "" "DEPS" ${ARGN})
+  if(ARG_TORCH AND NOT TORCH_LIBRARIES)
+    return()
+  endif()
+  add_executable(${name} ${name}.cc)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  if(ARG_TORCH)
+    target_link_libraries(${name} PRIVATE ${TORCH_LIBRARIES})
+  endif()
+endfunction()
 
+# engine: sgemm shapes and the critic MLP, ours against LibTorch.
+metapg_bench(engine_bench DEPS metapg_nn TORCH)
 # environments: batched steps/s per environment, and the MuJoCo wrapper against bare mj_step.
-add_executable(env_bench env_bench.cc)
-target_link_libraries(env_bench PRIVATE metapg_env benchmark::benchmark)
-
+metapg_bench(env_bench DEPS metapg_env)
 # loss graph: one SAC forward-backward through the interpreter against the same in LibTorch.
-if(TORCH_LIBRARIES)
-  add_executable(loss_bench loss_bench.cc)
-  target_include_directories(loss_bench PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(loss_bench PRIVATE metapg_loss benchmark::benchmark ${TORCH_LIBRARIES})
-endif()
-
+metapg_bench(loss_bench DEPS metapg_loss TORCH)
 # SAC update: the graph-driven Learner against the same update in LibTorch, 1 and 2 threads.
-if(TORCH_LIBRARIES)
-  add_executable(update_bench update_bench.cc)
-  target_include_directories(update_bench PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(update_bench PRIVATE metapg_rl benchmark::benchmark ${TORCH_LIBRARIES})
-endif()
-
+metapg_bench(update_bench DEPS metapg_rl TORCH)
 # NSGA-II: non-dominated sort, crowding, survival and hypervolume at MetaPG's population sizes.
-add_executable(moo_bench moo_bench.cc)
-target_link_libraries(moo_bench PRIVATE metapg_moo benchmark::benchmark)
+metapg_bench(moo_bench DEPS metapg_moo)

@@ -132,44 +132,48 @@ std::vector<Evolution::Individual> Evolution::RunRepeat(int repeat) {
     Rng rng(StreamSeed(config_, repeat, 0, "offspring"));
     offspring = Offspring(population, rng);
     Evaluate(offspring, EvaluationPhase::kTrain);
-    std::vector<int64_t> ids;
-    for (const auto* group : {&population, &offspring}) {
-      for (const Individual& i : *group) ids.push_back(i.graph_id);
-    }
-    store_.SaveGeneration(repeat, 0, ids, nlohmann::json{{"parents", population.size()}}.dump());
+    SaveGeneration(repeat, 0, population, offspring);
   }
   for (int t = first_generation; t <= config_.evolution.generations; ++t) {
     const double generation_start = Now();
     progress_.stage = "generation";
     progress_.generation = t;
-    std::vector<Individual> merged = population;
-    merged.insert(merged.end(), offspring.begin(), offspring.end());
-    Rng select_rng(StreamSeed(config_, repeat, t, "select"));
-    const std::vector<size_t> survivors =
-        SelectSurvivors(FitnessOf(merged), config_.evolution.population, select_rng);
-    population.clear();
-    for (size_t s : survivors) population.push_back(merged[s]);
+    population = Survivors(population, offspring, StreamSeed(config_, repeat, t, "select"));
     Report("generation", population);
     Rng rng(StreamSeed(config_, repeat, t, "offspring"));
     offspring = Offspring(population, rng);
     Evaluate(offspring, EvaluationPhase::kTrain);
-    std::vector<int64_t> ids;
-    for (const auto* group : {&population, &offspring}) {
-      for (const Individual& i : *group) ids.push_back(i.graph_id);
-    }
-    store_.SaveGeneration(repeat, t, ids, nlohmann::json{{"parents", population.size()}}.dump());
+    SaveGeneration(repeat, t, population, offspring);
     generation_seconds_ = Now() - generation_start;
     Report("generation", population);
   }
   // the final population: survivors of the last P ∪ Q
-  std::vector<Individual> merged = population;
+  return Survivors(population, offspring,
+                   StreamSeed(config_, repeat, config_.evolution.generations + 1, "select"));
+}
+
+std::vector<Evolution::Individual> Evolution::Survivors(const std::vector<Individual>& parents,
+                                                        const std::vector<Individual>& offspring,
+                                                        uint64_t seed) {
+  std::vector<Individual> merged = parents;
   merged.insert(merged.end(), offspring.begin(), offspring.end());
-  Rng select_rng(StreamSeed(config_, repeat, config_.evolution.generations + 1, "select"));
-  std::vector<Individual> final_population;
-  for (size_t s : SelectSurvivors(FitnessOf(merged), config_.evolution.population, select_rng)) {
-    final_population.push_back(merged[s]);
+  Rng rng(seed);
+  std::vector<Individual> survivors;
+  for (size_t s : SelectSurvivors(FitnessOf(merged), config_.evolution.population, rng)) {
+    survivors.push_back(merged[s]);
   }
-  return final_population;
+  return survivors;
+}
+
+void Evolution::SaveGeneration(int repeat, int generation,
+                               const std::vector<Individual>& population,
+                               const std::vector<Individual>& offspring) {
+  std::vector<int64_t> ids;
+  for (const auto* group : {&population, &offspring}) {
+    for (const Individual& i : *group) ids.push_back(i.graph_id);
+  }
+  store_.SaveGeneration(repeat, generation, ids,
+                        nlohmann::json{{"parents", population.size()}}.dump());
 }
 
 void Evolution::Run() {

@@ -76,6 +76,12 @@ class Evolution {
   void Evaluate(const std::vector<Individual>& individuals, EvaluationPhase phase);
   std::vector<Individual> Offspring(const std::vector<Individual>& parents, Rng& rng);
   std::vector<Individual> RunRepeat(int repeat);
+  // NSGA-II survival of P ∪ Q down to the population size (RankAndSelect).
+  std::vector<Individual> Survivors(const std::vector<Individual>& parents,
+                                    const std::vector<Individual>& offspring, uint64_t seed);
+  // Saves P then Q of a generation, once its children are evaluated.
+  void SaveGeneration(int repeat, int generation, const std::vector<Individual>& population,
+                      const std::vector<Individual>& offspring);
   void Report(const std::string& stage, const std::vector<Individual>& population);
 
   const ExperimentConfig& config_;

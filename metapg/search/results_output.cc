@@ -53,23 +53,22 @@ void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entrie
   for (const ParetoEntry& e : entries) {
     ++rank;
     std::string file;
+    const Graph graph = GraphFromJson(store.GraphJson(e.graph_id), store.path());
     if (e.on_front || e.warm_start) {
       const std::string name = Name(e, rank);
-      const Graph graph = GraphFromJson(store.GraphJson(e.graph_id), store.path());
       WriteFile(root / "graphs" / (name + ".json"), GraphToJson(graph));
       WriteFile(root / "graphs" / (name + ".txt"), PrintEquations(graph));
       WriteFile(root / "graphs" / (name + ".dot"), PrintDot(graph));
       file = "graphs/" + name + ".json";
     }
-    list.push_back(
-        {{"rank", rank},
-         {"functional_hash", e.functional_hash},
-         {"warm_start", e.warm_start},
-         {"pareto", e.on_front},
-         {"graph_file", file},
-         {"equations", PrintEquations(GraphFromJson(store.GraphJson(e.graph_id), "store"))},
-         {"validation", Scores(e.validation)},
-         {"training", Scores(e.train)}});
+    list.push_back({{"rank", rank},
+                    {"functional_hash", e.functional_hash},
+                    {"warm_start", e.warm_start},
+                    {"pareto", e.on_front},
+                    {"graph_file", file},
+                    {"equations", PrintEquations(graph)},
+                    {"validation", Scores(e.validation)},
+                    {"training", Scores(e.train)}});
     char line[512];
     std::snprintf(line, sizeof line,
                   "%d,%s,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%s\n",
