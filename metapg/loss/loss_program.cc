@@ -128,16 +128,20 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
     Kernel(node.op).forward(context);
   }
 
-  std::memset(grads.policy, 0, policy_.parameter_count() * sizeof(float));
-  std::memset(grads.q1, 0, critic_.parameter_count() * sizeof(float));
-  std::memset(grads.q2, 0, critic_.parameter_count() * sizeof(float));
-  Backward(kPolicyPass, params, grads);
-  Backward(kCriticPass, params, grads);
+  // The first network application to reach a gradient buffer overwrites it; a buffer no
+  // application reaches is zeroed here (saves clearing ~0.8 MB per update at paper sizes).
+  bool written[3] = {false, false, false};
+  Backward(kPolicyPass, params, grads, written);
+  Backward(kCriticPass, params, grads, written);
+  if (!written[0]) std::memset(grads.policy, 0, policy_.parameter_count() * sizeof(float));
+  if (!written[1]) std::memset(grads.q1, 0, critic_.parameter_count() * sizeof(float));
+  if (!written[2]) std::memset(grads.q2, 0, critic_.parameter_count() * sizeof(float));
   return {values_[graph_.policy_loss_index()].data.data()[0],
           values_[graph_.critic_loss_index()].data.data()[0]};
 }
 
-void LossProgram::Backward(int pass, const NetworkParams& params, const ParamGrads& grads) {
+void LossProgram::Backward(int pass, const NetworkParams& params, const ParamGrads& grads,
+                           bool written[3]) {
   if (!reaches_[pass]) return;
   const int n = graph_.size();
   for (int i = 0; i < n; ++i) {
@@ -150,18 +154,25 @@ void LossProgram::Backward(int pass, const NetworkParams& params, const ParamGra
   for (int i = output; i >= kNumInputs; --i) {
     if (!needs_[pass][i]) continue;
     const Node& node = graph_.node(i);
-    float* param_grad = nullptr;
-    if (pass == kPolicyPass && node.op == Op::kActionDist) param_grad = grads.policy;
+    // which gradient buffer (0 policy, 1 Q1, 2 Q2) this node's network writes, if any.
+    int buffer = -1;
+    if (pass == kPolicyPass && node.op == Op::kActionDist) buffer = 0;
     if (pass == kCriticPass && node.op == Op::kQValue) {
-      if (node.inputs[0] == static_cast<int>(Op::kQ1)) param_grad = grads.q1;
-      if (node.inputs[0] == static_cast<int>(Op::kQ2)) param_grad = grads.q2;
+      if (node.inputs[0] == static_cast<int>(Op::kQ1)) buffer = 1;
+      if (node.inputs[0] == static_cast<int>(Op::kQ2)) buffer = 2;
     }
+    float* const buffers[3] = {grads.policy, grads.q1, grads.q2};
     OpContext context{values_[i],
                       operands_[i],
                       node.inputs,
                       binding_,
                       std::span<const bool>(operand_needs_[pass][i].data(), node.inputs.size()),
-                      param_grad};
+                      buffer < 0 ? nullptr : buffers[buffer]};
+    if (buffer >= 0) {
+      context.param_grad_write =
+          written[buffer] ? ParamGradWrite::kAccumulate : ParamGradWrite::kOverwrite;
+      written[buffer] = true;
+    }
     Kernel(node.op).backward(context);
   }
 }

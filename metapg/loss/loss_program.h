@@ -71,7 +71,9 @@ class LossProgram {
   const Value& value(int i) const { return values_[i]; }
 
  private:
-  void Backward(int pass, const NetworkParams& params, const ParamGrads& grads);
+  // Runs one pass's reverse sweep; written[b] says whether gradient buffer b (policy, Q1,
+  // Q2) already holds this Run's values, and is updated.
+  void Backward(int pass, const NetworkParams& params, const ParamGrads& grads, bool written[3]);
 
   Graph graph_;
   const Mlp& policy_;

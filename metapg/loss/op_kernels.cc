@@ -363,7 +363,7 @@ void ActionDistBackward(OpContext& c) {
                      action_dim, c.out.d_net_out.data());
   MlpBackward(*c.networks.policy, c.networks.policy_params, state.data.data(),
               c.out.d_net_out.data(), *c.out.workspace, c.param_grad,
-              c.operand_needs_grad[1] ? state.grad.data() : nullptr);
+              c.operand_needs_grad[1] ? state.grad.data() : nullptr, c.param_grad_write);
 }
 
 const float* CriticParams(const OpContext& c) {
@@ -391,7 +391,8 @@ void QValueBackward(OpContext& c) {
   const bool want_input = c.operand_needs_grad[1] || c.operand_needs_grad[2];
   if (want_input) c.out.d_net_input.SetZero();
   MlpBackward(*c.networks.critic, CriticParams(c), c.out.net_input.data(), c.out.grad.data(),
-              *c.out.workspace, c.param_grad, want_input ? c.out.d_net_input.data() : nullptr);
+              *c.out.workspace, c.param_grad, want_input ? c.out.d_net_input.data() : nullptr,
+              c.param_grad_write);
   if (!want_input) return;
   const int batch = state.data.rows(), obs = state.data.cols(), act = action.data.cols();
   const float* d_input = c.out.d_net_input.data();

@@ -9,10 +9,9 @@
 
 #include "metapg/graph/op.h"
 #include "metapg/loss/value.h"
+#include "metapg/nn/mlp.h"
 
 namespace metapg {
-
-class Mlp;
 
 // The networks a graph's network inputs are bound to, with their parameters.
 struct NetworkBinding {
@@ -32,6 +31,7 @@ struct OpContext {
   // parameter gradient in this pass (nullptr: none).
   std::span<const bool> operand_needs_grad;
   float* param_grad = nullptr;
+  ParamGradWrite param_grad_write = ParamGradWrite::kAccumulate;
 };
 
 using KernelFn = void (*)(OpContext&);

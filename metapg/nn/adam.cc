@@ -17,7 +17,8 @@ constexpr uint32_t kExponentMask = 0x7f800000u;
 __attribute__((target_clones("avx512f", "avx2", "default"))) uint32_t AdamLoop(
     size_t n, float b1, float b2, float one_minus_b1, float one_minus_b2, float sqrt_bc2, float eps,
     float neg_step, float* __restrict m, float* __restrict v, float* __restrict p,
-    const float* __restrict g) {
+    const float* __restrict g, float* __restrict target, float tau) {
+  const float keep = 1.0f - tau;
   // an integer OR over "exponent all ones" (inf or NaN) keeps the loop vectorizable, where a
   // float reduction would not be without -ffast-math.
   uint32_t non_finite = 0;
@@ -31,6 +32,9 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) uint32_t AdamLoop(
     const float denom = std::sqrt(vi) / sqrt_bc2 + eps;  // (v.sqrt() / sqrt(bc2)).add_(ε)
     const float pi = p[i] + neg_step * (mi / denom);     // p.addcdiv_(m, denom, −lr / bc1)
     p[i] = pi;
+    // PolyakUpdate's arithmetic, while p[i] is in a register (the compiler unswitches the
+    // loop on target).
+    if (target != nullptr) target[i] = keep * target[i] + tau * pi;
     uint32_t bits;
     std::memcpy(&bits, &pi, sizeof(bits));
     non_finite |= (bits & kExponentMask) == kExponentMask;
@@ -45,7 +49,9 @@ Adam::Adam(size_t n, AdamOptions options)
   METAPG_CHECK(n < (size_t{1} << 31)) << "Adam buffer of " << n << " parameters";
 }
 
-bool Adam::Step(float* params, const float* grads) {
+bool Adam::Step(float* params, const float* grads) { return Step(params, grads, nullptr, 0.0f); }
+
+bool Adam::Step(float* params, const float* grads, float* polyak_target, float tau) {
   ++step_;
   // The scalars as torch forms them: bias corrections and step size in double, each then
   // rounded to float where it meets a float tensor (LibTorch's scalar arguments).
@@ -59,7 +65,7 @@ bool Adam::Step(float* params, const float* grads) {
   const float eps = options_.epsilon;
   const float neg_step = static_cast<float>(-(options_.learning_rate / bias_correction1));
   return AdamLoop(n_, b1, b2, one_minus_b1, one_minus_b2, sqrt_bc2, eps, neg_step, m_.data(),
-                  v_.data(), params, grads) == 0;
+                  v_.data(), params, grads, polyak_target, tau) == 0;
 }
 
 }  // namespace metapg

@@ -30,6 +30,10 @@ class Adam {
   // One update of params [n] from grads [n]. Returns whether every updated parameter is
   // finite (checked in the same pass, so a blow-up is caught at no extra cost).
   bool Step(float* params, const float* grads);
+  // The same step, then the Polyak update of polyak_target [n] towards the stepped params
+  // (PolyakUpdate's arithmetic, bit for bit) in the same pass: one read of the parameters
+  // fewer. A null polyak_target skips it.
+  bool Step(float* params, const float* grads, float* polyak_target, float tau);
 
   size_t size() const { return n_; }
   int64_t step_count() const { return step_; }

@@ -1,7 +1,6 @@
 #include "metapg/nn/agent.h"
 
 #include "metapg/core/check.h"
-#include "metapg/nn/polyak.h"
 #include "metapg/nn/tanh_gaussian.h"
 
 namespace metapg {
@@ -56,11 +55,11 @@ std::span<float> Agent::gradients(Network network) {
 
 bool Agent::ApplyGradients() {
   bool finite = policy_adam_.Step(params_[0].data(), grads_[0].data());
-  finite = q1_adam_.Step(params_[1].data(), grads_[1].data()) && finite;
-  finite = q2_adam_.Step(params_[2].data(), grads_[2].data()) && finite;
-  const size_t n = critic_.parameter_count();
-  PolyakUpdate(params_[1].data(), params_[3].data(), n, options_.tau);
-  PolyakUpdate(params_[2].data(), params_[4].data(), n, options_.tau);
+  // each critic's target follows it in the same pass as its Adam step.
+  finite =
+      q1_adam_.Step(params_[1].data(), grads_[1].data(), params_[3].data(), options_.tau) && finite;
+  finite =
+      q2_adam_.Step(params_[2].data(), grads_[2].data(), params_[4].data(), options_.tau) && finite;
   return finite;
 }
 

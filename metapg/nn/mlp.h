@@ -47,6 +47,10 @@ class Mlp {
   size_t parameter_count_ = 0;
 };
 
+// Whether MlpBackward adds its parameter gradient to d_params or overwrites it (the first
+// application of a network in a pass overwrites, which saves zeroing the buffer).
+enum class ParamGradWrite { kAccumulate, kOverwrite };
+
 // Activations of one forward call, sized once for a maximum batch.
 class MlpWorkspace {
  public:
@@ -62,7 +66,8 @@ class MlpWorkspace {
   friend void MlpForward(const Mlp& mlp, const float* params, const float* input, int batch,
                          MlpWorkspace& ws);
   friend void MlpBackward(const Mlp& mlp, const float* params, const float* input,
-                          const float* d_output, MlpWorkspace& ws, float* d_params, float* d_input);
+                          const float* d_output, MlpWorkspace& ws, float* d_params, float* d_input,
+                          ParamGradWrite param_write);
 
   int max_batch_ = 0;
   int batch_ = 0;
@@ -71,6 +76,15 @@ class MlpWorkspace {
   std::vector<Matrix> activations_;
   // d_pre_[l]: gradient w.r.t. hidden layer l's pre-activation (backward scratch).
   std::vector<Matrix> d_pre_;
+  // Backward over the rows whose output gradient is not zero (see MlpBackward): their
+  // indices, and those rows of the input, of each hidden activation, of d_output and of
+  // d_input, packed.
+  std::vector<int> live_rows_;
+  Matrix packed_input_;
+  std::vector<Matrix> packed_activations_;
+  Matrix packed_d_output_;
+  Matrix packed_d_input_;
+  std::vector<const float*> layer_inputs_;  // per layer: what it multiplied in the forward
 };
 
 // Runs the network on input [batch, input_dim], 0 <= batch <= ws.max_batch().
@@ -78,10 +92,18 @@ void MlpForward(const Mlp& mlp, const float* params, const float* input, int bat
                 MlpWorkspace& ws);
 
 // Backpropagates d_output [batch, output_dim] through the last Forward recorded in ws (same
-// input pointer, still holding the same values). d_params (parameter_count floats) and d_input
-// ([batch, input_dim]) are ACCUMULATED (+=); pass nullptr to skip either. Skipping d_params
-// skips the weight-gradient products; skipping d_input skips the first layer's input product.
+// input pointer, still holding the same values). d_input ([batch, input_dim]) is ACCUMULATED
+// (+=); d_params (parameter_count floats) is accumulated or overwritten as param_write says.
+// Pass nullptr to skip either: skipping d_params skips the weight-gradient products, skipping
+// d_input the first layer's input product.
+//
+// Rows whose output gradient is exactly zero contribute nothing to either gradient (a min of
+// two critics sends each row's gradient to one of them), so when at least an eighth of the
+// rows are zero the products run over the other rows only, packed. The result is the same
+// up to the rounding of the shorter sums (and a zero row whose activations are infinite adds
+// no NaN, which is the true gradient).
 void MlpBackward(const Mlp& mlp, const float* params, const float* input, const float* d_output,
-                 MlpWorkspace& ws, float* d_params, float* d_input);
+                 MlpWorkspace& ws, float* d_params, float* d_input,
+                 ParamGradWrite param_write = ParamGradWrite::kAccumulate);
 
 }  // namespace metapg
