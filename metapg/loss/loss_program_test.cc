@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -98,8 +99,24 @@ TEST(LossProgramTest, ReportsLossesThatCannotReachTheirNetworks) {
   EXPECT_FALSE(program.policy_loss_reaches_policy());
   EXPECT_TRUE(program.critic_loss_reaches_critics());
   StreamNoise noise(1);
+  std::fill(f.gp.begin(), f.gp.end(), NAN);  // Run must clear a buffer nothing writes
   f.Run(program, noise);
   for (float x : f.gp) ASSERT_EQ(x, 0.0f);
+}
+
+TEST(LossProgramTest, GradientsDoNotDependOnWhatTheBuffersHeld) {
+  // the first network application in a pass overwrites its gradient buffer, later ones add.
+  Fixture f;
+  Graph g = SacGraph();
+  LossProgram program(g, f.policy, f.critic, f.dims);
+  KeyedNoise noise(3);
+  f.Run(program, noise);
+  const std::vector<float> gp = f.gp, g1 = f.g1, g2 = f.g2;
+  for (auto* v : {&f.gp, &f.g1, &f.g2}) std::fill(v->begin(), v->end(), NAN);
+  f.Run(program, noise);
+  EXPECT_EQ(gp, f.gp);
+  EXPECT_EQ(g1, f.g1);
+  EXPECT_EQ(g2, f.g2);
 }
 
 TEST(LossProgramTest, FiniteDifferencesAgreeWithThePolicyGradient) {

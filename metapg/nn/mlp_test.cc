@@ -118,6 +118,69 @@ TEST(MlpTest, BackwardMatchesFiniteDifferences) {
   }
 }
 
+// The backward over a batch where most output-gradient rows are zero (the packed path) must
+// give what the same network gives over the live rows alone (the plain path), leave the other
+// rows' input gradient as it was, and overwrite or accumulate d_params as asked.
+TEST(MlpTest, BackwardSkipsZeroRowsWithTheSameGradients) {
+  const Mlp mlp(MlpShape{.input_dim = 4, .hidden_dims = {16, 8}, .output_dim = 2});
+  std::vector<float> params(mlp.parameter_count());
+  Rng rng(21);
+  mlp.Initialize(params.data(), rng);
+  const int batch = 12, in = 4, out = 2;
+  const std::vector<int> live = {1, 4, 5, 10};  // two thirds of the rows are zero
+  std::vector<float> input(batch * in), d_out(batch * out, 0.0f);
+  for (float& x : input) x = static_cast<float>(rng.Uniform(-1.0, 1.0));
+  for (int r : live) {
+    for (int j = 0; j < out; ++j) d_out[r * out + j] = static_cast<float>(rng.Uniform(-1.0, 1.0));
+  }
+  std::vector<float> live_input, live_d_out;
+  for (int r : live) {
+    live_input.insert(live_input.end(), input.begin() + r * in, input.begin() + (r + 1) * in);
+    live_d_out.insert(live_d_out.end(), d_out.begin() + r * out, d_out.begin() + (r + 1) * out);
+  }
+  const int n_live = static_cast<int>(live.size());
+  MlpWorkspace ref_ws(mlp, batch);
+  MlpForward(mlp, params.data(), live_input.data(), n_live, ref_ws);
+  std::vector<float> ref_params(mlp.parameter_count(), 0.0f), ref_input(n_live * in, 0.0f);
+  MlpBackward(mlp, params.data(), live_input.data(), live_d_out.data(), ref_ws, ref_params.data(),
+              ref_input.data());
+
+  MlpWorkspace ws(mlp, batch);
+  MlpForward(mlp, params.data(), input.data(), batch, ws);
+  std::vector<float> d_params(mlp.parameter_count(), 123.0f), d_input(batch * in, 0.5f);
+  MlpBackward(mlp, params.data(), input.data(), d_out.data(), ws, d_params.data(), d_input.data(),
+              ParamGradWrite::kOverwrite);
+  for (size_t i = 0; i < d_params.size(); ++i) {
+    EXPECT_NEAR(d_params[i], ref_params[i], 1e-6f) << "param " << i;
+  }
+  for (int r = 0, k = 0; r < batch; ++r) {
+    const bool is_live = k < n_live && live[k] == r;
+    for (int j = 0; j < in; ++j) {
+      const float expected = is_live ? 0.5f + ref_input[k * in + j] : 0.5f;
+      EXPECT_NEAR(d_input[r * in + j], expected, 1e-6f) << "row " << r << " col " << j;
+    }
+    k += is_live;
+  }
+  // a second backward accumulates.
+  MlpBackward(mlp, params.data(), input.data(), d_out.data(), ws, d_params.data(), nullptr);
+  for (size_t i = 0; i < d_params.size(); ++i) {
+    EXPECT_NEAR(d_params[i], 2.0f * ref_params[i], 2e-6f) << "param " << i;
+  }
+}
+
+TEST(MlpTest, BackwardOfAllZeroRowsOverwritesWithZeroEvenOverInfiniteActivations) {
+  const Mlp mlp(MlpShape{.input_dim = 2, .hidden_dims = {3}, .output_dim = 1});
+  std::vector<float> params(mlp.parameter_count(), 1.0f);
+  const std::vector<float> input = {INFINITY, 1.0f, 2.0f, 3.0f};
+  const std::vector<float> d_out = {0.0f, 0.0f};
+  MlpWorkspace ws(mlp, 2);
+  MlpForward(mlp, params.data(), input.data(), 2, ws);
+  std::vector<float> d_params(mlp.parameter_count(), NAN);
+  MlpBackward(mlp, params.data(), input.data(), d_out.data(), ws, d_params.data(), nullptr,
+              ParamGradWrite::kOverwrite);
+  for (float g : d_params) EXPECT_EQ(g, 0.0f);
+}
+
 TEST(MlpTest, RejectsBatchAboveMax) {
   const Mlp mlp(MlpShape{.input_dim = 2, .hidden_dims = {3}, .output_dim = 1});
   std::vector<float> params(mlp.parameter_count(), 0.0f), input(10, 0.0f);
