@@ -5,6 +5,8 @@
 //   m = β1·m + (1 − β1)·g
 //   v = β2·v + (1 − β2)·g²
 //   p -= (lr / bc1) · m / (sqrt(v) / sqrt(bc2) + ε),  bc_i = 1 − β_i^t
+// (the division by sqrt(bc2) is a multiplication by its reciprocal here: one rounding apart,
+// one division fewer; see adam.cc).
 // One fused loop over the buffer per step; the moments are allocated once, Step allocates
 // nothing.
 
