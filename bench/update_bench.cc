@@ -1,8 +1,10 @@
 // One SAC gradient update (forward, backward, Adam on policy and both critics, Polyak on both
 // targets), graph-driven through metapg/rl's Learner, against the same update written in
 // LibTorch (float, autograd, torch::optim::Adam, in-place Polyak) in the same process. Also
-// two learners side by side on two threads. Figures are updates/s, achieved GFLOP/s of the
-// update's matrix products, and that against the single-thread dnnl_sgemm peak measured first.
+// two learners side by side on two threads, and the update against its own matrix products
+// replayed alone. Figures are updates/s, achieved GFLOP/s of the update's matrix products
+// (nominal: counted without the row packing of MlpBackward), and that against the
+// single-thread dnnl_sgemm peak measured first.
 //
 //   OMP_NUM_THREADS=1 build-rl/bench/update_bench --benchmark_min_time=1 \
 //       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
@@ -10,6 +12,8 @@
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -107,6 +111,60 @@ void BenchOurs(benchmark::State& state, const Preset& p, double peak) {
   }
   if (diverged > 0) state.SkipWithError("an update diverged");
   SetCounters(state, p, peak, /*per_thread_rate=*/state.threads() == 1);
+}
+
+// The graph-driven update against its own matrix products alone, interleaved in one loop so
+// that load from other processes hits both alike: one update, then the Gemm calls that update
+// made (recorded once, with their packed sizes) replayed on scratch buffers. products/update
+// is the share of the update's time that its products would take by themselves; the rest is
+// the interpreter, the element-wise kernels, Adam and Polyak.
+void BenchOursAgainstProducts(benchmark::State& state, const Preset& p) {
+  UseOneThreadInThisThread();
+  LearnerOptions o;
+  o.batch = p.batch;
+  o.agent.hidden = {p.hidden, p.hidden};
+  Rng rng(1);
+  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, o, rng);
+  const Batches b(p, 2);
+  StreamNoise noise(3);
+  auto update = [&](int k) {
+    return learner.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise);
+  };
+  std::vector<GemmCall> calls;
+  for (int k = 0; k < Batches::kCount; ++k) update(k);  // past the first calls' set-up
+  {
+    GemmRecorder recorder;
+    update(0);
+    calls = recorder.calls();
+  }
+  size_t largest = 0;
+  for (const GemmCall& c : calls) {
+    const size_t a = static_cast<size_t>(c.transpose_a ? c.k : c.m) * c.lda;
+    const size_t b_size = static_cast<size_t>(c.transpose_b ? c.n : c.k) * c.ldb;
+    largest = std::max({largest, a, b_size, static_cast<size_t>(c.m) * c.ldc});
+  }
+  std::vector<float> sa(largest, 0.01f), sb(largest, 0.02f), sc(largest, 0.0f);
+  using Clock = std::chrono::steady_clock;
+  double update_s = 0.0, products_s = 0.0;
+  int i = 0, diverged = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    diverged += update(i++ % Batches::kCount).diverged;
+    const auto t1 = Clock::now();
+    for (const GemmCall& c : calls) {
+      Gemm(c.transpose_a, c.transpose_b, c.m, c.n, c.k, 1.0f, sa.data(), c.lda, sb.data(), c.ldb,
+           c.beta, sc.data(), c.ldc);
+    }
+    const auto t2 = Clock::now();
+    update_s += std::chrono::duration<double>(t1 - t0).count();
+    products_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  if (diverged > 0) state.SkipWithError("an update diverged");
+  const double n = static_cast<double>(state.iterations());
+  state.counters["update_us"] = 1e6 * update_s / n;
+  state.counters["products_us"] = 1e6 * products_s / n;
+  state.counters["products/update"] = products_s / update_s;
+  state.counters["gemm_calls"] = static_cast<double>(calls.size());
 }
 
 torch::Tensor FlatParams(const Mlp& mlp, Rng& rng) {
@@ -210,6 +268,9 @@ int Main(int argc, char** argv) {
     })->UseRealTime();
     benchmark::RegisterBenchmark(Name(p, "libtorch").c_str(), [p, peak](benchmark::State& s) {
       BenchTorch(s, p, peak);
+    })->UseRealTime();
+    benchmark::RegisterBenchmark(Name(p, "ours_vs_products").c_str(), [p](benchmark::State& s) {
+      BenchOursAgainstProducts(s, p);
     })->UseRealTime();
     benchmark::RegisterBenchmark(Name(p, "ours_2threads").c_str(),
                                  [p, peak](benchmark::State& s) { BenchOurs(s, p, peak); })

@@ -6,10 +6,25 @@
 #include "metapg/core/check.h"
 
 namespace metapg {
+namespace {
+
+thread_local std::vector<GemmCall>* recording = nullptr;
+
+}  // namespace
+
+GemmRecorder::GemmRecorder() {
+  METAPG_CHECK(recording == nullptr) << "GemmRecorders do not nest";
+  recording = &calls_;
+}
+
+GemmRecorder::~GemmRecorder() { recording = nullptr; }
 
 void Gemm(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha, const float* a,
           int lda, const float* b, int ldb, float beta, float* c, int ldc) {
   METAPG_CHECK(m >= 0 && n >= 0 && k >= 0) << "m=" << m << " n=" << n << " k=" << k;
+  if (recording != nullptr) {
+    recording->push_back({transpose_a, transpose_b, m, n, k, lda, ldb, ldc, beta});
+  }
   if (m == 0 || n == 0) return;
   if (k == 0) {
     // oneDNN rejects some degenerate shapes; the product is empty, so only beta applies.

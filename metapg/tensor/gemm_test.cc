@@ -97,6 +97,29 @@ TEST(GemmTest, EmptyInnerDimensionOnlyScalesC) {
   EXPECT_EQ(c, (std::vector<float>{0.5f, 1.0f, 1.5f, 2.0f}));
 }
 
+TEST(GemmTest, RecorderKeepsTheShapesOfCallsWhileAlive) {
+  std::vector<float> a(12, 1.0f), b(12, 1.0f), c(16, 0.0f);
+  Gemm(false, false, 2, 2, 2, 1.0f, a.data(), 2, b.data(), 2, 0.0f, c.data(), 2);  // not recorded
+  std::vector<GemmCall> calls;
+  {
+    GemmRecorder recorder;
+    Gemm(true, false, 3, 4, 2, 1.0f, a.data(), 3, b.data(), 4, 1.0f, c.data(), 4);
+    Gemm(false, true, 2, 3, 4, 1.0f, a.data(), 4, b.data(), 4, 0.0f, c.data(), 3);
+    calls = recorder.calls();
+  }
+  ASSERT_EQ(calls.size(), 2u);
+  EXPECT_TRUE(calls[0].transpose_a);
+  EXPECT_FALSE(calls[0].transpose_b);
+  EXPECT_EQ(calls[0].m, 3);
+  EXPECT_EQ(calls[0].n, 4);
+  EXPECT_EQ(calls[0].k, 2);
+  EXPECT_EQ(calls[0].beta, 1.0f);
+  EXPECT_TRUE(calls[1].transpose_b);
+  EXPECT_EQ(calls[1].ldc, 3);
+  GemmRecorder again;  // the first one is gone, so this one may start
+  EXPECT_TRUE(again.calls().empty());
+}
+
 TEST(GemmTest, WorksAfterUseOneThreadInThisThread) {
   UseOneThreadInThisThread();
   Rng rng(5);
