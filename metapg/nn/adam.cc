@@ -32,7 +32,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) uint32_t AdamLoop(
     // torch divides by sqrt(bc2) here: (v.sqrt() / sqrt(bc2)).add_(ε). The loop is bound by
     // the divider (a square root and two divisions per entry, ~2 cycles an entry on
     // AVX-512), so this multiplies by the reciprocal instead: at most one rounding away from
-    // torch's denominator, one division fewer (Adam 160 -> 110 µs an update, Cartpole sizes).
+    // torch's denominator, one division fewer (Adam ~160 -> ~125 µs an update at Cartpole sizes,
+    // perf).
     const float denom = std::sqrt(vi) * inv_sqrt_bc2 + eps;
     const float pi = p[i] + neg_step * (mi / denom);  // p.addcdiv_(m, denom, −lr / bc1)
     p[i] = pi;

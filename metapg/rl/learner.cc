@@ -12,9 +12,9 @@ namespace {
 
 // Sum of squares in double: finite exactly when every entry is (a float squared cannot
 // overflow a double), so one pass gives both the norm and the finiteness check.
-// 32 independent partial sums (four AVX-512 registers of doubles) keep the adds pipelined:
-// with 8 (one register) the loop waited on the add latency, 36 µs for a Cartpole-size update's
-// 203k gradients against ~10 µs now (perf, update_bench).
+// 32 independent partial sums (four AVX-512 registers of doubles) keep the adds pipelined;
+// with 8 (one register) each add waited on the last (perf, update_bench at Cartpole sizes:
+// 2.4% -> 1.8% of the update).
 __attribute__((target_clones("avx512f", "avx2", "default"))) double SumOfSquares(
     std::span<const float> v) {
   constexpr size_t kLanes = 32;
