@@ -4,18 +4,21 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
 #include "metapg/env/quiet_mujoco_warnings.h"
 #include "metapg/fitness/candidate.h"
 #include "metapg/fitness/result_json.h"
+#include "metapg/fitness/training_eta.h"
 #include "metapg/fitness/training_settings.h"
 #include "metapg/graph/graph_file.h"
 #include "metapg/graph/warm_start.h"
@@ -36,27 +39,33 @@ struct TrainArgs {
 // Live progress from the training threads: one line per finished episode of any seed.
 class Progress {
  public:
-  Progress(int seeds, int episodes) : total_(static_cast<int64_t>(seeds) * episodes) {}
+  Progress(int seeds, int episodes, int threads) : eta_(seeds, episodes, threads) {}
 
   void Episode(uint64_t seed, const EpisodeRecord& e, int episodes) {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++done_;
     const double elapsed = Seconds();
     const int64_t updates_before = last_updates_[seed];
+    const int64_t steps_before = last_steps_[seed];
+    // an episode learns when most of its steps made an update (the one in which the warm-up
+    // ends makes only a few, at the warm-up's pace).
+    eta_.EpisodeFinished(seed, elapsed,
+                         2 * (e.updates - updates_before) >= e.env_steps - steps_before);
     last_updates_[seed] = e.updates;
+    last_steps_[seed] = e.env_steps;
     total_updates_ += e.updates - updates_before;
     // the rate counts from the episode in which learning started, not through the warm-up
     if (learning_since_ < 0 && total_updates_ > 0) learning_since_ = previous_elapsed_;
     previous_elapsed_ = elapsed;
     const double learning_seconds = learning_since_ < 0 ? 0.0 : elapsed - learning_since_;
-    const double eta = done_ > 0 ? elapsed * (total_ - done_) / done_ : 0.0;
+    const double eta = eta_.SecondsLeft(elapsed);
+    const std::string eta_text = eta < 0 ? "?" : std::to_string(std::lround(eta)) + "s";
     std::printf(
         "seed %llu  episode %d/%d  steps %lld  return %.1f  L_pi %.3g  L_Q %.3g  "
-        "entropy %.2f  updates/s %.0f  elapsed %.0fs  ETA %.0fs\n",
+        "entropy %.2f  updates/s %.0f  elapsed %.0fs  ETA %s\n",
         static_cast<unsigned long long>(seed), e.episode + 1, episodes,
         static_cast<long long>(e.env_steps), e.episode_return, e.policy_loss, e.critic_loss,
         e.policy_entropy, learning_seconds > 0 ? total_updates_ / learning_seconds : 0.0, elapsed,
-        eta);
+        eta_text.c_str());
     std::fflush(stdout);
   }
 
@@ -66,12 +75,12 @@ class Progress {
   }
   std::mutex mutex_;
   const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  int64_t total_;
-  int64_t done_ = 0;
+  TrainingEta eta_;
   int64_t total_updates_ = 0;
   double learning_since_ = -1.0;
   double previous_elapsed_ = 0.0;
   std::map<uint64_t, int64_t> last_updates_;
+  std::map<uint64_t, int64_t> last_steps_;
 };
 
 double Mean(const std::vector<double>& v) {
@@ -144,7 +153,8 @@ void Run(const TrainArgs& args) {
   for (const SettingInfo& s : TrainingSettings()) {
     std::printf("  %-24s %s\n", std::string(s.key).c_str(), GetSetting(options, s.key).c_str());
   }
-  Progress progress(static_cast<int>(options.seeds.size()), options.train.training_episodes);
+  Progress progress(static_cast<int>(options.seeds.size()), options.train.training_episodes,
+                    SeedThreads(options, options.seeds.size()));
   const CandidateResult result = EvaluateCandidate(
       graph, options,
       [&](uint64_t seed, const EpisodeRecord& e, int n) { progress.Episode(seed, e, n); });

@@ -7,15 +7,18 @@
 #include <thread>
 
 namespace metapg {
+int SeedThreads(const CandidateOptions& options, size_t seeds) {
+  const int hardware = std::max(1u, std::thread::hardware_concurrency());
+  return std::min<int>(options.threads > 0 ? options.threads : hardware, static_cast<int>(seeds));
+}
+
 namespace {
 
 // Trains seeds [begin, end) of the options on up to `threads` threads; results by index.
 void RunSeeds(const Graph& graph, const CandidateOptions& options, size_t begin, size_t end,
               const EpisodeCallback& on_episode, std::vector<SeedOutcome>& out) {
   const ReturnBounds bounds = FindEnv(options.train.env).spec.return_bounds;
-  const int hardware = std::max(1u, std::thread::hardware_concurrency());
-  const int threads = std::min<int>(options.threads > 0 ? options.threads : hardware,
-                                    static_cast<int>(end - begin));
+  const int threads = SeedThreads(options, end - begin);
   std::atomic<size_t> next{begin};
   std::vector<std::exception_ptr> errors(threads);
   auto work = [&](int worker) {

@@ -42,6 +42,10 @@ struct CandidateResult {
 CandidateResult EvaluateCandidate(const Graph& graph, const CandidateOptions& options,
                                   const EpisodeCallback& on_episode = nullptr);
 
+// How many threads EvaluateCandidate trains `seeds` seeds on: options.threads (0: one per
+// core), at most one per seed.
+int SeedThreads(const CandidateOptions& options, size_t seeds);
+
 std::string ToString(CandidateStatus status);
 std::string ToString(SeedStatus status);
 
