@@ -178,6 +178,8 @@ void Evolution::SaveGeneration(int repeat, int generation,
 
 void Evolution::Run() {
   start_ = Now();
+  const JobCounts at_start = store_.CountJobs();
+  finished_at_start_ = at_start.done + at_start.failed;
   std::vector<Individual> candidates;
   for (int r = 0; r < config_.evolution.repeats; ++r) {
     std::vector<Individual> final_population = RunRepeat(r);
@@ -253,22 +255,54 @@ void Evolution::Report(const std::string& stage, const std::vector<Individual>& 
     progress_.front_size = static_cast<int>(front.size());
     progress_.hypervolume = Hypervolume(front_points, {0.0, 0.0});
   }
-  if (generation_seconds_ > 0) {
-    const int remaining_generations =
-        (progress_.repeats - progress_.repeat - 1) * (progress_.generations + 1) +
-        (progress_.generations - progress_.generation);
-    progress_.eta_seconds = remaining_generations * generation_seconds_;
-  }
   if (!population.empty()) {  // once per generation: this reads every evaluation
     int diverged = 0, failed = 0;
-    for (const EvaluationRecord& e : store_.AllEvaluations(EvaluationPhase::kTrain)) {
+    const std::vector<EvaluationRecord> evaluations =
+        store_.AllEvaluations(EvaluationPhase::kTrain);
+    for (const EvaluationRecord& e : evaluations) {
       diverged += e.status == EvaluationStatus::kDiverged;
       failed += e.status == EvaluationStatus::kFailed;
     }
     progress_.diverged = diverged;
     progress_.failed = failed;
+    train_evaluations_ = static_cast<int>(evaluations.size());
   }
+  if (stage == "validation" && validation_start_ < 0) {
+    validation_start_ = Now();
+    finished_at_validation_ = progress_.jobs.done + progress_.jobs.failed;
+  }
+  progress_.eta_seconds = EstimateSecondsLeft();
   if (on_progress_) on_progress_(progress_);
+}
+
+double Evolution::EstimateSecondsLeft() const {
+  if (progress_.stage == "done") return 0.0;
+  const double now = Now();
+  const int finished = progress_.jobs.done + progress_.jobs.failed;
+  const double jobs_per_second =
+      now > start_ ? (finished - finished_at_start_) / (now - start_) : 0.0;
+  // a validation job trains every validation seed; a training job at most every training seed
+  const double validation_cost = static_cast<double>(config_.evolution.validation_seeds.size()) /
+                                 std::max<size_t>(1, config_.training.seeds.size());
+  if (progress_.stage == "validation") {
+    const int left = progress_.jobs.queued + progress_.jobs.running;
+    const double seconds = now - validation_start_;
+    const int done = finished - finished_at_validation_;
+    const double rate =
+        done > 0 && seconds > 0 ? done / seconds : jobs_per_second / validation_cost;
+    return rate > 0 ? left / rate : -1.0;
+  }
+  if (generation_seconds_ <= 0 || jobs_per_second <= 0) return -1.0;
+  const int units = progress_.repeats * (progress_.generations + 1);
+  const int left = (progress_.repeats - progress_.repeat - 1) * (progress_.generations + 1) +
+                   (progress_.generations - progress_.generation);
+  // validation checks the final populations, or every distinct algorithm ("all"), whose
+  // number grows with the generations made: extrapolated from those so far.
+  const double validation_jobs =
+      1.0 + (config_.evolution.validate == "all"
+                 ? train_evaluations_ * static_cast<double>(units) / std::max(1, units - left)
+                 : static_cast<double>(config_.evolution.population) * progress_.repeats);
+  return left * generation_seconds_ + validation_jobs * validation_cost / jobs_per_second;
 }
 
 }  // namespace metapg

@@ -37,7 +37,7 @@ struct EvolutionProgress {
   int front_size = 0;        // first front of the current population (training fitness)
   double hypervolume = 0.0;  // of that front, reference (0, 0)
   double elapsed_seconds = 0.0;
-  double eta_seconds = -1.0;  // unknown until a generation has finished
+  double eta_seconds = -1.0;  // to the end of the run; negative until there is a pace
 };
 
 struct ParetoEntry {
@@ -69,6 +69,11 @@ class Evolution {
     std::string hash;  // empty when invalid
   };
 
+  // Seconds to the end of the run from the pace of the jobs so far: the generations left at
+  // the last generation's duration, then meta-validation (its expected job count, at the
+  // job rate measured so far, scaled by validation seeds over training seeds); in validation,
+  // the jobs left at the validation rate. Negative while unknown.
+  double EstimateSecondsLeft() const;
   Individual Register(const Graph& graph);
   Individual Load(int64_t graph_id);
   Objectives FitnessOf(const Individual& individual);
@@ -91,6 +96,12 @@ class Evolution {
   EvolutionProgress progress_;
   double start_ = 0.0;
   double generation_seconds_ = -1.0;
+  // For the ETA (EstimateSecondsLeft): jobs finished before this process started, when
+  // validation started and how many had finished then, training evaluations so far.
+  int finished_at_start_ = 0;
+  double validation_start_ = -1.0;
+  int finished_at_validation_ = 0;
+  int train_evaluations_ = 0;
 };
 
 }  // namespace metapg

@@ -92,6 +92,36 @@ TEST(EvolutionTest, RunsAlgorithmOneAndValidatesTheFinalPopulation) {
   EXPECT_EQ(jobs.queued + jobs.running, 0);
 }
 
+TEST(EvolutionTest, TheEtaCoversValidationAndEndsAtZero) {
+  const ExperimentConfig config = TinyConfig();
+  auto store = ExperimentStore::Open(TempStore("eta"));
+  InProcessRunner runner(config);
+  std::vector<EvolutionProgress> reports;
+  Evolution evolution(config, *store, runner,
+                      [&](const EvolutionProgress& p) { reports.push_back(p); });
+  evolution.Run();
+  ASSERT_FALSE(reports.empty());
+  // after the last generation, meta-validation is still ahead: the estimate must say so.
+  const EvolutionProgress* last_generation = nullptr;
+  for (const EvolutionProgress& p : reports) {
+    if (p.stage == "generation" && p.generation == config.evolution.generations) {
+      last_generation = &p;
+    }
+  }
+  ASSERT_NE(last_generation, nullptr);
+  EXPECT_GT(last_generation->eta_seconds, 0.0);
+  // during validation, with jobs left, it is known once a job rate is.
+  bool validation_with_jobs_left = false;
+  for (const EvolutionProgress& p : reports) {
+    if (p.stage != "validation" || p.jobs.queued + p.jobs.running == 0) continue;
+    validation_with_jobs_left = true;
+    EXPECT_GT(p.eta_seconds, 0.0);
+  }
+  EXPECT_TRUE(validation_with_jobs_left);
+  EXPECT_EQ(reports.back().stage, "done");
+  EXPECT_EQ(reports.back().eta_seconds, 0.0);
+}
+
 TEST(EvolutionTest, SameConfigGivesTheSameResults) {
   const ExperimentConfig config = TinyConfig();
   auto a = ExperimentStore::Open(TempStore("a"));
