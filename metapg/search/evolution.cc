@@ -135,7 +135,8 @@ std::vector<Evolution::Individual> Evolution::RunRepeat(int repeat) {
     SaveGeneration(repeat, 0, population, offspring);
   }
   for (int t = first_generation; t <= config_.evolution.generations; ++t) {
-    const double generation_start = Now();
+    const double generation_start = generation_start_ = Now();
+    generation_running_ = true;
     progress_.stage = "generation";
     progress_.generation = t;
     population = Survivors(population, offspring, StreamSeed(config_, repeat, t, "select"));
@@ -145,6 +146,7 @@ std::vector<Evolution::Individual> Evolution::RunRepeat(int repeat) {
     Evaluate(offspring, EvaluationPhase::kTrain);
     SaveGeneration(repeat, t, population, offspring);
     generation_seconds_ = Now() - generation_start;
+    generation_running_ = false;
     Report("generation", population);
   }
   // the final population: survivors of the last P ∪ Q
@@ -288,21 +290,26 @@ double Evolution::EstimateSecondsLeft() const {
     const int left = progress_.jobs.queued + progress_.jobs.running;
     const double seconds = now - validation_start_;
     const int done = finished - finished_at_validation_;
+    // the first few jobs give a noisy rate: until then, the training rate scaled
+    constexpr int kJobsForARate = 3;
     const double rate =
-        done > 0 && seconds > 0 ? done / seconds : jobs_per_second / validation_cost;
+        done >= kJobsForARate && seconds > 0 ? done / seconds : jobs_per_second / validation_cost;
     return rate > 0 ? left / rate : -1.0;
   }
   if (generation_seconds_ <= 0 || jobs_per_second <= 0) return -1.0;
   const int units = progress_.repeats * (progress_.generations + 1);
+  // generations still to run, the one running now included.
   const int left = (progress_.repeats - progress_.repeat - 1) * (progress_.generations + 1) +
-                   (progress_.generations - progress_.generation);
+                   (progress_.generations - progress_.generation) + (generation_running_ ? 1 : 0);
   // validation checks the final populations, or every distinct algorithm ("all"), whose
   // number grows with the generations made: extrapolated from those so far.
   const double validation_jobs =
       1.0 + (config_.evolution.validate == "all"
                  ? train_evaluations_ * static_cast<double>(units) / std::max(1, units - left)
                  : static_cast<double>(config_.evolution.population) * progress_.repeats);
-  return left * generation_seconds_ + validation_jobs * validation_cost / jobs_per_second;
+  const double generations_left = std::max(
+      0.0, left * generation_seconds_ - (generation_running_ ? now - generation_start_ : 0.0));
+  return generations_left + validation_jobs * validation_cost / jobs_per_second;
 }
 
 }  // namespace metapg

@@ -96,6 +96,8 @@ class Evolution {
   EvolutionProgress progress_;
   double start_ = 0.0;
   double generation_seconds_ = -1.0;
+  double generation_start_ = 0.0;
+  bool generation_running_ = false;  // its offspring are being evaluated
   // For the ETA (EstimateSecondsLeft): jobs finished before this process started, when
   // validation started and how many had finished then, training evaluations so far.
   int finished_at_start_ = 0;
