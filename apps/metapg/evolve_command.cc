@@ -34,18 +34,29 @@ struct EvolveArgs {
   bool resume = false;
 };
 
+// " (41% 7%)": how far each running job's training is, as its worker last reported.
+std::string RunningProgress(const std::vector<double>& fractions) {
+  if (fractions.empty()) return "";
+  std::string out = " (";
+  for (size_t i = 0; i < fractions.size(); ++i) {
+    if (i > 0) out += " ";
+    out += std::to_string(static_cast<int>(100 * fractions[i])) + "%";
+  }
+  return out + ")";
+}
+
 std::string StatusLine(const EvolutionProgress& p) {
-  char line[512];
+  char line[640];
   const std::string eta =
       p.eta_seconds < 0 ? "?" : std::to_string(static_cast<int>(p.eta_seconds)) + "s";
   std::snprintf(line, sizeof line,
-                "[%s] repeat %d/%d  generation %d/%d  evaluations done %d, running %d, queued %d, "
-                "failed %d  children %d (cache hits %d, invalid %d)  diverged %d  front %d  "
+                "[%s] repeat %d/%d  generation %d/%d  evaluations done %d, running %d%s, queued "
+                "%d, failed %d  children %d (cache hits %d, invalid %d)  diverged %d  front %d  "
                 "hypervolume %.4f  elapsed %ds  ETA %s",
                 p.stage.c_str(), p.repeat + 1, p.repeats, p.generation, p.generations, p.jobs.done,
-                p.jobs.running, p.jobs.queued, p.jobs.failed, p.children, p.cache_hits, p.invalid,
-                p.diverged, p.front_size, p.hypervolume, static_cast<int>(p.elapsed_seconds),
-                eta.c_str());
+                p.jobs.running, RunningProgress(p.running_progress).c_str(), p.jobs.queued,
+                p.jobs.failed, p.children, p.cache_hits, p.invalid, p.diverged, p.front_size,
+                p.hypervolume, static_cast<int>(p.elapsed_seconds), eta.c_str());
   return line;
 }
 

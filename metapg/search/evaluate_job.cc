@@ -1,6 +1,7 @@
 #include "metapg/search/evaluate_job.h"
 
 #include <algorithm>
+#include <mutex>
 
 #include "metapg/core/rng.h"
 #include "metapg/fitness/result_json.h"
@@ -50,11 +51,23 @@ EvaluationRecord RecordOf(const CandidateResult& result, const CandidateOptions&
 }
 
 EvaluationRecord EvaluateJob(const ExperimentConfig& config, const Job& job,
-                             const std::string& graph_json, int threads) {
+                             const std::string& graph_json, int threads,
+                             const std::function<void(double)>& on_progress) {
   const Graph graph = GraphFromJson(graph_json, "job " + std::to_string(job.id));
   CandidateOptions options = PhaseOptions(config, job.phase);
   options.threads = std::max(1, threads);
-  const CandidateResult result = EvaluateCandidate(graph, options);
+  const double total_episodes =
+      static_cast<double>(options.seeds.size()) * options.train.training_episodes;
+  std::mutex mutex;
+  int64_t episodes = 0;
+  EpisodeCallback on_episode = nullptr;
+  if (on_progress && total_episodes > 0) {
+    on_episode = [&](uint64_t, const EpisodeRecord&, int) {
+      std::lock_guard lock(mutex);
+      on_progress(static_cast<double>(++episodes) / total_episodes);
+    };
+  }
+  const CandidateResult result = EvaluateCandidate(graph, options, on_episode);
   // the record describes the experiment, not how many threads happened to run it
   options.threads = 1;
   return RecordOf(result, options, job.functional_hash, job.phase);

@@ -4,6 +4,7 @@
 // meta-training, S_valid for meta-validation) with the experiment's training settings, and
 // turn the result into the store's evaluation record.
 
+#include <functional>
 #include <string>
 
 #include "metapg/config/experiment_config.h"
@@ -23,7 +24,10 @@ EvaluationRecord RecordOf(const CandidateResult& result, const CandidateOptions&
 // Trains and scores; never throws for a numerical blow-up (that is a diverged result).
 // `threads` trains that many of the job's seeds side by side; the result is the same for any
 // count (EvaluateCandidate's guarantee), so a worker may use cores that sit idle.
+// `on_progress`, if given, is called after every training episode of any seed with the
+// fraction of the job's training episodes done (from the training threads, one at a time).
 EvaluationRecord EvaluateJob(const ExperimentConfig& config, const Job& job,
-                             const std::string& graph_json, int threads = 1);
+                             const std::string& graph_json, int threads = 1,
+                             const std::function<void(double)>& on_progress = nullptr);
 
 }  // namespace metapg

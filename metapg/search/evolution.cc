@@ -243,6 +243,7 @@ std::vector<ParetoEntry> Evolution::Results() {
 void Evolution::Report(const std::string& stage, const std::vector<Individual>& population) {
   progress_.stage = stage;
   progress_.jobs = store_.CountJobs();
+  progress_.running_progress = store_.RunningJobProgress();
   progress_.elapsed_seconds = Now() - start_;
   if (!population.empty()) {
     const std::vector<Objectives> fitness = FitnessOf(population);

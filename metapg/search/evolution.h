@@ -29,13 +29,14 @@ struct EvolutionProgress {
   int repeat = 0, repeats = 0;
   int generation = 0, generations = 0;
   JobCounts jobs;
-  int children = 0;          // children made so far
-  int cache_hits = 0;        // children whose functional hash was already known
-  int invalid = 0;           // children whose gradients are unusable (never trained)
-  int diverged = 0;          // evaluations whose every seed diverged
-  int failed = 0;            // evaluations that failed after every attempt
-  int front_size = 0;        // first front of the current population (training fitness)
-  double hypervolume = 0.0;  // of that front, reference (0, 0)
+  std::vector<double> running_progress;  // per running job, the fraction of its training done
+  int children = 0;                      // children made so far
+  int cache_hits = 0;                    // children whose functional hash was already known
+  int invalid = 0;                       // children whose gradients are unusable (never trained)
+  int diverged = 0;                      // evaluations whose every seed diverged
+  int failed = 0;                        // evaluations that failed after every attempt
+  int front_size = 0;                    // first front of the current population (training fitness)
+  double hypervolume = 0.0;              // of that front, reference (0, 0)
   double elapsed_seconds = 0.0;
   double eta_seconds = -1.0;  // to the end of the run; negative until there is a pace
 };

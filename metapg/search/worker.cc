@@ -9,7 +9,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
-#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -56,14 +55,15 @@ void RunWorker(const std::string& store_path, const std::string& name) {
                           ? config.workers.count
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // the heartbeat renews the lease of whatever job the loop holds
-  std::mutex mutex;
+  // and records how far its training is, for the coordinator's status line.
   std::atomic<int64_t> current{0};
+  std::atomic<double> progress{-1.0};
   std::thread heartbeat([&] {
     std::unique_ptr<ExperimentStore> own = ExperimentStore::Open(store_path);
     for (;;) {
       std::this_thread::sleep_for(std::chrono::duration<double>(config.workers.lease_seconds / 4));
       const int64_t job = current.load();
-      if (job != 0) own->RenewLease(job, name, config.workers.lease_seconds);
+      if (job != 0) own->RenewLease(job, name, config.workers.lease_seconds, progress.load());
     }
   });
   heartbeat.detach();
@@ -73,6 +73,7 @@ void RunWorker(const std::string& store_path, const std::string& name) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       continue;
     }
+    progress = -1.0;
     current = job->id;
     try {
       MaybeInjectFault(*job);
@@ -81,7 +82,8 @@ void RunWorker(const std::string& store_path, const std::string& name) {
       const JobCounts counts = store->CountJobs();
       const int threads = counts.queued == 0 ? 1 + std::max(0, workers - counts.running) : 1;
       const EvaluationRecord record =
-          EvaluateJob(config, *job, store->GraphJson(job->graph_id), threads);
+          EvaluateJob(config, *job, store->GraphJson(job->graph_id), threads,
+                      [&](double fraction) { progress = fraction; });
       store->CompleteJob(job->id, name, record);
     } catch (const std::bad_alloc&) {
       store->FailJob(

@@ -1,5 +1,6 @@
 #include "metapg/store/experiment_store.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -43,6 +44,7 @@ CREATE TABLE jobs(
   lease_owner TEXT,
   lease_expiry REAL,
   last_error TEXT NOT NULL DEFAULT '',
+  progress REAL NOT NULL DEFAULT 0,
   UNIQUE (functional_hash, phase));
 CREATE INDEX jobs_by_state ON jobs(state, id);
 CREATE TABLE generations(
@@ -205,7 +207,15 @@ void ExperimentStore::CreateOrCheckSchema() {
     return;
   }
   sqlite::Statement version = db_.Prepare("SELECT value FROM meta WHERE key = 'schema_version'");
-  const std::string found = version.Step() ? version.ColumnText(0) : "(none)";
+  std::string found = version.Step() ? version.ColumnText(0) : "(none)";
+  version.Reset();
+  if (found == "1") {
+    // version 2 added jobs.progress; nothing else changed, so a version-1 store (an
+    // experiment started by an older metapg) is upgraded in place, in this transaction.
+    db_.Exec("ALTER TABLE jobs ADD COLUMN progress REAL NOT NULL DEFAULT 0");
+    db_.Exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+    found = "2";
+  }
   if (found != std::to_string(kSchemaVersion)) {
     throw InputError("store " + db_.path() + " has schema version " + found +
                      ", this metapg reads schema version " + std::to_string(kSchemaVersion));
@@ -346,7 +356,7 @@ std::optional<Job> ExperimentStore::ClaimJob(std::string_view worker, double lea
   job.lease_owner = std::string(worker);
   job.lease_expiry = clock_() + lease_seconds;
   db_.Prepare(
-         "UPDATE jobs SET state = 'running', lease_owner = ?, lease_expiry = ? "
+         "UPDATE jobs SET state = 'running', lease_owner = ?, lease_expiry = ?, progress = 0 "
          "WHERE id = ? AND state = 'queued'")
       .Bind(1, worker)
       .Bind(2, job.lease_expiry)
@@ -357,17 +367,20 @@ std::optional<Job> ExperimentStore::ClaimJob(std::string_view worker, double lea
   return job;
 }
 
-bool ExperimentStore::RenewLease(int64_t job_id, std::string_view worker, double lease_seconds) {
+bool ExperimentStore::RenewLease(int64_t job_id, std::string_view worker, double lease_seconds,
+                                 double progress) {
   std::lock_guard lock(mutex_);
   sqlite::Transaction txn(db_);
   const double now = clock_();
   db_.Prepare(
-         "UPDATE jobs SET lease_expiry = ? WHERE id = ? AND state = 'running' "
-         "AND lease_owner = ? AND lease_expiry >= ?")
+         "UPDATE jobs SET lease_expiry = ?, progress = CASE WHEN ? >= 0 THEN ? ELSE progress END "
+         "WHERE id = ? AND state = 'running' AND lease_owner = ? AND lease_expiry >= ?")
       .Bind(1, now + lease_seconds)
-      .Bind(2, job_id)
-      .Bind(3, worker)
-      .Bind(4, now)
+      .Bind(2, progress)
+      .Bind(3, std::clamp(progress, 0.0, 1.0))
+      .Bind(4, job_id)
+      .Bind(5, worker)
+      .Bind(6, now)
       .Run();
   const bool renewed = db_.Changes() == 1;
   txn.Commit();
@@ -481,6 +494,15 @@ std::vector<Job> ExperimentStore::JobsLeasedBy(std::string_view worker) {
   std::vector<Job> jobs;
   while (stmt.Step()) jobs.push_back(ReadJob(stmt));
   return jobs;
+}
+
+std::vector<double> ExperimentStore::RunningJobProgress() {
+  std::lock_guard lock(mutex_);
+  sqlite::Statement stmt =
+      db_.Prepare("SELECT progress FROM jobs WHERE state = 'running' ORDER BY id");
+  std::vector<double> out;
+  while (stmt.Step()) out.push_back(stmt.ColumnDouble(0));
+  return out;
 }
 
 JobCounts ExperimentStore::CountJobs() {

@@ -62,7 +62,8 @@ class ExperimentStore {
  public:
   // Seconds; must be comparable across the processes sharing a store.
   using Clock = std::function<double()>;
-  static constexpr int kSchemaVersion = 1;
+  // 2: jobs.progress. Opening a version-1 store upgrades it in place.
+  static constexpr int kSchemaVersion = 2;
 
   // Opens or creates the store at `path`. A file that cannot be opened or is not a SQLite
   // database, or a store of another schema version, is an InputError naming the file.
@@ -98,9 +99,13 @@ class ExperimentStore {
   // Atomically claims the oldest queued job (lowest id) for `worker`, leased until
   // now + lease_seconds; nullopt if none is queued. Two claims never return the same job.
   std::optional<Job> ClaimJob(std::string_view worker, double lease_seconds);
-  // Heartbeat: extends the lease to now + lease_seconds. Returns false (and changes
-  // nothing) when `worker` no longer holds an unexpired lease on the job.
-  bool RenewLease(int64_t job_id, std::string_view worker, double lease_seconds);
+  // Heartbeat: extends the lease to now + lease_seconds and, when progress >= 0, records how
+  // far the job is (a fraction, clamped to [0, 1]; a claim resets it to 0). Returns false (and
+  // changes nothing) when `worker` no longer holds an unexpired lease on the job.
+  bool RenewLease(int64_t job_id, std::string_view worker, double lease_seconds,
+                  double progress = -1.0);
+  // The recorded progress of each running job, in job order.
+  std::vector<double> RunningJobProgress();
   // In one transaction: inserts the evaluation and marks the job done, only if the job is
   // still running under an unexpired lease of `worker`; returns whether it committed. A
   // worker whose lease expired or was taken away writes nothing. The record's hash and

@@ -137,6 +137,25 @@ TEST_F(ExperimentStoreTest, ClaimTakesOldestAndSetsLease) {
   EXPECT_EQ(store_->ClaimJob("w4", 30), std::nullopt);
 }
 
+TEST_F(ExperimentStoreTest, HeartbeatsRecordProgressAndAClaimStartsItAtZero) {
+  store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, Graph(1));
+  store_->EnqueueJob(Hash(2), EvaluationPhase::kTrain, Graph(2));
+  std::optional<Job> a = store_->ClaimJob("w1", 10);
+  std::optional<Job> b = store_->ClaimJob("w2", 10);
+  EXPECT_EQ(store_->RunningJobProgress(), (std::vector<double>{0.0, 0.0}));
+  EXPECT_TRUE(store_->RenewLease(a->id, "w1", 10, 0.25));
+  EXPECT_TRUE(store_->RenewLease(b->id, "w2", 10, 1.5));  // clamped
+  EXPECT_EQ(store_->RunningJobProgress(), (std::vector<double>{0.25, 1.0}));
+  EXPECT_TRUE(store_->RenewLease(a->id, "w1", 10));        // no progress given: unchanged
+  EXPECT_FALSE(store_->RenewLease(a->id, "w2", 10, 0.9));  // not the owner: unchanged
+  EXPECT_EQ(store_->RunningJobProgress(), (std::vector<double>{0.25, 1.0}));
+  // a job that goes back to the queue and is claimed again starts from zero.
+  store_->FailJob(a->id, "w1", "worker died", 3);
+  EXPECT_EQ(store_->RunningJobProgress(), (std::vector<double>{1.0}));
+  ASSERT_TRUE(store_->ClaimJob("w3", 10).has_value());
+  EXPECT_EQ(store_->RunningJobProgress(), (std::vector<double>{0.0, 1.0}));
+}
+
 TEST_F(ExperimentStoreTest, CompleteNeedsTheCurrentLease) {
   store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, Graph(1));
   std::optional<Job> job = store_->ClaimJob("w1", 10);
@@ -288,6 +307,29 @@ TEST(ExperimentStoreOpenTest, OtherSchemaVersionIsInputErrorNamingFileAndVersion
     EXPECT_NE(message.find(std::to_string(ExperimentStore::kSchemaVersion)), std::string::npos)
         << message;
   }
+}
+
+TEST(ExperimentStoreOpenTest, AVersionOneStoreIsUpgradedKeepingItsJobs) {
+  TempDirForTest dir;
+  const std::string path = dir.File("v1.db");
+  {
+    std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
+    const int64_t graph = store->PutGraph("{}", "00000000000000aa", true, "");
+    store->EnqueueJob("00000000000000aa", EvaluationPhase::kTrain, graph);
+  }
+  {
+    // what a version-1 store looks like: no progress column.
+    sqlite::Database db = sqlite::Database::Open(path);
+    db.Exec("ALTER TABLE jobs DROP COLUMN progress");
+    db.Exec("UPDATE meta SET value = '1' WHERE key = 'schema_version'");
+  }
+  std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
+  EXPECT_EQ(store->GetMeta("schema_version"), std::to_string(ExperimentStore::kSchemaVersion));
+  EXPECT_EQ(store->CountJobs().queued, 1);
+  std::optional<Job> job = store->ClaimJob("w1", 10);
+  ASSERT_TRUE(job.has_value());
+  EXPECT_TRUE(store->RenewLease(job->id, "w1", 10, 0.5));
+  EXPECT_EQ(store->RunningJobProgress(), (std::vector<double>{0.5}));
 }
 
 TEST(ExperimentStoreOpenTest, NonDatabaseFileIsInputErrorNamingIt) {
