@@ -142,8 +142,9 @@ void MlpForward(const Mlp& mlp, const float* params, const float* input, int bat
 
 namespace {
 
-// The backward products over `batch` rows whose layer inputs are ws.layer_inputs_. The input
-// gradient goes to d_input with the given beta (1: accumulate, 0: overwrite).
+// The backward products over `batch` rows; layer_inputs[l] is what layer l multiplied in the
+// forward, for those rows. The input gradient goes to d_input with the given beta
+// (1: accumulate, 0: overwrite).
 void BackwardOverRows(const Mlp& mlp, const float* params, const float* d_output, int batch,
                       const std::vector<const float*>& layer_inputs, std::vector<Matrix>& d_pre_ws,
                       float* d_params, bool overwrite_params, float* d_input, float d_input_beta) {
