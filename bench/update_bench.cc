@@ -61,6 +61,14 @@ double UpdateFlops(const Preset& p) {
   return forward + policy_backward + critic_through_action + critic_train;
 }
 
+// Table 3's learner with the preset's batch and hidden sizes.
+LearnerOptions OptionsFor(const Preset& p) {
+  LearnerOptions o;
+  o.batch = p.batch;
+  o.agent.hidden = {p.hidden, p.hidden};
+  return o;
+}
+
 // A few fixed random minibatches, cycled (the update's cost does not depend on the values).
 struct Batches {
   static constexpr int kCount = 8;
@@ -94,11 +102,8 @@ void SetCounters(benchmark::State& state, const Preset& p, double peak, bool per
 // benchmark thread owns its learner and sets oneDNN to one thread for itself.
 void BenchOurs(benchmark::State& state, const Preset& p, double peak) {
   UseOneThreadInThisThread();
-  LearnerOptions o;
-  o.batch = p.batch;
-  o.agent.hidden = {p.hidden, p.hidden};
   Rng rng(DeriveSeed({1, static_cast<uint64_t>(state.thread_index())}));
-  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, o, rng);
+  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p), rng);
   const Batches b(p, 2 + state.thread_index());
   StreamNoise noise(3 + state.thread_index());
   int i = 0, diverged = 0;
@@ -120,11 +125,8 @@ void BenchOurs(benchmark::State& state, const Preset& p, double peak) {
 // the interpreter, the element-wise kernels, Adam and Polyak.
 void BenchOursAgainstProducts(benchmark::State& state, const Preset& p) {
   UseOneThreadInThisThread();
-  LearnerOptions o;
-  o.batch = p.batch;
-  o.agent.hidden = {p.hidden, p.hidden};
   Rng rng(1);
-  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, o, rng);
+  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p), rng);
   const Batches b(p, 2);
   StreamNoise noise(3);
   auto update = [&](int k) {

@@ -1,2 +1,2 @@
-metapg_library(metapg_core SOURCES rng.cc DEPS)
-metapg_test(metapg_core_test SOURCES rng_test.cc DEPS metapg_core)
+metapg_library(metapg_core SOURCES rng.cc cores.cc DEPS)
+metapg_test(metapg_core_test SOURCES rng_test.cc cores_test.cc DEPS metapg_core)

@@ -6,10 +6,12 @@
 #include <exception>
 #include <thread>
 
+#include "metapg/core/cores.h"
+
 namespace metapg {
+
 int SeedThreads(const CandidateOptions& options, size_t seeds) {
-  const int hardware = std::max(1u, std::thread::hardware_concurrency());
-  return std::min<int>(options.threads > 0 ? options.threads : hardware, static_cast<int>(seeds));
+  return std::min<int>(CountOrCores(options.threads), static_cast<int>(seeds));
 }
 
 namespace {

@@ -98,6 +98,14 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
       }
     }
     reaches_[pass] = needs_[pass][outputs[pass]];
+    // a source writes its network's gradient buffer: 0 policy, 1 Q1, 2 Q2.
+    grad_buffer_[pass].assign(n, -1);
+    for (int i = kNumInputs; i < n; ++i) {
+      const Node& node = graph_.node(i);
+      if (!IsSource(node, pass)) continue;
+      grad_buffer_[pass][i] =
+          pass == kPolicyPass ? 0 : (node.inputs[0] == static_cast<int>(Op::kQ1) ? 1 : 2);
+    }
   }
   binding_.policy = &policy_;
   binding_.critic = &critic_;
@@ -131,8 +139,8 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
   // The first network application to reach a gradient buffer overwrites it; a buffer no
   // application reaches is zeroed here (saves clearing ~0.8 MB per update at paper sizes).
   bool written[3] = {false, false, false};
-  Backward(kPolicyPass, params, grads, written);
-  Backward(kCriticPass, params, grads, written);
+  Backward(kPolicyPass, grads, written);
+  Backward(kCriticPass, grads, written);
   if (!written[0]) std::memset(grads.policy, 0, policy_.parameter_count() * sizeof(float));
   if (!written[1]) std::memset(grads.q1, 0, critic_.parameter_count() * sizeof(float));
   if (!written[2]) std::memset(grads.q2, 0, critic_.parameter_count() * sizeof(float));
@@ -140,8 +148,7 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
           values_[graph_.critic_loss_index()].data.data()[0]};
 }
 
-void LossProgram::Backward(int pass, const NetworkParams& params, const ParamGrads& grads,
-                           bool written[3]) {
+void LossProgram::Backward(int pass, const ParamGrads& grads, bool written[3]) {
   if (!reaches_[pass]) return;
   const int n = graph_.size();
   for (int i = 0; i < n; ++i) {
@@ -151,17 +158,11 @@ void LossProgram::Backward(int pass, const NetworkParams& params, const ParamGra
   }
   const int output = pass == kPolicyPass ? graph_.policy_loss_index() : graph_.critic_loss_index();
   values_[output].grad.data()[0] = 1.0f;
+  float* const buffers[3] = {grads.policy, grads.q1, grads.q2};
   for (int i = output; i >= kNumInputs; --i) {
     if (!needs_[pass][i]) continue;
     const Node& node = graph_.node(i);
-    // which gradient buffer (0 policy, 1 Q1, 2 Q2) this node's network writes, if any.
-    int buffer = -1;
-    if (pass == kPolicyPass && node.op == Op::kActionDist) buffer = 0;
-    if (pass == kCriticPass && node.op == Op::kQValue) {
-      if (node.inputs[0] == static_cast<int>(Op::kQ1)) buffer = 1;
-      if (node.inputs[0] == static_cast<int>(Op::kQ2)) buffer = 2;
-    }
-    float* const buffers[3] = {grads.policy, grads.q1, grads.q2};
+    const int buffer = grad_buffer_[pass][i];
     OpContext context{values_[i],
                       operands_[i],
                       node.inputs,

@@ -73,7 +73,7 @@ class LossProgram {
  private:
   // Runs one pass's reverse sweep; written[b] says whether gradient buffer b (policy, Q1,
   // Q2) already holds this Run's values, and is updated.
-  void Backward(int pass, const NetworkParams& params, const ParamGrads& grads, bool written[3]);
+  void Backward(int pass, const ParamGrads& grads, bool written[3]);
 
   Graph graph_;
   const Mlp& policy_;
@@ -84,6 +84,7 @@ class LossProgram {
   std::vector<uint64_t> sample_keys_;                  // per node (samples only)
   std::vector<bool> needs_[2];                         // per pass: node takes an adjoint
   std::vector<std::array<bool, 4>> operand_needs_[2];  // per pass, node and operand slot
+  std::vector<int> grad_buffer_[2];  // per pass and node: the gradient buffer it writes, or -1
   bool reaches_[2] = {false, false};
   NetworkBinding binding_;
 };

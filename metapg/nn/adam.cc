@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "metapg/core/check.h"
+#include "metapg/nn/polyak.h"
 
 namespace metapg {
 namespace {
@@ -30,16 +31,16 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) uint32_t AdamLoop(
     m[i] = mi;
     v[i] = vi;
     // torch divides by sqrt(bc2) here: (v.sqrt() / sqrt(bc2)).add_(ε). The loop is bound by
-    // the divider (a square root and two divisions per entry, ~2 cycles an entry on
-    // AVX-512), so this multiplies by the reciprocal instead: at most one rounding away from
-    // torch's denominator, one division fewer (Adam ~160 -> ~125 µs an update at Cartpole sizes,
-    // perf).
+    // the divider unit (square roots and divisions share it, ~2 cycles an entry on AVX-512
+    // with torch's two divisions), so this multiplies by the reciprocal instead: at most one
+    // rounding away from torch's denominator, one division fewer (Adam ~160 -> ~125 µs an
+    // update at Cartpole sizes, perf).
     const float denom = std::sqrt(vi) * inv_sqrt_bc2 + eps;
     const float pi = p[i] + neg_step * (mi / denom);  // p.addcdiv_(m, denom, −lr / bc1)
     p[i] = pi;
-    // PolyakUpdate's arithmetic, while p[i] is in a register (the compiler unswitches the
-    // loop on target).
-    if (target != nullptr) target[i] = keep * target[i] + tau * pi;
+    // the Polyak update while p[i] is in a register (the compiler unswitches the loop on
+    // target).
+    if (target != nullptr) target[i] = PolyakMix(target[i], pi, keep, tau);
     uint32_t bits;
     std::memcpy(&bits, &pi, sizeof(bits));
     non_finite |= (bits & kExponentMask) == kExponentMask;

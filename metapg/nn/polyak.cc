@@ -11,7 +11,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void PolyakUpdate(c
   const float keep = 1.0f - tau;
   const float* __restrict x = online;
   float* __restrict y = target;
-  for (size_t i = 0; i < n; ++i) y[i] = keep * y[i] + tau * x[i];
+  for (size_t i = 0; i < n; ++i) y[i] = PolyakMix(y[i], x[i], keep, tau);
 }
 
 }  // namespace metapg

@@ -7,6 +7,13 @@
 
 namespace metapg {
 
+// One parameter's update, the single definition of the arithmetic (PolyakUpdate and the
+// fused step in adam.cc use it; both files are compiled without FMA contraction, so the two
+// agree bit for bit). keep is 1 − τ.
+inline float PolyakMix(float target, float online, float keep, float tau) {
+  return keep * target + tau * online;
+}
+
 // online and target hold n parameters each; they must not overlap.
 void PolyakUpdate(const float* online, float* target, size_t n, float tau);
 

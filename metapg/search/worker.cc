@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "metapg/config/experiment_config.h"
+#include "metapg/core/cores.h"
 #include "metapg/core/error.h"
 #include "metapg/env/quiet_mujoco_warnings.h"
 #include "metapg/search/evaluate_job.h"
@@ -51,9 +52,7 @@ void RunWorker(const std::string& store_path, const std::string& name) {
     const rlimit limit{bytes, bytes};
     setrlimit(RLIMIT_AS, &limit);
   }
-  const int workers = config.workers.count > 0
-                          ? config.workers.count
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int workers = CountOrCores(config.workers.count);
   // the heartbeat renews the lease of whatever job the loop holds
   // and records how far its training is, for the coordinator's status line.
   std::atomic<int64_t> current{0};

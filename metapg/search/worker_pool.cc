@@ -8,6 +8,7 @@
 #include <cstring>
 #include <thread>
 
+#include "metapg/core/cores.h"
 #include "metapg/core/error.h"
 
 namespace metapg {
@@ -37,9 +38,7 @@ std::string CurrentExecutable() {
 WorkerPool::WorkerPool(const ExperimentConfig& config, std::string executable,
                        std::string store_path)
     : config_(config), executable_(std::move(executable)), store_path_(std::move(store_path)) {
-  int count = config.workers.count;
-  if (count <= 0) count = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  workers_.resize(count);
+  workers_.resize(CountOrCores(config.workers.count));
 }
 
 WorkerPool::~WorkerPool() {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <thread>
 
@@ -28,21 +29,6 @@ void FillQueue(const std::string& path) {
   }
 }
 
-// Claims and completes until the queue is empty; returns the ids it claimed.
-std::vector<int64_t> Work(const std::string& path, const std::string& worker) {
-  auto store = ExperimentStore::Open(path);
-  std::vector<int64_t> claimed;
-  while (std::optional<Job> job = store->ClaimJob(worker, 600)) {
-    claimed.push_back(job->id);
-    EvaluationRecord record;
-    record.functional_hash = job->functional_hash;
-    record.phase = job->phase;
-    record.result_json = "{\"worker\":\"" + worker + "\"}";
-    METAPG_CHECK(store->CompleteJob(job->id, worker, record)) << "lost job " << job->id;
-  }
-  return claimed;
-}
-
 // Every job was claimed exactly once, and the store agrees.
 void ExpectEachJobOnce(const std::string& path, const std::vector<int64_t>& claimed) {
   std::map<int64_t, int> times;
@@ -54,18 +40,35 @@ void ExpectEachJobOnce(const std::string& path, const std::vector<int64_t>& clai
   EXPECT_EQ(store->AllEvaluations(EvaluationPhase::kTrain).size(), static_cast<size_t>(kJobs));
 }
 
-TEST(StoreConcurrencyTest, ThreadsNeverClaimTheSameJob) {
-  TempDirForTest dir;
-  const std::string path = dir.File("run.db");
-  FillQueue(path);
-  constexpr int kThreads = 4;
-  std::vector<std::vector<int64_t>> claimed(kThreads);
-  std::vector<std::string> errors(kThreads);
+// Claims and completes until the queue is empty; returns the ids it claimed.
+std::vector<int64_t> Work(ExperimentStore& store, const std::string& worker) {
+  std::vector<int64_t> claimed;
+  while (std::optional<Job> job = store.ClaimJob(worker, 600)) {
+    claimed.push_back(job->id);
+    EvaluationRecord record;
+    record.functional_hash = job->functional_hash;
+    record.phase = job->phase;
+    record.result_json = "{\"worker\":\"" + worker + "\"}";
+    METAPG_CHECK(store.CompleteJob(job->id, worker, record)) << "lost job " << job->id;
+  }
+  return claimed;
+}
+
+// The same on a connection of its own.
+std::vector<int64_t> Work(const std::string& path, const std::string& worker) {
+  return Work(*ExperimentStore::Open(path), worker);
+}
+
+// Runs `work(t)` on n threads; every job claimed exactly once, and no thread failed.
+void ExpectThreadsClaimEachJobOnce(const std::string& path, int n,
+                                   const std::function<std::vector<int64_t>(int)>& work) {
+  std::vector<std::vector<int64_t>> claimed(n);
+  std::vector<std::string> errors(n);
   std::vector<std::thread> threads;
-  for (int t = 0; t < kThreads; ++t) {
+  for (int t = 0; t < n; ++t) {
     threads.emplace_back([&, t] {
       try {
-        claimed[t] = Work(path, "thread" + std::to_string(t));
+        claimed[t] = work(t);
       } catch (const std::exception& e) {
         errors[t] = e.what();
       }
@@ -78,34 +81,22 @@ TEST(StoreConcurrencyTest, ThreadsNeverClaimTheSameJob) {
   ExpectEachJobOnce(path, all);
 }
 
+TEST(StoreConcurrencyTest, ThreadsNeverClaimTheSameJob) {
+  TempDirForTest dir;
+  const std::string path = dir.File("run.db");
+  FillQueue(path);
+  ExpectThreadsClaimEachJobOnce(path, 4, [&](int t) {
+    return Work(path, "thread" + std::to_string(t));  // a connection per thread
+  });
+}
+
 TEST(StoreConcurrencyTest, SharedStoreObjectIsThreadSafe) {
   TempDirForTest dir;
   const std::string path = dir.File("run.db");
   FillQueue(path);
   auto store = ExperimentStore::Open(path);
-  std::vector<std::vector<int64_t>> claimed(3);
-  std::vector<std::string> errors(3);
-  std::vector<std::thread> threads;
-  for (int t = 0; t < 3; ++t) {
-    threads.emplace_back([&, t] {
-      try {
-        const std::string worker = "t" + std::to_string(t);
-        while (std::optional<Job> job = store->ClaimJob(worker, 600)) {
-          claimed[t].push_back(job->id);
-          EvaluationRecord record;
-          record.functional_hash = job->functional_hash;
-          if (!store->CompleteJob(job->id, worker, record)) errors[t] = "lost a job";
-        }
-      } catch (const std::exception& e) {
-        errors[t] = e.what();
-      }
-    });
-  }
-  for (std::thread& thread : threads) thread.join();
-  for (const std::string& error : errors) EXPECT_EQ(error, "");
-  std::vector<int64_t> all;
-  for (const auto& ids : claimed) all.insert(all.end(), ids.begin(), ids.end());
-  ExpectEachJobOnce(path, all);
+  ExpectThreadsClaimEachJobOnce(path, 3,
+                                [&](int t) { return Work(*store, "t" + std::to_string(t)); });
 }
 
 TEST(StoreConcurrencyTest, ProcessesNeverClaimTheSameJob) {
