@@ -44,14 +44,9 @@ class Progress {
   void Episode(uint64_t seed, const EpisodeRecord& e, int episodes) {
     std::lock_guard<std::mutex> lock(mutex_);
     const double elapsed = Seconds();
+    eta_.EpisodeFinished(seed, elapsed, e.env_steps, e.updates);
     const int64_t updates_before = last_updates_[seed];
-    const int64_t steps_before = last_steps_[seed];
-    // an episode learns when most of its steps made an update (the one in which the warm-up
-    // ends makes only a few, at the warm-up's pace).
-    eta_.EpisodeFinished(seed, elapsed,
-                         2 * (e.updates - updates_before) >= e.env_steps - steps_before);
     last_updates_[seed] = e.updates;
-    last_steps_[seed] = e.env_steps;
     total_updates_ += e.updates - updates_before;
     // the rate counts from the episode in which learning started, not through the warm-up
     if (learning_since_ < 0 && total_updates_ > 0) learning_since_ = previous_elapsed_;
@@ -80,7 +75,6 @@ class Progress {
   double learning_since_ = -1.0;
   double previous_elapsed_ = 0.0;
   std::map<uint64_t, int64_t> last_updates_;
-  std::map<uint64_t, int64_t> last_steps_;
 };
 
 double Mean(const std::vector<double>& v) {

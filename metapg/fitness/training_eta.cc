@@ -24,7 +24,8 @@ TrainingEta::TrainingEta(int seeds, int episodes_per_seed, int threads)
   free_since_.assign(threads_, 0.0);
 }
 
-void TrainingEta::EpisodeFinished(uint64_t seed, double seconds, bool learning) {
+void TrainingEta::EpisodeFinished(uint64_t seed, double seconds, int64_t env_steps,
+                                  int64_t updates) {
   auto [it, is_new] = clocks_.try_emplace(seed);
   SeedClock& clock = it->second;
   if (is_new) {
@@ -35,6 +36,9 @@ void TrainingEta::EpisodeFinished(uint64_t seed, double seconds, bool learning) 
       free_since_.erase(earliest);
     }
   }
+  const bool learning = 2 * (updates - clock.updates) >= env_steps - clock.env_steps;
+  clock.env_steps = env_steps;
+  clock.updates = updates;
   if (learning && warm_up_episodes_ < 0) warm_up_episodes_ = clock.done;
   Blend(learning ? clock.learning_duration : clock.warm_up_duration, seconds - clock.last_end);
   clock.last_end = seconds;

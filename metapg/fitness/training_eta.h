@@ -19,9 +19,11 @@ class TrainingEta {
  public:
   TrainingEta(int seeds, int episodes_per_seed, int threads);
 
-  // An episode of `seed` ended at `seconds` after the start; `learning` says whether it made
-  // gradient updates.
-  void EpisodeFinished(uint64_t seed, double seconds, bool learning);
+  // An episode of `seed` ended at `seconds` after the start, with the seed's environment
+  // steps and gradient updates so far (EpisodeRecord's totals). An episode counts as learning
+  // when most of its steps made an update: the one in which the warm-up ends makes only a
+  // few, at the warm-up's pace.
+  void EpisodeFinished(uint64_t seed, double seconds, int64_t env_steps, int64_t updates);
 
   // Seconds from `now` until the last seed's last training episode; negative until a learning
   // episode has been timed (before that the learning pace is unknown).
@@ -33,6 +35,8 @@ class TrainingEta {
     double last_end = 0.0;          // when its last episode ended (or the seed started)
     double learning_duration = -1;  // moving averages of its episodes' durations
     double warm_up_duration = -1;
+    int64_t env_steps = 0;  // totals after its last episode
+    int64_t updates = 0;
   };
   // Average over the seeds that have one; negative if none has.
   double MeanPace(double SeedClock::*pace) const;
