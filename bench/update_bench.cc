@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -25,6 +26,8 @@
 #include "metapg/loss/torch_sac_reference.h"
 #include "metapg/rl/learner.h"
 #include "metapg/tensor/gemm.h"
+#include "metapg/tensor/precision.h"
+#include "metapg/tensor/product_engine.h"
 
 namespace metapg {
 namespace {
@@ -61,11 +64,14 @@ double UpdateFlops(const Preset& p) {
   return forward + policy_backward + critic_through_action + critic_train;
 }
 
+constexpr Precision kPrecisions[] = {Precision::kF32, Precision::kBf16x3, Precision::kBf16};
+
 // Table 3's learner with the preset's batch and hidden sizes.
-LearnerOptions OptionsFor(const Preset& p) {
+LearnerOptions OptionsFor(const Preset& p, Precision precision) {
   LearnerOptions o;
   o.batch = p.batch;
   o.agent.hidden = {p.hidden, p.hidden};
+  o.precision = precision;
   return o;
 }
 
@@ -100,10 +106,10 @@ void SetCounters(benchmark::State& state, const Preset& p, double peak, bool per
 
 // The graph-driven update (SAC warm start padded to 60 nodes, as evolution runs it). Each
 // benchmark thread owns its learner and sets oneDNN to one thread for itself.
-void BenchOurs(benchmark::State& state, const Preset& p, double peak) {
+void BenchOurs(benchmark::State& state, const Preset& p, Precision precision, double peak) {
   UseOneThreadInThisThread();
   Rng rng(DeriveSeed({1, static_cast<uint64_t>(state.thread_index())}));
-  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p), rng);
+  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng);
   const Batches b(p, 2 + state.thread_index());
   StreamNoise noise(3 + state.thread_index());
   int i = 0, diverged = 0;
@@ -123,10 +129,12 @@ void BenchOurs(benchmark::State& state, const Preset& p, double peak) {
 // made (recorded once, with their packed sizes) replayed on scratch buffers. products/update
 // is the share of the update's time that its products would take by themselves; the rest is
 // the interpreter, the element-wise kernels, Adam and Polyak.
-void BenchOursAgainstProducts(benchmark::State& state, const Preset& p) {
+void BenchOursAgainstProducts(benchmark::State& state, const Preset& p, Precision precision) {
   UseOneThreadInThisThread();
   Rng rng(1);
-  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p), rng);
+  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng);
+  // the replayed products run as the update's do: on an engine of the same precision.
+  ProductEngine replay_engine(precision);
   const Batches b(p, 2);
   StreamNoise noise(3);
   auto update = [&](int k) {
@@ -153,6 +161,7 @@ void BenchOursAgainstProducts(benchmark::State& state, const Preset& p) {
     const auto t0 = Clock::now();
     diverged += update(i++ % Batches::kCount).diverged;
     const auto t1 = Clock::now();
+    const ScopedProductEngine use(precision == Precision::kF32 ? nullptr : &replay_engine);
     for (const GemmCall& c : calls) {
       Gemm(c.transpose_a, c.transpose_b, c.m, c.n, c.k, 1.0f, sa.data(), c.lda, sb.data(), c.ldb,
            c.beta, sc.data(), c.ldc);
@@ -259,25 +268,124 @@ std::string Name(const Preset& p, const char* who) {
   return std::string("SacUpdate/") + p.name + "/" + who;
 }
 
+std::string Name(const Preset& p, const char* who, Precision precision) {
+  return Name(p, who) + "/" + ToString(precision);
+}
+
+// Per distinct product shape of one update at the paper's sizes: microseconds on dnnl_sgemm
+// and on the matrix engine in each reduced precision (forced there, whatever
+// UsesMatrixEngine says), interleaved round by round, median of the rounds. This is the
+// measurement behind UsesMatrixEngine's rule.
+void PrintShapeTable(const Preset& p) {
+  Rng rng(1);
+  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, Precision::kF32), rng);
+  const Batches b(p, 2);
+  StreamNoise noise(3);
+  std::vector<GemmCall> calls;
+  {
+    GemmRecorder recorder;
+    learner.Update(b.s[0].data(), b.a[0].data(), b.r[0].data(), b.s1[0].data(), noise);
+    calls = recorder.calls();
+  }
+  struct Shape {
+    GemmCall call;
+    int count = 0;
+  };
+  std::vector<Shape> shapes;
+  for (const GemmCall& c : calls) {
+    auto same = [&](const Shape& s) {
+      return s.call.m == c.m && s.call.n == c.n && s.call.k == c.k &&
+             s.call.transpose_a == c.transpose_a && s.call.transpose_b == c.transpose_b &&
+             (s.call.beta == 0.0f) == (c.beta == 0.0f);
+    };
+    auto it = std::find_if(shapes.begin(), shapes.end(), same);
+    if (it == shapes.end()) {
+      shapes.push_back({c, 1});
+    } else {
+      ++it->count;
+    }
+  }
+  const bool amx = PrecisionUnsupportedReason(Precision::kBf16).empty();
+  std::printf("\n%s: the update's products by shape (µs each, median of 15 rounds)\n", p.name);
+  std::printf("%5s %5s %5s %3s %3s %4s %5s %9s %9s %9s %8s\n", "m", "n", "k", "tA", "tB", "beta",
+              "calls", "f32", "bf16x3", "bf16", "engine");
+  ProductEngine bf16x3(amx ? Precision::kBf16x3 : Precision::kF32);
+  ProductEngine bf16(amx ? Precision::kBf16 : Precision::kF32);
+  for (const Shape& s : shapes) {
+    const GemmCall& c = s.call;
+    const size_t a_size = static_cast<size_t>(c.transpose_a ? c.k : c.m) * c.lda;
+    const size_t b_size = static_cast<size_t>(c.transpose_b ? c.n : c.k) * c.ldb;
+    std::vector<float> a(a_size, 0.01f), bm(b_size, 0.02f), out(static_cast<size_t>(c.m) * c.ldc);
+    auto time_one = [&](ProductEngine* engine) {
+      constexpr int kReps = 200;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int r = 0; r < kReps; ++r) {
+        if (engine == nullptr) {
+          Gemm(c.transpose_a, c.transpose_b, c.m, c.n, c.k, 1.0f, a.data(), c.lda, bm.data(), c.ldb,
+               c.beta, out.data(), c.ldc);
+        } else {
+          engine->Multiply(c.transpose_a, c.transpose_b, c.m, c.n, c.k, a.data(), c.lda, bm.data(),
+                           c.ldb, c.beta, out.data(), c.ldc);
+        }
+      }
+      return 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+             kReps;
+    };
+    std::vector<double> f32, x3, b16;
+    for (int round = 0; round < 15; ++round) {
+      f32.push_back(time_one(nullptr));
+      if (amx && c.k > 0) {
+        x3.push_back(time_one(&bf16x3));
+        b16.push_back(time_one(&bf16));
+      }
+    }
+    auto median = [](std::vector<double> v) {
+      if (v.empty()) return 0.0;
+      std::sort(v.begin(), v.end());
+      return v[v.size() / 2];
+    };
+    std::printf("%5d %5d %5d %3d %3d %4.0f %5d %9.2f %9.2f %9.2f %8s\n", c.m, c.n, c.k,
+                c.transpose_a, c.transpose_b, c.beta, s.count, median(f32), median(x3), median(b16),
+                bf16.UsesMatrixEngine(c.m, c.n, c.k, 1.0f) ? "AMX" : "sgemm");
+  }
+}
+
 int Main(int argc, char** argv) {
   UseOneThreadInThisThread();
   torch::set_num_threads(1);
   const double peak = bench::MeasureSgemmPeakGflops();
   std::printf("single-thread sgemm peak (1024^3, best of 10): %.1f GFLOP/s\n", peak);
+  // the reduced precisions run where the matrix engine is; elsewhere they are refused.
+  std::vector<Precision> precisions;
+  for (Precision precision : kPrecisions) {
+    if (PrecisionUnsupportedReason(precision).empty()) {
+      precisions.push_back(precision);
+    } else {
+      std::printf("%s: skipped, %s\n", ToString(precision).c_str(),
+                  PrecisionUnsupportedReason(precision).c_str());
+    }
+  }
   for (const Preset& p : kPresets) {
-    benchmark::RegisterBenchmark(Name(p, "ours").c_str(), [p, peak](benchmark::State& s) {
-      BenchOurs(s, p, peak);
-    })->UseRealTime();
+    for (Precision precision : precisions) {
+      benchmark::RegisterBenchmark(Name(p, "ours", precision).c_str(), [p, precision,
+                                                                        peak](benchmark::State& s) {
+        BenchOurs(s, p, precision, peak);
+      })->UseRealTime();
+    }
     benchmark::RegisterBenchmark(Name(p, "libtorch").c_str(), [p, peak](benchmark::State& s) {
       BenchTorch(s, p, peak);
     })->UseRealTime();
-    benchmark::RegisterBenchmark(Name(p, "ours_vs_products").c_str(), [p](benchmark::State& s) {
-      BenchOursAgainstProducts(s, p);
-    })->UseRealTime();
-    benchmark::RegisterBenchmark(Name(p, "ours_2threads").c_str(),
-                                 [p, peak](benchmark::State& s) { BenchOurs(s, p, peak); })
-        ->Threads(2)
-        ->UseRealTime();
+    for (Precision precision : precisions) {
+      benchmark::RegisterBenchmark(
+          Name(p, "ours_vs_products", precision).c_str(),
+          [p, precision](benchmark::State& s) { BenchOursAgainstProducts(s, p, precision); })
+          ->UseRealTime();
+      benchmark::RegisterBenchmark(
+          Name(p, "ours_2threads", precision).c_str(),
+          [p, precision, peak](benchmark::State& s) { BenchOurs(s, p, precision, peak); })
+          ->Threads(2)
+          ->UseRealTime();
+    }
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
@@ -290,16 +398,26 @@ int Main(int argc, char** argv) {
     const auto it = r.find(name);
     return it == r.end() ? 0.0 : it->second;
   };
-  std::printf("\n%-13s %10s %7s %8s %10s %8s %12s %7s\n", "preset", "ours up/s", "GFLOP/s",
-              "of peak", "torch up/s", "ours/tch", "2 thr up/s", "scaling");
+  std::printf("\n%-13s %-7s %10s %7s %8s %8s %10s %8s %12s %7s\n", "preset", "prec", "ours up/s",
+              "GFLOP/s", "of peak", "vs f32", "torch up/s", "ours/tch", "2 thr up/s", "scaling");
   for (const Preset& p : kPresets) {
-    const double ours = rate(Name(p, "ours")), torch_rate = rate(Name(p, "libtorch"));
-    const double two = rate(Name(p, "ours_2threads"));
-    if (ours == 0.0) continue;
-    const double gflops = ours * UpdateFlops(p) * 1e-9;
-    std::printf("%-13s %10.0f %7.1f %7.0f%% %10.0f %7.2fx %12.0f %6.2fx\n", p.name, ours, gflops,
-                100.0 * gflops / peak, torch_rate, torch_rate > 0 ? ours / torch_rate : 0.0, two,
-                two / ours);
+    const double f32 = rate(Name(p, "ours", Precision::kF32));
+    const double torch_rate = rate(Name(p, "libtorch"));
+    for (Precision precision : precisions) {
+      const double ours = rate(Name(p, "ours", precision));
+      const double two = rate(Name(p, "ours_2threads", precision));
+      if (ours == 0.0) continue;
+      const double gflops = ours * UpdateFlops(p) * 1e-9;
+      std::printf("%-13s %-7s %10.0f %7.1f %7.0f%% %7.2fx %10.0f %7.2fx %12.0f %6.2fx\n", p.name,
+                  ToString(precision).c_str(), ours, gflops, 100.0 * gflops / peak,
+                  f32 > 0 ? ours / f32 : 0.0, torch_rate, torch_rate > 0 ? ours / torch_rate : 0.0,
+                  two, two / ours);
+    }
+  }
+  if (std::getenv("UPDATE_BENCH_SHAPES") != nullptr) {
+    for (const Preset& p : kPresets) {
+      if (p.hidden == 256) PrintShapeTable(p);
+    }
   }
   return 0;
 }

@@ -206,7 +206,7 @@ std::map<std::string, FieldType, std::less<>> ProbeTrainingTypes() {
     } else if (Accepts(s.key, "0.5")) {
       t = FieldType::kFloat;
     } else if (!Accepts(s.key, "1")) {
-      throw InternalError("training setting '" + std::string(s.key) + "' has no known type");
+      t = FieldType::kString;  // takes none of the typed forms: a name, like "bf16"
     }
     types.emplace(std::string(s.key), t);
   }
@@ -316,6 +316,8 @@ std::string TrainingTomlLiteral(std::string_view key, const std::string& text) {
       for (char c : text) out += c == ',' ? std::string(", ") : std::string(1, c);
       return out + "]";
     }
+    case FieldType::kString:
+      return "\"" + text + "\"";  // the names these keys take need no escaping
     default:
       return text;  // integers and booleans are written as toml writes them
   }

@@ -6,6 +6,7 @@
 
 #include "metapg/core/error.h"
 #include "metapg/env/registry.h"
+#include "metapg/tensor/precision.h"
 
 namespace metapg {
 namespace {
@@ -173,6 +174,20 @@ std::vector<Setting> BuildSettings() {
         o.early_stop.threshold = ParseDouble("early_stop.threshold", v, 0, 1);
       },
       [](auto& o) { return Num(o.early_stop.threshold); });
+  add(
+      "engine.precision",
+      "matrix products of the update: f32, bf16x3 (3 bf16 passes, near f32) or bf16 (AMX)",
+      [](auto& o, auto v) {
+        Precision p;
+        try {
+          p = ParsePrecision(v);
+        } catch (const InputError&) {
+          Bad("engine.precision", v, "f32, bf16x3 or bf16");
+        }
+        RequirePrecisionSupported(p);  // fail at start, with the reason, on a CPU without AMX
+        o.train.learner.precision = p;
+      },
+      [](auto& o) { return ToString(o.train.learner.precision); });
   add(
       "kappa", "κ of the stability adjustment mean − κ·std (Eq. 3: 1)",
       [](auto& o, auto v) { o.kappa = ParseDouble("kappa", v, 0, 100); },

@@ -62,6 +62,9 @@ Learner::Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerO
       program_(graph, agent_.policy(), agent_.critic(), Dims{options.batch, obs_dim, action_dim}),
       scaled_rewards_(options.batch, 1) {
   METAPG_CHECK(options.batch > 0) << "batch " << options.batch;
+  if (options.precision != Precision::kF32) {
+    engine_ = std::make_unique<ProductEngine>(options.precision);
+  }
 }
 
 NetworkParams Learner::Params() const {
@@ -73,6 +76,7 @@ NetworkParams Learner::Params() const {
 UpdateResult Learner::Update(const float* states, const float* actions, const float* rewards,
                              const float* next_states, NoiseSource& noise) {
   const FlushDenormals flush_denormals;
+  const ScopedProductEngine matrix_engine(engine_.get());
   float* scaled = scaled_rewards_.data();
   for (int i = 0; i < options_.batch; ++i) scaled[i] = options_.reward_scale * rewards[i];
   const std::span<float> gp = agent_.gradients(Network::kPolicy);

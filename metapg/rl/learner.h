@@ -7,6 +7,7 @@
 // parameter after the step is reported too. Update allocates nothing after construction.
 
 #include <cstdint>
+#include <memory>
 #include <string_view>
 
 #include "metapg/graph/graph.h"
@@ -14,6 +15,8 @@
 #include "metapg/loss/noise_source.h"
 #include "metapg/nn/agent.h"
 #include "metapg/tensor/matrix.h"
+#include "metapg/tensor/precision.h"
+#include "metapg/tensor/product_engine.h"
 
 namespace metapg {
 
@@ -22,6 +25,9 @@ struct LearnerOptions {
   float discount = 0.99f;     // γ
   float reward_scale = 5.0f;  // App. F; multiplies r_t where the graph reads it
   AgentOptions agent;
+  // How the update's wide matrix products run (metapg/tensor/precision.h); acting,
+  // evaluation and the functional hash are float32 whatever this says.
+  Precision precision = Precision::kF32;
 };
 
 struct UpdateResult {
@@ -40,7 +46,7 @@ struct UpdateResult {
 class Learner {
  public:
   // Initializes the agent from rng (Agent's order) and compiles the graph; throws GraphError
-  // for an invalid graph.
+  // for an invalid graph, InputError for a precision this CPU cannot run.
   Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerOptions& options, Rng& rng);
 
   Learner(const Learner&) = delete;
@@ -61,6 +67,8 @@ class Learner {
   const LearnerOptions& options() const { return options_; }
   // Updates whose gradients were applied.
   int64_t updates() const { return updates_; }
+  // The update's matrix engine, or null for float32 (tests: its primitives).
+  const ProductEngine* product_engine() const { return engine_.get(); }
 
  private:
   NetworkParams Params() const;
@@ -69,6 +77,7 @@ class Learner {
   Agent agent_;  // before program_: the program keeps references to the agent's networks
   LossProgram program_;
   Matrix scaled_rewards_;
+  std::unique_ptr<ProductEngine> engine_;  // null for float32: plain dnnl_sgemm
   int64_t updates_ = 0;
 };
 

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include "metapg/core/check.h"
+#include "metapg/tensor/product_engine.h"
 
 namespace metapg {
 namespace {
@@ -32,6 +33,11 @@ void Gemm(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha, 
       float* row = c + static_cast<size_t>(i) * ldc;
       for (int j = 0; j < n; ++j) row[j] = beta == 0.0f ? 0.0f : beta * row[j];
     }
+    return;
+  }
+  if (ProductEngine* engine = CurrentProductEngine();
+      engine != nullptr && engine->UsesMatrixEngine(m, n, k, alpha)) {
+    engine->Multiply(transpose_a, transpose_b, m, n, k, a, lda, b, ldb, beta, c, ldc);
     return;
   }
   const dnnl_status_t status = dnnl_sgemm(transpose_a ? 'T' : 'N', transpose_b ? 'T' : 'N', m, n, k,

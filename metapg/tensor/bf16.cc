@@ -1,0 +1,89 @@
+#include "metapg/tensor/bf16.h"
+
+#include <immintrin.h>
+
+#include <cstring>
+
+namespace metapg {
+
+Bf16 RoundToBf16(float x) {
+  uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const uint32_t exponent = bits & 0x7f800000u;
+  if (exponent == 0) return static_cast<Bf16>((bits >> 16) & 0x8000u);  // zero, denormal: ±0
+  if (exponent == 0x7f800000u && (bits & 0x007fffffu) != 0) {
+    return static_cast<Bf16>((bits >> 16) | 0x0040u);  // NaN: quiet, sign and payload top
+  }
+  const uint32_t rounding = 0x7fffu + ((bits >> 16) & 1u);  // to nearest, ties to even
+  return static_cast<Bf16>((bits + rounding) >> 16);
+}
+
+float Bf16ToFloat(Bf16 b) {
+  const uint32_t bits = static_cast<uint32_t>(b) << 16;
+  float x;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
+}
+
+namespace {
+
+void ToBf16PartsScalar(const float* src, int rows, int cols, int ld, const Bf16Parts& parts) {
+  for (int r = 0; r < rows; ++r) {
+    const float* row = src + static_cast<size_t>(r) * ld;
+    const size_t out = static_cast<size_t>(r) * parts.dst_ld;
+    for (int j = 0; j < cols; ++j) {
+      const Bf16 hi = RoundToBf16(row[j]);
+      parts.hi[out + j] = hi;
+      if (parts.hi_copy != nullptr) parts.hi_copy[out + j] = hi;
+      if (parts.lo != nullptr) parts.lo[out + j] = RoundToBf16(row[j] - Bf16ToFloat(hi));
+    }
+  }
+}
+
+#define METAPG_AVX512_BF16 __attribute__((target("avx512f,avx512bw,avx512vl,avx512bf16")))
+
+// Converts 16 floats (the lanes in mask) at column j of output row offset `out`.
+METAPG_AVX512_BF16 inline void Convert16(__m512 x, __mmask16 mask, size_t at,
+                                         const Bf16Parts& parts) {
+  const __m256i hi = reinterpret_cast<__m256i>(_mm512_cvtneps_pbh(x));
+  _mm256_mask_storeu_epi16(parts.hi + at, mask, hi);
+  if (parts.hi_copy != nullptr) _mm256_mask_storeu_epi16(parts.hi_copy + at, mask, hi);
+  if (parts.lo != nullptr) {
+    // bf16 -> float is a 16-bit shift left.
+    const __m512 hi_f = _mm512_castsi512_ps(_mm512_slli_epi32(_mm512_cvtepu16_epi32(hi), 16));
+    const __m256i lo = reinterpret_cast<__m256i>(_mm512_cvtneps_pbh(_mm512_sub_ps(x, hi_f)));
+    _mm256_mask_storeu_epi16(parts.lo + at, mask, lo);
+  }
+}
+
+METAPG_AVX512_BF16 void ToBf16PartsAvx512(const float* src, int rows, int cols, int ld,
+                                          const Bf16Parts& parts) {
+  const int body = cols - cols % 16;
+  const __mmask16 tail = static_cast<__mmask16>((1u << (cols % 16)) - 1u);
+  for (int r = 0; r < rows; ++r) {
+    const float* row = src + static_cast<size_t>(r) * ld;
+    const size_t out = static_cast<size_t>(r) * parts.dst_ld;
+    for (int j = 0; j < body; j += 16) Convert16(_mm512_loadu_ps(row + j), 0xffff, out + j, parts);
+    if (tail != 0) Convert16(_mm512_maskz_loadu_ps(tail, row + body), tail, out + body, parts);
+  }
+}
+
+#undef METAPG_AVX512_BF16
+
+bool HasAvx512Bf16() {
+  static const bool has = __builtin_cpu_supports("avx512bf16") &&
+                          __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  return has;
+}
+
+}  // namespace
+
+void ToBf16Parts(const float* src, int rows, int cols, int ld, const Bf16Parts& parts) {
+  if (HasAvx512Bf16()) {
+    ToBf16PartsAvx512(src, rows, cols, ld, parts);
+  } else {
+    ToBf16PartsScalar(src, rows, cols, ld, parts);
+  }
+}
+
+}  // namespace metapg

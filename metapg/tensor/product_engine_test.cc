@@ -1,0 +1,185 @@
+#include "metapg/tensor/product_engine.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "metapg/core/error.h"
+#include "metapg/core/rng.h"
+#include "metapg/tensor/gemm.h"
+
+namespace metapg {
+namespace {
+
+// On a CPU without AMX the reduced precisions refuse to start, with the reason; the numeric
+// tests below need the matrix engine and check that refusal instead.
+bool MatrixEngineOrRefusal(Precision precision) {
+  const std::string reason = PrecisionUnsupportedReason(precision);
+  if (reason.empty()) return true;
+  EXPECT_THROW(ProductEngine engine(precision), InputError);
+  return false;
+}
+
+struct Operands {
+  int m, n, k, lda, ldb, ldc;
+  bool ta, tb;
+  std::vector<float> a, b, c;
+};
+
+Operands MakeOperands(bool ta, bool tb, int m, int n, int k, Rng& rng) {
+  Operands o{m, n, k, 0, 0, n + 3, ta, tb, {}, {}, {}};
+  // row strides wider than the rows, so the engine must honour lda, ldb and ldc.
+  o.lda = (ta ? m : k) + 5;
+  o.ldb = (tb ? k : n) + 2;
+  o.a.resize(static_cast<size_t>(ta ? k : m) * o.lda);
+  o.b.resize(static_cast<size_t>(tb ? n : k) * o.ldb);
+  o.c.resize(static_cast<size_t>(m) * o.ldc);
+  for (float& x : o.a) x = static_cast<float>(rng.Normal());
+  for (float& x : o.b) x = static_cast<float>(rng.Normal());
+  for (float& x : o.c) x = static_cast<float>(rng.Normal());
+  return o;
+}
+
+float A(const Operands& o, int i, int p) { return o.ta ? o.a[p * o.lda + i] : o.a[i * o.lda + p]; }
+float B(const Operands& o, int p, int j) { return o.tb ? o.b[j * o.ldb + p] : o.b[p * o.ldb + j]; }
+
+// Worst |C − exact| / Σ_p |a_ip||b_pj| over C, for C = op(A) op(B) + beta C0.
+double WorstRelativeError(const Operands& o, const std::vector<float>& c0, float beta) {
+  double worst = 0.0;
+  for (int i = 0; i < o.m; ++i) {
+    for (int j = 0; j < o.n; ++j) {
+      double exact = beta * c0[i * o.ldc + j], scale = std::abs(beta * c0[i * o.ldc + j]);
+      for (int p = 0; p < o.k; ++p) {
+        exact += static_cast<double>(A(o, i, p)) * B(o, p, j);
+        scale += std::abs(static_cast<double>(A(o, i, p)) * B(o, p, j));
+      }
+      worst = std::max(worst, std::abs(o.c[i * o.ldc + j] - exact) / scale);
+    }
+  }
+  return worst;
+}
+
+double RunAndMeasure(Precision precision, bool ta, bool tb, int m, int n, int k, float beta) {
+  Rng rng(11);
+  Operands o = MakeOperands(ta, tb, m, n, k, rng);
+  const std::vector<float> c0 = o.c;
+  ProductEngine engine(precision);
+  EXPECT_TRUE(engine.UsesMatrixEngine(m, n, k, 1.0f));
+  {
+    const ScopedProductEngine use(&engine);
+    Gemm(ta, tb, m, n, k, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, beta, o.c.data(), o.ldc);
+  }
+  // the padding between rows of C is not written.
+  for (int i = 0; i < m; ++i) {
+    for (int j = n; j < o.ldc; ++j) EXPECT_EQ(o.c[i * o.ldc + j], c0[i * o.ldc + j]);
+  }
+  return WorstRelativeError(o, c0, beta);
+}
+
+// Unit roundoffs: bf16 keeps 8 significant bits, float32 24.
+const double kBf16Roundoff = std::ldexp(1.0, -8), kF32Roundoff = std::ldexp(1.0, -24);
+
+// bf16: each operand rounded once (relative error u each, 2u + u² per product term), then a
+// float32 sum of k + 1 terms (at most (k + 1)·u32 relative to Σ|terms|).
+double Bf16Bound(int k) {
+  return 2 * kBf16Roundoff + kBf16Roundoff * kBf16Roundoff + (k + 1) * kF32Roundoff;
+}
+// bf16x3: x = hi + lo + r, |r| <= u²|x|; dropping lo·lo and the two residuals leaves about
+// 3u² per term (u² each), plus the float32 sum of 3k + 1 terms.
+double Bf16x3Bound(int k) { return 3 * kBf16Roundoff * kBf16Roundoff + (3 * k + 1) * kF32Roundoff; }
+
+class ProductEngineTest : public ::testing::TestWithParam<std::tuple<bool, bool, float>> {};
+
+TEST_P(ProductEngineTest, Bf16WithinItsRoundoffBound) {
+  if (!MatrixEngineOrRefusal(Precision::kBf16)) GTEST_SKIP() << "no AMX: the refusal is checked";
+  const auto [ta, tb, beta] = GetParam();
+  const double err = RunAndMeasure(Precision::kBf16, ta, tb, 48, 40, 64, beta);
+  EXPECT_LE(err, Bf16Bound(64));
+  // and it really is bf16: far from float32 accuracy.
+  EXPECT_GT(err, 100 * 64 * kF32Roundoff);
+}
+
+TEST_P(ProductEngineTest, Bf16x3WithinItsRoundoffBound) {
+  if (!MatrixEngineOrRefusal(Precision::kBf16x3)) GTEST_SKIP() << "no AMX: the refusal is checked";
+  const auto [ta, tb, beta] = GetParam();
+  const double err = RunAndMeasure(Precision::kBf16x3, ta, tb, 48, 40, 64, beta);
+  EXPECT_LE(err, Bf16x3Bound(64));
+  EXPECT_LT(err, Bf16Bound(64) / 50);  // the low parts do their work
+}
+
+INSTANTIATE_TEST_SUITE_P(TransposesAndBeta, ProductEngineTest,
+                         ::testing::Combine(::testing::Bool(), ::testing::Bool(),
+                                            ::testing::Values(0.0f, 1.0f)));
+
+TEST(ProductEngineScopeTest, ThinProductsAndF32StayBitIdenticalToSgemm) {
+  Rng rng(5);
+  // thin (k = 6, the first layer) and wide shapes, with and without an engine installed.
+  for (const auto [m, n, k] : {std::tuple{64, 256, 6}, std::tuple{64, 256, 256}}) {
+    Operands o = MakeOperands(false, false, m, n, k, rng);
+    std::vector<float> plain = o.c, with_f32 = o.c, with_bf16 = o.c;
+    Gemm(false, false, m, n, k, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, 0.0f, plain.data(),
+         o.ldc);
+    ProductEngine f32(Precision::kF32);
+    {
+      const ScopedProductEngine use(&f32);
+      Gemm(false, false, m, n, k, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, 0.0f, with_f32.data(),
+           o.ldc);
+    }
+    EXPECT_EQ(plain, with_f32);
+    if (k >= ProductEngine::kMinWideDim || !MatrixEngineOrRefusal(Precision::kBf16)) continue;
+    ProductEngine bf16(Precision::kBf16);
+    EXPECT_FALSE(bf16.UsesMatrixEngine(m, n, k, 1.0f));
+    {
+      const ScopedProductEngine use(&bf16);
+      Gemm(false, false, m, n, k, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, 0.0f,
+           with_bf16.data(), o.ldc);
+    }
+    EXPECT_EQ(plain, with_bf16);
+    EXPECT_EQ(bf16.primitive_count(), 0);
+  }
+}
+
+TEST(ProductEngineScopeTest, OnePrimitivePerShapeAndScopesRestore) {
+  if (!MatrixEngineOrRefusal(Precision::kBf16)) GTEST_SKIP() << "no AMX: the refusal is checked";
+  Rng rng(9);
+  Operands o = MakeOperands(false, true, 64, 64, 64, rng);
+  ProductEngine engine(Precision::kBf16);
+  EXPECT_EQ(CurrentProductEngine(), nullptr);
+  {
+    const ScopedProductEngine use(&engine);
+    EXPECT_EQ(CurrentProductEngine(), &engine);
+    EXPECT_EQ(ProductRowQuantum(), engine.row_quantum());
+    for (int rep = 0; rep < 3; ++rep) {
+      Gemm(false, true, 64, 64, 64, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, 0.0f, o.c.data(),
+           o.ldc);
+    }
+    EXPECT_EQ(engine.primitive_count(), 1);
+    Gemm(false, true, 32, 64, 64, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, 1.0f, o.c.data(),
+         o.ldc);
+    EXPECT_EQ(engine.primitive_count(), 2);
+    {
+      const ScopedProductEngine none(nullptr);
+      EXPECT_EQ(CurrentProductEngine(), nullptr);
+      EXPECT_EQ(ProductRowQuantum(), 1);
+    }
+    EXPECT_EQ(CurrentProductEngine(), &engine);
+  }
+  EXPECT_EQ(CurrentProductEngine(), nullptr);
+}
+
+TEST(PrecisionTest, ParsesItsNamesAndRejectsOthers) {
+  for (Precision p : {Precision::kF32, Precision::kBf16x3, Precision::kBf16}) {
+    EXPECT_EQ(ParsePrecision(ToString(p)), p);
+  }
+  try {
+    ParsePrecision("fp16");
+    FAIL() << "fp16 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("known: f32, bf16x3, bf16"), std::string::npos);
+  }
+  EXPECT_EQ(PrecisionUnsupportedReason(Precision::kF32), "");
+}
+
+}  // namespace
+}  // namespace metapg
