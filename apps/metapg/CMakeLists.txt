@@ -10,4 +10,10 @@ if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_evolve_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/evolve_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_evolve_test PROPERTIES TIMEOUT 600)
+  add_test(NAME metapg_interrupt_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_interrupt_test PROPERTIES TIMEOUT 300)
+  add_test(NAME metapg_damaged_store_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/damaged_store_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_damaged_store_test PROPERTIES TIMEOUT 300)
 endif()

@@ -15,7 +15,9 @@
 #include "metapg/config/experiment_config.h"
 #include "metapg/core/error.h"
 #include "metapg/search/evolution.h"
+#include "metapg/search/interrupt.h"
 #include "metapg/search/results_output.h"
+#include "metapg/search/stored_data.h"
 #include "metapg/search/worker.h"
 #include "metapg/search/worker_pool.h"
 #include "metapg/store/experiment_store.h"
@@ -69,6 +71,7 @@ class StatusPrinter {
     const std::string line = StatusLine(p);
     if (tty_) {
       std::printf("\r\033[K%s", line.c_str());
+      ended_ = false;
     } else if (p.generation != last_generation_ || p.stage != last_stage_ ||
                p.elapsed_seconds - last_print_ >= 10) {
       std::printf("%s\n", line.c_str());
@@ -78,12 +81,17 @@ class StatusPrinter {
     last_stage_ = p.stage;
     std::fflush(stdout);
   }
-  ~StatusPrinter() {
-    if (tty_) std::printf("\n");
+  ~StatusPrinter() { EndLine(); }
+  // Ends the live line on a terminal, so what follows starts on a line of its own.
+  void EndLine() {
+    if (tty_ && !ended_) std::printf("\n");
+    ended_ = true;
+    std::fflush(stdout);
   }
 
  private:
   bool tty_;
+  bool ended_ = false;
   int last_generation_ = -1;
   std::string last_stage_;
   double last_print_ = -1e9;
@@ -115,9 +123,7 @@ void Evolve(const EvolveArgs& args) {
 
   ExperimentConfig config;
   if (args.resume) {
-    const std::optional<std::string> stored = store->GetMeta("config");
-    if (!stored) throw InputError(store_path.string() + ": holds no config");
-    config = ParseExperimentConfig(*stored, store_path.string() + " (stored config)");
+    config = LoadStoredConfig(*store);
     if (!args.config_path.empty()) {
       const ExperimentConfig given = LoadExperimentConfig(args.config_path);
       std::vector<std::string> differences;
@@ -152,27 +158,35 @@ void Evolve(const EvolveArgs& args) {
   }
   std::printf("%s %s -> %s (store %s)\n", args.resume ? "resuming" : "starting",
               config.source.c_str(), out.c_str(), store_path.string().c_str());
-  WorkerPool pool(config, CurrentExecutable(), store_path.string());
+  const InterruptHandler interrupts;
+  WorkerPool pool(config, CurrentExecutable(), store_path.string(),
+                  [] { return InterruptHandler::Requested(); });
   std::printf("%d worker processes, population %d, offspring %d, %d generations, %d repeat(s)\n",
               pool.size(), config.evolution.population, config.evolution.offspring,
               config.evolution.generations, config.evolution.repeats);
   StatusPrinter printer;
   Evolution evolution(config, *store, pool, [&](const EvolutionProgress& p) { printer(p); });
-  evolution.Run();
+  try {
+    evolution.Run();
+  } catch (const Interrupted& e) {
+    printer.EndLine();
+    throw Interrupted("interrupted: " + std::string(e.what()) +
+                          "; resume with: metapg evolve --resume --out " + out,
+                      e.requeued());
+  }
   const std::vector<ParetoEntry> results = evolution.Results();
   WriteResults(out, results, *store);
-  std::printf("\n%s", FormatParetoTable(results).c_str());
+  std::printf("\n%s", FormatParetoTable(results, {.all = false, .dir = out}).c_str());
+  std::printf("%s", FormatRunSummary(evolution.Summarize()).c_str());
   std::printf("\nwrote %s/pareto.json, %s/pareto.csv and %s/graphs/\n", out.c_str(), out.c_str(),
               out.c_str());
 }
 
-void Show(const std::string& dir) {
+void Show(const std::string& dir, bool all) {
   const fs::path store_path = fs::path(dir) / kStoreFile;
   if (!fs::exists(store_path)) throw InputError(store_path.string() + ": no experiment here");
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
-  const std::optional<std::string> config_text = store->GetMeta("config");
-  if (!config_text) throw InputError(store_path.string() + ": holds no config");
-  const ExperimentConfig config = ParseExperimentConfig(*config_text, store_path.string());
+  const ExperimentConfig config = LoadStoredConfig(*store);
   const JobCounts jobs = store->CountJobs();
   std::printf("%s: evaluations done %d, running %d, queued %d, failed %d\n", dir.c_str(), jobs.done,
               jobs.running, jobs.queued, jobs.failed);
@@ -181,9 +195,10 @@ void Show(const std::string& dir) {
   const std::vector<ParetoEntry> results = evolution.Results();
   if (results.empty()) {
     std::printf("meta-validation has not run yet.\n%s", FormatTrainingFront(*store).c_str());
-    return;
+  } else {
+    std::printf("%s", FormatParetoTable(results, {.all = all, .dir = dir}).c_str());
   }
-  std::printf("%s", FormatParetoTable(results).c_str());
+  std::printf("%s", FormatRunSummary(evolution.Summarize()).c_str());
 }
 
 }  // namespace
@@ -199,10 +214,13 @@ void AddEvolveCommands(CLI::App& app) {
   evolve->add_flag("--resume", args->resume, "continue the experiment stored in --out");
   evolve->callback([args] { Evolve(*args); });
 
-  auto show_dir = std::make_shared<std::string>();
+  auto show_args = std::make_shared<std::pair<std::string, bool>>("", false);
   CLI::App* show = app.add_subcommand("show", "print the Pareto table of an experiment");
-  show->add_option("dir", *show_dir, "the experiment's output directory")->required();
-  show->callback([show_dir] { Show(*show_dir); });
+  show->add_option("dir", show_args->first, "the experiment's output directory")->required();
+  show->add_flag("--all", show_args->second,
+                 "every meta-validated algorithm, not only the front, the warm start and the "
+                 "next few");
+  show->callback([show_args] { Show(show_args->first, show_args->second); });
 
   auto worker_args = std::make_shared<std::pair<std::string, std::string>>();
   CLI::App* worker = app.add_subcommand("worker", "a worker process (started by evolve)");

@@ -46,6 +46,7 @@ wait_for_done() {  # dir, count, timeout seconds
 ls "$tmp/two/graphs/"warm_start_*.txt >/dev/null 2>&1 || fail "no warm start equations"
 grep -q "<- warm start" "$tmp/two.log" || fail "no Pareto table printed"
 "$metapg" show "$tmp/two" | grep -q "<- warm start" || fail "show printed no table"
+"$metapg" show "$tmp/two" --all | grep -q "<- warm start" || fail "show --all printed no table"
 
 "$metapg" evolve "$config" --out "$tmp/one" --workers 1 >"$tmp/one.log" 2>&1 || fail "1-worker run exited $?"
 [ "$(dump "$tmp/one")" = "$(dump "$tmp/two")" ] || fail "1 and 2 workers gave different stores"
@@ -72,6 +73,8 @@ before=$(done_count "$tmp/killed")
 "$metapg" evolve --resume --out "$tmp/killed" >"$tmp/resume.log" 2>&1 || fail "resume exited $?: $(tail -5 "$tmp/resume.log")"
 cmp -s "$tmp/killed/pareto.csv" "$tmp/two/pareto.csv" || fail "resumed run ended with another Pareto set"
 [ "$(dump "$tmp/killed")" = "$(dump "$tmp/two")" ] || fail "resumed store differs (an evaluation lost or repeated)"
+[ "$(grep '^summary:' "$tmp/resume.log")" = "$(grep '^summary:' "$tmp/two.log")" ] \
+  || fail "resumed summary '$(grep '^summary:' "$tmp/resume.log")' differs from '$(grep '^summary:' "$tmp/two.log")'"
 echo "coordinator killed after $before evaluations; resumed to the same Pareto set"
 
 sed 's/population = 4/population = 5/' "$config" >"$tmp/changed.toml"

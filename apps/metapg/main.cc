@@ -5,6 +5,7 @@
 
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
+#include "metapg/search/interrupt.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"metapg: evolve actor-critic loss functions (MetaPG)"};
@@ -17,6 +18,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const metapg::Interrupted& e) {
+    std::cerr << e.what() << "\n";
+    return 130;  // 128 + SIGINT, as a shell reports a process Ctrl-C ended
   } catch (const metapg::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "metapg/core/check.h"
+#include "metapg/core/cores.h"
 #include "metapg/core/rng.h"
 #include "metapg/graph/graph_file.h"
 #include "metapg/graph/warm_start.h"
@@ -16,6 +17,8 @@
 #include "metapg/moo/survival.h"
 #include "metapg/moo/tournament.h"
 #include "metapg/search/mutation.h"
+#include "metapg/search/stored_data.h"
+#include "metapg/store/damaged_store.h"
 
 namespace metapg {
 namespace {
@@ -54,7 +57,7 @@ Evolution::Individual Evolution::Register(const Graph& graph) {
 Evolution::Individual Evolution::Load(int64_t graph_id) {
   Individual individual;
   individual.graph_id = graph_id;
-  individual.graph = GraphFromJson(store_.GraphJson(graph_id), store_.path());
+  individual.graph = LoadStoredGraph(store_, graph_id);
   individual.hash = store_.GraphHash(graph_id);
   return individual;
 }
@@ -95,12 +98,8 @@ std::vector<Evolution::Individual> Evolution::Offspring(const std::vector<Indivi
     ++progress_.children;
     if (child.hash.empty()) {
       ++progress_.invalid;
-    } else if (store_.FindEvaluation(child.hash, EvaluationPhase::kTrain) ||
-               std::any_of(children.begin(), children.end(),
-                           [&](const Individual& c) { return c.hash == child.hash; }) ||
-               std::any_of(parents.begin(), parents.end(),
-                           [&](const Individual& p) { return p.hash == child.hash; })) {
-      ++progress_.cache_hits;
+    } else if (!seen_.insert(child.hash).second) {
+      ++progress_.cache_hits;  // made before: in an earlier generation, or by a sibling
     }
     children.push_back(std::move(child));
   }
@@ -115,38 +114,46 @@ std::vector<Evolution::Individual> Evolution::RunRepeat(int repeat) {
     // resume: the saved generation holds P then Q, all evaluated (re-draining is a no-op
     // unless a crash left some of their jobs queued).
     const std::optional<ExperimentStore::Generation> saved = store_.LoadGeneration(repeat, *last);
-    const size_t parents = nlohmann::json::parse(saved->extra_json).at("parents").get<size_t>();
+    const nlohmann::json extra =
+        ParseStoredJson(store_, saved->extra_json, "a generation's header");
+    if (!extra.contains("parents") || !extra["parents"].is_number_unsigned() ||
+        extra["parents"].get<size_t>() > saved->population.size()) {
+      throw DamagedStoreError(store_.path(),
+                              "generation " + std::to_string(*last) + " has no valid parent count");
+    }
+    const size_t parents = extra["parents"].get<size_t>();
     for (size_t i = 0; i < saved->population.size(); ++i) {
       (i < parents ? population : offspring).push_back(Load(saved->population[i]));
     }
     first_generation = *last + 1;
+    offspring_batches_made_ = repeat * (config_.evolution.generations + 1) + first_generation;
   } else {
+    offspring_batches_made_ = repeat * (config_.evolution.generations + 1);
     progress_.stage = "generation";
     progress_.generation = 0;
     for (int i = 0; i < config_.evolution.population; ++i) {
       population.push_back(
           Register(WarmStart(config_.evolution.warm_start, config_.evolution.max_graph_size,
                              StreamSeed(config_, repeat, i, "pad"))));
+      if (!population.back().hash.empty()) seen_.insert(population.back().hash);
     }
     Evaluate(population, EvaluationPhase::kTrain);
     Rng rng(StreamSeed(config_, repeat, 0, "offspring"));
     offspring = Offspring(population, rng);
+    ++offspring_batches_made_;
     Evaluate(offspring, EvaluationPhase::kTrain);
     SaveGeneration(repeat, 0, population, offspring);
   }
   for (int t = first_generation; t <= config_.evolution.generations; ++t) {
-    const double generation_start = generation_start_ = Now();
-    generation_running_ = true;
     progress_.stage = "generation";
     progress_.generation = t;
     population = Survivors(population, offspring, StreamSeed(config_, repeat, t, "select"));
     Report("generation", population);
     Rng rng(StreamSeed(config_, repeat, t, "offspring"));
     offspring = Offspring(population, rng);
+    ++offspring_batches_made_;
     Evaluate(offspring, EvaluationPhase::kTrain);
     SaveGeneration(repeat, t, population, offspring);
-    generation_seconds_ = Now() - generation_start;
-    generation_running_ = false;
     Report("generation", population);
   }
   // the final population: survivors of the last P ∪ Q
@@ -180,8 +187,12 @@ void Evolution::SaveGeneration(int repeat, int generation,
 
 void Evolution::Run() {
   start_ = Now();
-  const JobCounts at_start = store_.CountJobs();
-  finished_at_start_ = at_start.done + at_start.failed;
+  // the children of the generations saved before an interruption count too; those of the
+  // generation in progress are made (again) and counted as they come
+  const RunSummary saved = ReadSummary(seen_);
+  progress_.children = saved.children;
+  progress_.cache_hits = saved.cache_hits;
+  progress_.invalid = saved.invalid;
   std::vector<Individual> candidates;
   for (int r = 0; r < config_.evolution.repeats; ++r) {
     std::vector<Individual> final_population = RunRepeat(r);
@@ -214,11 +225,15 @@ std::vector<ParetoEntry> Evolution::Results() {
   std::vector<ParetoEntry> entries;
   const std::optional<std::string> set = store_.GetMeta(kValidationSetKey);
   if (!set) return entries;
-  const nlohmann::json list = nlohmann::json::parse(*set);
+  const nlohmann::json list = ParseStoredJson(store_, *set, "the validation set");
   for (size_t k = 0; k < list.size(); ++k) {
     ParetoEntry e;
-    e.graph_id = list[k].at("graph_id").get<int64_t>();
-    e.functional_hash = list[k].at("hash").get<std::string>();
+    try {
+      e.graph_id = list.at(k).at("graph_id").get<int64_t>();
+      e.functional_hash = list.at(k).at("hash").get<std::string>();
+    } catch (const nlohmann::json::exception& error) {
+      throw DamagedStoreError(store_.path(), std::string("the validation set: ") + error.what());
+    }
     e.warm_start = k == 0;
     std::optional<EvaluationRecord> train =
         store_.FindEvaluation(e.functional_hash, EvaluationPhase::kTrain);
@@ -240,11 +255,90 @@ std::vector<ParetoEntry> Evolution::Results() {
   return entries;
 }
 
+RunSummary Evolution::Summarize() {
+  std::set<std::string> seen;
+  return ReadSummary(seen);
+}
+
+RunSummary Evolution::ReadSummary(std::set<std::string>& seen) {
+  RunSummary summary;
+  for (int r = 0; r < config_.evolution.repeats; ++r) {
+    const std::optional<int> last = store_.LastGeneration(r);
+    if (!last) break;  // repeats run in order
+    for (int g = 0; g <= *last; ++g) {
+      const std::optional<ExperimentStore::Generation> saved = store_.LoadGeneration(r, g);
+      if (!saved) throw DamagedStoreError(store_.path(), "a generation is missing");
+      const nlohmann::json extra = ParseStoredJson(store_, saved->extra_json, "a generation");
+      const size_t parents = extra.value("parents", size_t{0});
+      ++summary.generations;
+      for (size_t i = 0; i < saved->population.size(); ++i) {
+        const std::string hash = store_.GraphHash(saved->population[i]);
+        if (i < parents) {
+          if (!hash.empty()) seen.insert(hash);
+          continue;
+        }
+        ++summary.children;
+        if (hash.empty()) {
+          ++summary.invalid;
+        } else if (!seen.insert(hash).second) {
+          ++summary.cache_hits;
+        }
+      }
+    }
+  }
+  summary.trained = store_.CountEvaluations(EvaluationPhase::kTrain);
+  summary.validated = store_.CountEvaluations(EvaluationPhase::kValidate).total();
+  return summary;
+}
+
+namespace {
+
+// Core-seconds of an evaluation: its seeds' training and evaluation times (result_json, as
+// fitness/result_json.h writes it); negative for a failed one, which has none.
+double CoreSeconds(const EvaluationRecord& record) {
+  const nlohmann::json j = nlohmann::json::parse(record.result_json, nullptr, false);
+  if (!j.is_object() || !j.contains("seeds") || !j["seeds"].is_array()) return -1.0;
+  double seconds = 0.0;
+  for (const nlohmann::json& seed : j["seeds"]) {
+    if (!seed.is_object()) continue;
+    for (const char* key : {"train_seconds", "eval_seconds"}) {
+      if (seed.contains(key) && seed[key].is_number()) seconds += seed[key].get<double>();
+    }
+  }
+  return seconds > 0 ? seconds : -1.0;
+}
+
+}  // namespace
+
+void Evolution::ReadNewEvaluations() {
+  // a window of the latest ones at the start (a resumed paper-scale store holds thousands of
+  // results), then each new one as it lands
+  constexpr int kWindow = 200;
+  for (auto [phase, cost] : {std::pair{EvaluationPhase::kTrain, &train_cost_},
+                             std::pair{EvaluationPhase::kValidate, &validation_cost_}}) {
+    for (const EvaluationRecord& r : store_.LatestEvaluations(phase, cost->last_id, kWindow)) {
+      cost->last_id = r.id;
+      const double seconds = CoreSeconds(r);
+      if (seconds <= 0) continue;
+      ++cost->jobs;
+      cost->core_seconds += seconds;
+    }
+  }
+}
+
 void Evolution::Report(const std::string& stage, const std::vector<Individual>& population) {
+  const double now = Now();
   progress_.stage = stage;
   progress_.jobs = store_.CountJobs();
-  progress_.running_progress = store_.RunningJobProgress();
-  progress_.elapsed_seconds = Now() - start_;
+  const std::vector<JobProgress> running = store_.RunningJobProgress();
+  progress_.running_progress.clear();
+  std::vector<std::pair<int64_t, double>> observed;
+  for (const JobProgress& j : running) {
+    progress_.running_progress.push_back(j.fraction);
+    observed.emplace_back(j.job_id, j.fraction);
+  }
+  pace_.Observe(observed, now);
+  progress_.elapsed_seconds = now - start_;
   if (!population.empty()) {
     const std::vector<Objectives> fitness = FitnessOf(population);
     const NonDominatedSorting sorted = NonDominatedSort(fitness);
@@ -258,59 +352,40 @@ void Evolution::Report(const std::string& stage, const std::vector<Individual>& 
     progress_.front_size = static_cast<int>(front.size());
     progress_.hypervolume = Hypervolume(front_points, {0.0, 0.0});
   }
-  if (!population.empty()) {  // once per generation: this reads every evaluation
-    int diverged = 0, failed = 0;
-    const std::vector<EvaluationRecord> evaluations =
-        store_.AllEvaluations(EvaluationPhase::kTrain);
-    for (const EvaluationRecord& e : evaluations) {
-      diverged += e.status == EvaluationStatus::kDiverged;
-      failed += e.status == EvaluationStatus::kFailed;
-    }
-    progress_.diverged = diverged;
-    progress_.failed = failed;
-    train_evaluations_ = static_cast<int>(evaluations.size());
-  }
-  if (stage == "validation" && validation_start_ < 0) {
-    validation_start_ = Now();
-    finished_at_validation_ = progress_.jobs.done + progress_.jobs.failed;
-  }
+  const EvaluationCounts trained = store_.CountEvaluations(EvaluationPhase::kTrain);
+  progress_.diverged = trained.diverged;
+  progress_.failed = trained.failed;
+  ReadNewEvaluations();
   progress_.eta_seconds = EstimateSecondsLeft();
   if (on_progress_) on_progress_(progress_);
 }
 
 double Evolution::EstimateSecondsLeft() const {
   if (progress_.stage == "done") return 0.0;
-  const double now = Now();
-  const int finished = progress_.jobs.done + progress_.jobs.failed;
-  const double jobs_per_second =
-      now > start_ ? (finished - finished_at_start_) / (now - start_) : 0.0;
-  // a validation job trains every validation seed; a training job at most every training seed
-  const double validation_cost = static_cast<double>(config_.evolution.validation_seeds.size()) /
-                                 std::max<size_t>(1, config_.training.seeds.size());
-  if (progress_.stage == "validation") {
-    const int left = progress_.jobs.queued + progress_.jobs.running;
-    const double seconds = now - validation_start_;
-    const int done = finished - finished_at_validation_;
-    // the first few jobs give a noisy rate: until then, the training rate scaled
-    constexpr int kJobsForARate = 3;
-    const double rate =
-        done >= kJobsForARate && seconds > 0 ? done / seconds : jobs_per_second / validation_cost;
-    return rate > 0 ? left / rate : -1.0;
+  const EvolutionSettings& evolution = config_.evolution;
+  EtaInputs in;
+  in.offspring = evolution.offspring;
+  in.offspring_batches_left =
+      std::max(0, evolution.repeats * (evolution.generations + 1) - offspring_batches_made_);
+  in.validate_all = evolution.validate == "all";
+  in.validating = progress_.stage == "validation";
+  // "final": the final populations (at most; copies share a hash) and the warm start
+  in.validation_jobs = in.validating ? 0 : evolution.population * evolution.repeats + 1;
+  in.queued = progress_.jobs.queued;
+  in.running_fractions = progress_.running_progress;
+  in.children = progress_.children;
+  in.cache_hits = progress_.cache_hits;
+  in.invalid = progress_.invalid;
+  in.train_jobs = progress_.jobs.done + progress_.jobs.failed;
+  if (train_cost_.jobs > 0) in.train_job_core_seconds = train_cost_.core_seconds / train_cost_.jobs;
+  if (validation_cost_.jobs > 0) {
+    in.validation_job_core_seconds = validation_cost_.core_seconds / validation_cost_.jobs;
   }
-  if (generation_seconds_ <= 0 || jobs_per_second <= 0) return -1.0;
-  const int units = progress_.repeats * (progress_.generations + 1);
-  // generations still to run, the one running now included.
-  const int left = (progress_.repeats - progress_.repeat - 1) * (progress_.generations + 1) +
-                   (progress_.generations - progress_.generation) + (generation_running_ ? 1 : 0);
-  // validation checks the final populations, or every distinct algorithm ("all"), whose
-  // number grows with the generations made: extrapolated from those so far.
-  const double validation_jobs =
-      1.0 + (config_.evolution.validate == "all"
-                 ? train_evaluations_ * static_cast<double>(units) / std::max(1, units - left)
-                 : static_cast<double>(config_.evolution.population) * progress_.repeats);
-  const double generations_left = std::max(
-      0.0, left * generation_seconds_ - (generation_running_ ? now - generation_start_ : 0.0));
-  return generations_left + validation_jobs * validation_cost / jobs_per_second;
+  in.running_job_seconds = pace_.SecondsPerJob();
+  in.train_seeds = static_cast<int>(config_.training.seeds.size());
+  in.validation_seeds = static_cast<int>(evolution.validation_seeds.size());
+  in.cores = CountOrCores(config_.workers.count);
+  return metapg::EstimateSecondsLeft(in);
 }
 
 }  // namespace metapg

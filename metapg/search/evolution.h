@@ -13,12 +13,14 @@
 // and ends with exactly the Pareto set an uninterrupted run produces.
 
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "metapg/config/experiment_config.h"
 #include "metapg/graph/graph.h"
 #include "metapg/moo/objectives.h"
+#include "metapg/search/evolution_eta.h"
 #include "metapg/search/job_runner.h"
 #include "metapg/store/experiment_store.h"
 
@@ -30,15 +32,26 @@ struct EvolutionProgress {
   int generation = 0, generations = 0;
   JobCounts jobs;
   std::vector<double> running_progress;  // per running job, the fraction of its training done
-  int children = 0;                      // children made so far
-  int cache_hits = 0;                    // children whose functional hash was already known
-  int invalid = 0;                       // children whose gradients are unusable (never trained)
-  int diverged = 0;                      // evaluations whose every seed diverged
-  int failed = 0;                        // evaluations that failed after every attempt
-  int front_size = 0;                    // first front of the current population (training fitness)
-  double hypervolume = 0.0;              // of that front, reference (0, 0)
+  // of the whole experiment, as the store records it (a resumed run counts what it did
+  // before the interruption too):
+  int children = 0;          // children made so far
+  int cache_hits = 0;        // children whose functional hash was already known
+  int invalid = 0;           // children whose gradients are unusable (never trained)
+  int diverged = 0;          // meta-training evaluations whose every seed diverged
+  int failed = 0;            // meta-training evaluations that failed after every attempt
+  int front_size = 0;        // first front of the current population (training fitness)
+  double hypervolume = 0.0;  // of that front, reference (0, 0)
   double elapsed_seconds = 0.0;
   double eta_seconds = -1.0;  // to the end of the run; negative until there is a pace
+};
+
+// The whole experiment as its store records it: the same for a run that was interrupted and
+// resumed as for one that was not.
+struct RunSummary {
+  int generations = 0;  // saved, over every repeat
+  int children = 0, cache_hits = 0, invalid = 0;
+  EvaluationCounts trained;  // meta-training evaluations
+  int validated = 0;         // meta-validation evaluations
 };
 
 struct ParetoEntry {
@@ -63,6 +76,11 @@ class Evolution {
   // ordered by validation performance. Empty before validation has run.
   std::vector<ParetoEntry> Results();
 
+  // Reads the store: the generations saved so far and their children, counted as the live
+  // status counts them (a child is a cache hit when its hash appeared earlier in the
+  // experiment, in any generation of any repeat or among its siblings).
+  RunSummary Summarize();
+
  private:
   struct Individual {
     int64_t graph_id = 0;
@@ -70,11 +88,12 @@ class Evolution {
     std::string hash;  // empty when invalid
   };
 
-  // Seconds to the end of the run from the pace of the jobs so far: the generations left at
-  // the last generation's duration, then meta-validation (its expected job count, at the
-  // job rate measured so far, scaled by validation seeds over training seeds); in validation,
-  // the jobs left at the validation rate. Negative while unknown.
+  // Summarize, also giving every functional hash in the saved generations.
+  RunSummary ReadSummary(std::set<std::string>& seen);
+  // Seconds to the end of the run (evolution_eta.h); negative while unknown.
   double EstimateSecondsLeft() const;
+  // Takes in the evaluations finished since the last look: the measured cost of a job.
+  void ReadNewEvaluations();
   Individual Register(const Graph& graph);
   Individual Load(int64_t graph_id);
   Objectives FitnessOf(const Individual& individual);
@@ -96,15 +115,20 @@ class Evolution {
   ProgressFn on_progress_;
   EvolutionProgress progress_;
   double start_ = 0.0;
-  double generation_seconds_ = -1.0;
-  double generation_start_ = 0.0;
-  bool generation_running_ = false;  // its offspring are being evaluated
-  // For the ETA (EstimateSecondsLeft): jobs finished before this process started, when
-  // validation started and how many had finished then, training evaluations so far.
-  int finished_at_start_ = 0;
-  double validation_start_ = -1.0;
-  int finished_at_validation_ = 0;
-  int train_evaluations_ = 0;
+  // Hashes in the generations made so far (saved ones, and the one being made): a child
+  // with one of them is a cache hit, as Summarize counts it from the store.
+  std::set<std::string> seen_;
+  // For the ETA: offspring batches (one per generation of each repeat) made so far, how fast
+  // the running jobs move, and the cost of the jobs finished (core-seconds, from the seeds'
+  // timings) over the evaluations read so far.
+  int offspring_batches_made_ = 0;
+  JobPace pace_;
+  struct Cost {
+    int64_t last_id = 0;  // evaluations read up to this id
+    int jobs = 0;
+    double core_seconds = 0.0;
+  };
+  Cost train_cost_, validation_cost_;
 };
 
 }  // namespace metapg

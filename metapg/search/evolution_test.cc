@@ -159,6 +159,48 @@ TEST(EvolutionTest, AResumedRunEndsWithTheUninterruptedParetoSet) {
             total_jobs);
 }
 
+TEST(EvolutionTest, AResumedRunCountsTheWholeExperimentAsAnUninterruptedOne) {
+  const ExperimentConfig config = TinyConfig();
+  auto reference_store = ExperimentStore::Open(TempStore("count_reference"));
+  InProcessRunner runner(config);
+  EvolutionProgress reference_last;
+  Evolution reference(config, *reference_store, runner,
+                      [&](const EvolutionProgress& p) { reference_last = p; });
+  reference.Run();
+  ASSERT_GT(reference_last.children, 0);
+
+  // killed in generation 1 and again in generation 2, then resumed
+  const std::string path = TempStore("count_resumed");
+  for (int crash_after : {8, 3}) {
+    auto store = ExperimentStore::Open(path);
+    CrashingRunner crashing(config, crash_after);
+    Evolution interrupted(config, *store, crashing);
+    EXPECT_THROW(interrupted.Run(), std::runtime_error);
+  }
+  auto store = ExperimentStore::Open(path);
+  ASSERT_GE(store->LastGeneration(0).value_or(-1), 1);
+  EvolutionProgress resumed_last;
+  Evolution resumed(config, *store, runner, [&](const EvolutionProgress& p) { resumed_last = p; });
+  resumed.Run();
+  EXPECT_EQ(resumed_last.stage, "done");
+  EXPECT_EQ(resumed_last.children, reference_last.children);
+  EXPECT_EQ(resumed_last.cache_hits, reference_last.cache_hits);
+  EXPECT_EQ(resumed_last.invalid, reference_last.invalid);
+  EXPECT_EQ(resumed_last.diverged, reference_last.diverged);
+  EXPECT_EQ(resumed_last.failed, reference_last.failed);
+  // the summary read from the store agrees with the live counts
+  const RunSummary a = reference.Summarize(), b = resumed.Summarize();
+  EXPECT_EQ(a.children, reference_last.children);
+  EXPECT_EQ(a.cache_hits, reference_last.cache_hits);
+  EXPECT_EQ(a.invalid, reference_last.invalid);
+  EXPECT_EQ(std::tie(a.generations, a.children, a.cache_hits, a.invalid, a.trained.ok,
+                     a.trained.diverged, a.trained.failed, a.validated),
+            std::tie(b.generations, b.children, b.cache_hits, b.invalid, b.trained.ok,
+                     b.trained.diverged, b.trained.failed, b.validated));
+  EXPECT_EQ(a.generations, config.evolution.generations + 1);
+  EXPECT_EQ(a.children, (config.evolution.generations + 1) * config.evolution.offspring);
+}
+
 }  // namespace
 }  // namespace metapg
 

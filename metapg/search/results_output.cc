@@ -12,6 +12,7 @@
 #include "metapg/graph/equation_printer.h"
 #include "metapg/graph/graph_file.h"
 #include "metapg/moo/non_dominated_sort.h"
+#include "metapg/search/stored_data.h"
 
 namespace metapg {
 namespace {
@@ -53,7 +54,7 @@ void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entrie
   for (const ParetoEntry& e : entries) {
     ++rank;
     std::string file;
-    const Graph graph = GraphFromJson(store.GraphJson(e.graph_id), store.path());
+    const Graph graph = LoadStoredGraph(store, e.graph_id);
     if (e.on_front || e.warm_start) {
       const std::string name = Name(e, rank);
       WriteFile(root / "graphs" / (name + ".json"), GraphToJson(graph));
@@ -83,15 +84,20 @@ void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entrie
   WriteFile(root / "pareto.csv", csv.str());
 }
 
-std::string FormatParetoTable(const std::vector<ParetoEntry>& entries) {
+std::string FormatParetoTable(const std::vector<ParetoEntry>& entries,
+                              const ParetoTableOptions& options) {
   std::ostringstream out;
   char line[256];
   std::snprintf(line, sizeof line, "%-4s %-6s %-16s %-22s %-22s %-22s %-22s\n", "rank", "front",
                 "hash", "valid perf (mean±std)", "valid gen (mean±std)", "train perf", "train gen");
   out << line;
-  int rank = 0;
+  int rank = 0, next = 0, hidden = 0;
   for (const ParetoEntry& e : entries) {
     ++rank;
+    if (!options.all && !e.on_front && !e.warm_start && next++ >= options.next_rows) {
+      ++hidden;
+      continue;
+    }
     auto cell = [](double adjusted, double mean, double std) {
       char c[64];
       std::snprintf(c, sizeof c, "%.3f (%.3f±%.3f)", adjusted, mean, std);
@@ -106,7 +112,23 @@ std::string FormatParetoTable(const std::vector<ParetoEntry>& entries) {
                   e.warm_start ? "  <- warm start" : "");
     out << line;
   }
+  if (hidden > 0) {
+    const std::string dir = options.dir.empty() ? "DIR" : options.dir;
+    out << "... and " << hidden << " more of the " << entries.size()
+        << " meta-validated algorithms: `metapg show " << dir << " --all` lists every one, as does "
+        << dir << "/pareto.csv\n";
+  }
   return out.str();
+}
+
+std::string FormatRunSummary(const RunSummary& s) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "summary: %d generation(s) saved; children %d (cache hits %d, invalid %d); "
+                "meta-trained %d (diverged %d, early-stopped %d, failed %d); meta-validated %d\n",
+                s.generations, s.children, s.cache_hits, s.invalid, s.trained.total(),
+                s.trained.diverged, s.trained.early_stopped, s.trained.failed, s.validated);
+  return line;
 }
 
 std::string FormatTrainingFront(ExperimentStore& store) {

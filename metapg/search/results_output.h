@@ -16,8 +16,22 @@ namespace metapg {
 void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entries,
                   ExperimentStore& store);
 
-// The table `metapg evolve` prints at the end and `metapg show` prints any time.
-std::string FormatParetoTable(const std::vector<ParetoEntry>& entries);
+struct ParetoTableOptions {
+  bool all = false;   // every meta-validated algorithm (`metapg show DIR --all`)
+  int next_rows = 5;  // otherwise the front and the warm start, then this many more by rank
+  std::string dir;    // the experiment's directory, for the line that says how to see all
+};
+
+// The table `metapg evolve` prints at the end and `metapg show` prints any time: rows in
+// rank order (validation performance), the front marked; without `all`, rows beyond the
+// front, the warm start and the next few are left out, and a last line says how many and
+// how to see them.
+std::string FormatParetoTable(const std::vector<ParetoEntry>& entries,
+                              const ParetoTableOptions& options = {});
+
+// One line of what the whole experiment did, from the store (RunSummary): the same for a run
+// that was interrupted and resumed as for one that was not.
+std::string FormatRunSummary(const RunSummary& summary);
 
 // While an experiment runs: the first front of everything meta-trained so far.
 std::string FormatTrainingFront(ExperimentStore& store);

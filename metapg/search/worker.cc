@@ -17,6 +17,7 @@
 #include "metapg/core/error.h"
 #include "metapg/env/quiet_mujoco_warnings.h"
 #include "metapg/search/evaluate_job.h"
+#include "metapg/search/stored_data.h"
 #include "metapg/store/experiment_store.h"
 
 namespace metapg {
@@ -41,12 +42,13 @@ void MaybeInjectFault(const Job& job) {
 
 void RunWorker(const std::string& store_path, const std::string& name) {
   prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the coordinator
+  // Ctrl-C in a terminal reaches the whole process group: the coordinator decides (it stops
+  // the workers and gives their jobs back without counting an attempt)
+  signal(SIGINT, SIG_IGN);
   // faults reach the store as diverged seeds; MuJoCo's own log file would only pile up
   const QuietMujocoWarnings quiet;
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path);
-  const std::optional<std::string> text = store->GetMeta("config");
-  if (!text) throw InputError(store_path + ": the store holds no experiment config");
-  const ExperimentConfig config = ParseExperimentConfig(*text, store_path + " (stored config)");
+  const ExperimentConfig config = LoadStoredConfig(*store);
   if (config.workers.memory_limit_mb > 0) {
     const rlim_t bytes = static_cast<rlim_t>(config.workers.memory_limit_mb) << 20;
     const rlimit limit{bytes, bytes};

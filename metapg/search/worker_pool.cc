@@ -10,6 +10,7 @@
 
 #include "metapg/core/cores.h"
 #include "metapg/core/error.h"
+#include "metapg/search/interrupt.h"
 
 namespace metapg {
 namespace {
@@ -36,17 +37,23 @@ std::string CurrentExecutable() {
 }
 
 WorkerPool::WorkerPool(const ExperimentConfig& config, std::string executable,
-                       std::string store_path)
-    : config_(config), executable_(std::move(executable)), store_path_(std::move(store_path)) {
+                       std::string store_path, std::function<bool()> stop_requested)
+    : config_(config),
+      executable_(std::move(executable)),
+      store_path_(std::move(store_path)),
+      stop_requested_(std::move(stop_requested)) {
   workers_.resize(CountOrCores(config.workers.count));
 }
 
-WorkerPool::~WorkerPool() {
+WorkerPool::~WorkerPool() { KillAll(); }
+
+void WorkerPool::KillAll() {
   for (Worker& w : workers_) {
     if (w.pid > 0) kill(w.pid, SIGKILL);
   }
   for (Worker& w : workers_) {
     if (w.pid > 0) waitpid(w.pid, nullptr, 0);
+    w.pid = -1;
   }
 }
 
@@ -102,6 +109,17 @@ void WorkerPool::EnforceTimeLimit(ExperimentStore& store) {
 void WorkerPool::Drain(ExperimentStore& store, const std::function<void()>& tick) {
   double last_tick = 0.0;
   for (;;) {
+    if (stop_requested_ && stop_requested_()) {
+      // the workers' deaths are not the jobs' fault: no attempt is counted. Every running
+      // job is this pool's (one coordinator per store), so all of them go back.
+      const int workers = size();
+      KillAll();
+      const int requeued = store.RequeueRunningJobs();
+      throw Interrupted("stopped " + std::to_string(workers) + " worker(s) and put " +
+                            std::to_string(requeued) +
+                            " running evaluation(s) back in the queue (no attempt counted)",
+                        requeued);
+    }
     Reap(store);
     for (Worker& w : workers_) {
       if (w.pid <= 0) Spawn(w);

@@ -9,6 +9,7 @@
 
 #include <sys/types.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,12 @@ namespace metapg {
 
 class WorkerPool : public JobRunner {
  public:
-  // `executable` is the metapg binary; `store_path` the store the workers open.
-  WorkerPool(const ExperimentConfig& config, std::string executable, std::string store_path);
+  // `executable` is the metapg binary; `store_path` the store the workers open. When
+  // `stop_requested` returns true (it is polled every 100 ms), Drain kills the workers,
+  // puts the jobs they held back in the queue with their attempts unchanged, and throws
+  // Interrupted (interrupt.h).
+  WorkerPool(const ExperimentConfig& config, std::string executable, std::string store_path,
+             std::function<bool()> stop_requested = nullptr);
   ~WorkerPool() override;  // kills and reaps every worker
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
@@ -36,12 +41,14 @@ class WorkerPool : public JobRunner {
     bool timed_out = false;
   };
   void Spawn(Worker& worker);
+  void KillAll();
   void Reap(ExperimentStore& store);
   void EnforceTimeLimit(ExperimentStore& store);
 
   const ExperimentConfig& config_;
   std::string executable_;
   std::string store_path_;
+  std::function<bool()> stop_requested_;
   std::vector<Worker> workers_;
   int spawned_ = 0;
 };

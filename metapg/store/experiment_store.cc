@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <utility>
 
 #include "metapg/core/check.h"
 #include "metapg/core/error.h"
+#include "metapg/store/damaged_store.h"
 
 namespace metapg {
 namespace {
@@ -64,23 +67,27 @@ CREATE TABLE generation_members(
 )sql";
 
 constexpr int kBusyTimeoutMs = 10'000;
+// The first bytes of every SQLite database file, and the size of its header.
+constexpr std::string_view kSqliteMagic("SQLite format 3\0", 16);
+constexpr size_t kSqliteHeaderBytes = 100;
 
 double WallClockSeconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-EvaluationPhase ParsePhase(const std::string& name) {
+// A word the schema's CHECK constraints would refuse: the file was changed outside metapg.
+EvaluationPhase ParsePhase(const std::string& name, const std::string& path) {
   if (name == "train") return EvaluationPhase::kTrain;
   if (name == "validate") return EvaluationPhase::kValidate;
-  throw InternalError("store holds an unknown evaluation phase: " + name);
+  throw DamagedStoreError(path, "it holds an unknown evaluation phase '" + name + "'");
 }
 
-EvaluationStatus ParseStatus(const std::string& name) {
+EvaluationStatus ParseStatus(const std::string& name, const std::string& path) {
   if (name == "ok") return EvaluationStatus::kOk;
   if (name == "diverged") return EvaluationStatus::kDiverged;
   if (name == "early_stopped") return EvaluationStatus::kEarlyStopped;
   if (name == "failed") return EvaluationStatus::kFailed;
-  throw InternalError("store holds an unknown evaluation status: " + name);
+  throw DamagedStoreError(path, "it holds an unknown evaluation status '" + name + "'");
 }
 
 // SQLite stores a NaN as NULL; read it back as NaN so a diagnostic survives the round trip.
@@ -92,12 +99,12 @@ constexpr std::string_view kEvaluationColumns =
     "id, functional_hash, phase, status, reason, perf, gen, perf_mean, perf_std, gen_mean, "
     "gen_std, seeds, seconds, result_json";
 
-EvaluationRecord ReadEvaluation(const sqlite::Statement& stmt) {
+EvaluationRecord ReadEvaluation(const sqlite::Statement& stmt, const std::string& path) {
   EvaluationRecord record;
   record.id = stmt.ColumnInt(0);
   record.functional_hash = stmt.ColumnText(1);
-  record.phase = ParsePhase(stmt.ColumnText(2));
-  record.status = ParseStatus(stmt.ColumnText(3));
+  record.phase = ParsePhase(stmt.ColumnText(2), path);
+  record.status = ParseStatus(stmt.ColumnText(3), path);
   record.reason = stmt.ColumnText(4);
   record.perf = ColumnReal(stmt, 5);
   record.gen = ColumnReal(stmt, 6);
@@ -114,11 +121,11 @@ EvaluationRecord ReadEvaluation(const sqlite::Statement& stmt) {
 constexpr std::string_view kJobColumns =
     "id, functional_hash, phase, graph_id, attempts, lease_owner, lease_expiry";
 
-Job ReadJob(const sqlite::Statement& stmt) {
+Job ReadJob(const sqlite::Statement& stmt, const std::string& path) {
   Job job;
   job.id = stmt.ColumnInt(0);
   job.functional_hash = stmt.ColumnText(1);
-  job.phase = ParsePhase(stmt.ColumnText(2));
+  job.phase = ParsePhase(stmt.ColumnText(2), path);
   job.graph_id = stmt.ColumnInt(3);
   job.attempts = static_cast<int>(stmt.ColumnInt(4));
   job.lease_owner = stmt.ColumnText(5);
@@ -153,11 +160,32 @@ std::string_view StatusName(EvaluationStatus status) {
 }
 
 std::unique_ptr<ExperimentStore> ExperimentStore::Open(const std::string& path, Clock clock) {
+  const bool existing = CheckFileHeader(path);
   sqlite::Database db = sqlite::Database::Open(path);
   db.SetBusyTimeout(kBusyTimeoutMs);
+  if (existing) {
+    // everything below writes (the journal mode, the schema, an upgrade), and closing would
+    // checkpoint: a damaged or foreign file is refused before any of it
+    const bool had_wal = std::filesystem::exists(path + "-wal");
+    const bool had_shm = std::filesystem::exists(path + "-shm");
+    db.KeepFileOnClose();
+    try {
+      CheckIntact(db);
+    } catch (const InputError&) {
+      // reading a WAL-mode file made an empty log and its index beside it: leave the
+      // folder as it was found
+      db = sqlite::Database();
+      std::error_code ignored;
+      if (!had_wal && std::filesystem::file_size(path + "-wal", ignored) == 0) {
+        std::filesystem::remove(path + "-wal", ignored);
+      }
+      if (!had_shm && !had_wal) std::filesystem::remove(path + "-shm", ignored);
+      throw;
+    }
+    db.CheckpointOnClose();
+  }
   db.Exec("PRAGMA foreign_keys = ON");
   {
-    // the first statement that reads the file: a file that is not a database fails here.
     sqlite::Statement wal = db.Prepare("PRAGMA journal_mode = WAL");
     METAPG_CHECK(wal.Step()) << "PRAGMA journal_mode returned no row";
     const std::string mode = wal.ColumnText(0);
@@ -173,6 +201,60 @@ std::unique_ptr<ExperimentStore> ExperimentStore::Open(const std::string& path, 
   std::unique_ptr<ExperimentStore> store(new ExperimentStore(std::move(db), std::move(clock)));
   store->CreateOrCheckSchema();
   return store;
+}
+
+bool ExperimentStore::CheckFileHeader(const std::string& path) {
+  std::error_code error;
+  const uintmax_t size = std::filesystem::file_size(path, error);
+  if (error || size == 0) return false;  // a new store (or one SQLite reports on)
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return true;  // unreadable: SQLite names the reason
+  char header[kSqliteHeaderBytes] = {};
+  file.read(header, sizeof header);
+  const std::string_view got(header, static_cast<size_t>(file.gcount()));
+  const std::string_view magic = kSqliteMagic.substr(0, std::min(got.size(), kSqliteMagic.size()));
+  if (got.substr(0, magic.size()) != magic || got.size() < kSqliteMagic.size()) {
+    if (got.size() < kSqliteMagic.size() && got == magic) {
+      throw DamagedStoreError(path, "the file is " + std::to_string(size) +
+                                        " bytes, shorter than a SQLite header: truncated");
+    }
+    throw ForeignStoreError(path, "it is not a SQLite database");
+  }
+  if (got.size() < kSqliteHeaderBytes) {
+    throw DamagedStoreError(path, "the file is " + std::to_string(size) +
+                                      " bytes, shorter than a SQLite header: truncated");
+  }
+  return true;
+}
+
+void ExperimentStore::CheckIntact(sqlite::Database& db) {
+  // quick_check reads every page (a fraction of a second for a large run) and checks the
+  // b-trees; it only reads, unlike the pragmas that follow it
+  {
+    sqlite::Statement check = db.Prepare("PRAGMA quick_check");
+    int problems = 0;
+    std::string first;
+    while (check.Step()) {
+      std::string line = check.ColumnText(0);
+      if (line == "ok") continue;
+      if (problems++ > 0) continue;
+      // "*** in database main ***\nPage 3: ...": one line, without the banner
+      constexpr std::string_view kBanner = "*** in database main ***\n";
+      if (line.rfind(kBanner, 0) == 0) line.erase(0, kBanner.size());
+      std::replace(line.begin(), line.end(), '\n', ' ');
+      first = line;
+    }
+    if (problems > 0) {
+      throw DamagedStoreError(db.path(), "SQLite's quick_check found " + std::to_string(problems) +
+                                             " problem(s), the first: " + first);
+    }
+  }
+  sqlite::Statement tables = db.Prepare(
+      "SELECT COUNT(*), COALESCE(SUM(name = 'meta'), 0) FROM sqlite_schema WHERE type = 'table'");
+  METAPG_CHECK(tables.Step()) << "COUNT returned no row";
+  if (tables.ColumnInt(0) > 0 && tables.ColumnInt(1) == 0) {
+    throw ForeignStoreError(db.path(), "a SQLite database without a meta table");
+  }
 }
 
 ExperimentStore::ExperimentStore(sqlite::Database db, Clock clock)
@@ -195,8 +277,7 @@ void ExperimentStore::CreateOrCheckSchema() {
   }
   if (!has_meta) {
     if (other_tables > 0) {
-      throw InputError("store " + db_.path() +
-                       " is a SQLite database but not a metapg store (it has no meta table)");
+      throw ForeignStoreError(db_.path(), "a SQLite database without a meta table");
     }
     db_.Exec("CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)");
     db_.Exec(kSchema);
@@ -292,7 +373,7 @@ std::optional<EvaluationRecord> ExperimentStore::FindEvaluation(std::string_view
                                        " FROM evaluations WHERE functional_hash = ? AND phase = ?");
   stmt.Bind(1, functional_hash).Bind(2, PhaseName(phase));
   if (!stmt.Step()) return std::nullopt;
-  return ReadEvaluation(stmt);
+  return ReadEvaluation(stmt, db_.path());
 }
 
 std::vector<EvaluationRecord> ExperimentStore::AllEvaluations(EvaluationPhase phase) {
@@ -301,8 +382,47 @@ std::vector<EvaluationRecord> ExperimentStore::AllEvaluations(EvaluationPhase ph
                                        " FROM evaluations WHERE phase = ? ORDER BY id");
   stmt.Bind(1, PhaseName(phase));
   std::vector<EvaluationRecord> records;
-  while (stmt.Step()) records.push_back(ReadEvaluation(stmt));
+  while (stmt.Step()) records.push_back(ReadEvaluation(stmt, db_.path()));
   return records;
+}
+
+std::vector<EvaluationRecord> ExperimentStore::LatestEvaluations(EvaluationPhase phase,
+                                                                 int64_t after_id, int limit) {
+  std::lock_guard lock(mutex_);
+  sqlite::Statement stmt =
+      db_.Prepare("SELECT " + std::string(kEvaluationColumns) +
+                  " FROM evaluations WHERE phase = ? AND id > ? ORDER BY id DESC LIMIT ?");
+  stmt.Bind(1, PhaseName(phase)).Bind(2, after_id).Bind(3, limit);
+  std::vector<EvaluationRecord> records;
+  while (stmt.Step()) records.push_back(ReadEvaluation(stmt, db_.path()));
+  std::reverse(records.begin(), records.end());
+  return records;
+}
+
+EvaluationCounts ExperimentStore::CountEvaluations(EvaluationPhase phase) {
+  std::lock_guard lock(mutex_);
+  sqlite::Statement stmt =
+      db_.Prepare("SELECT status, COUNT(*) FROM evaluations WHERE phase = ? GROUP BY status");
+  stmt.Bind(1, PhaseName(phase));
+  EvaluationCounts counts;
+  while (stmt.Step()) {
+    const int n = static_cast<int>(stmt.ColumnInt(1));
+    switch (ParseStatus(stmt.ColumnText(0), db_.path())) {
+      case EvaluationStatus::kOk:
+        counts.ok = n;
+        break;
+      case EvaluationStatus::kDiverged:
+        counts.diverged = n;
+        break;
+      case EvaluationStatus::kEarlyStopped:
+        counts.early_stopped = n;
+        break;
+      case EvaluationStatus::kFailed:
+        counts.failed = n;
+        break;
+    }
+  }
+  return counts;
 }
 
 void ExperimentStore::InsertEvaluation(const EvaluationRecord& record) {
@@ -352,7 +472,7 @@ std::optional<Job> ExperimentStore::ClaimJob(std::string_view worker, double lea
   sqlite::Statement select = db_.Prepare("SELECT " + std::string(kJobColumns) +
                                          " FROM jobs WHERE state = 'queued' ORDER BY id LIMIT 1");
   if (!select.Step()) return std::nullopt;
-  Job job = ReadJob(select);
+  Job job = ReadJob(select, db_.path());
   job.lease_owner = std::string(worker);
   job.lease_expiry = clock_() + lease_seconds;
   db_.Prepare(
@@ -397,7 +517,7 @@ bool ExperimentStore::CompleteJob(int64_t job_id, std::string_view worker,
   select.Bind(1, job_id).Bind(2, worker).Bind(3, clock_());
   if (!select.Step()) return false;  // the lease expired or went to another worker
   const std::string hash = select.ColumnText(0);
-  const EvaluationPhase phase = ParsePhase(select.ColumnText(1));
+  const EvaluationPhase phase = ParsePhase(select.ColumnText(1), db_.path());
   METAPG_CHECK(hash == record.functional_hash && phase == record.phase)
       << "job " << job_id << " is (" << hash << ", " << PhaseName(phase)
       << ") but its result is for (" << record.functional_hash << ", " << PhaseName(record.phase)
@@ -432,7 +552,7 @@ bool ExperimentStore::FailLocked(int64_t job_id, std::string_view worker, std::s
   // out of attempts: the worst fitness, so the generation completes and NSGA-II ranks it last.
   EvaluationRecord record;
   record.functional_hash = select.ColumnText(0);
-  record.phase = ParsePhase(select.ColumnText(1));
+  record.phase = ParsePhase(select.ColumnText(1), db_.path());
   record.status = EvaluationStatus::kFailed;
   record.reason = std::string(reason);
   record.result_json = "{}";
@@ -492,16 +612,16 @@ std::vector<Job> ExperimentStore::JobsLeasedBy(std::string_view worker) {
                   " FROM jobs WHERE state = 'running' AND lease_owner = ? ORDER BY id");
   stmt.Bind(1, worker);
   std::vector<Job> jobs;
-  while (stmt.Step()) jobs.push_back(ReadJob(stmt));
+  while (stmt.Step()) jobs.push_back(ReadJob(stmt, db_.path()));
   return jobs;
 }
 
-std::vector<double> ExperimentStore::RunningJobProgress() {
+std::vector<JobProgress> ExperimentStore::RunningJobProgress() {
   std::lock_guard lock(mutex_);
   sqlite::Statement stmt =
-      db_.Prepare("SELECT progress FROM jobs WHERE state = 'running' ORDER BY id");
-  std::vector<double> out;
-  while (stmt.Step()) out.push_back(stmt.ColumnDouble(0));
+      db_.Prepare("SELECT id, progress FROM jobs WHERE state = 'running' ORDER BY id");
+  std::vector<JobProgress> out;
+  while (stmt.Step()) out.push_back({stmt.ColumnInt(0), stmt.ColumnDouble(1)});
   return out;
 }
 
@@ -521,7 +641,7 @@ JobCounts ExperimentStore::CountJobs() {
     } else if (state == "failed") {
       counts.failed = n;
     } else {
-      throw InternalError("store holds a job in unknown state " + state);
+      throw DamagedStoreError(db_.path(), "it holds a job in an unknown state '" + state + "'");
     }
   }
   return counts;
@@ -576,9 +696,13 @@ std::optional<ExperimentStore::Generation> ExperimentStore::LoadGeneration(int r
       "ORDER BY position");
   members.Bind(1, repeat).Bind(2, generation);
   while (members.Step()) result.population.push_back(members.ColumnInt(0));
-  METAPG_CHECK(static_cast<int64_t>(result.population.size()) == size)
-      << "generation " << generation << " of repeat " << repeat << " has "
-      << result.population.size() << " members, its header says " << size;
+  if (static_cast<int64_t>(result.population.size()) != size) {
+    // SaveGeneration writes both in one transaction: a mismatch was made outside metapg
+    throw DamagedStoreError(db_.path(), "generation " + std::to_string(generation) + " of repeat " +
+                                            std::to_string(repeat) + " has " +
+                                            std::to_string(result.population.size()) +
+                                            " members, its header says " + std::to_string(size));
+  }
   return result;
 }
 

@@ -58,6 +58,18 @@ struct JobCounts {
   int queued = 0, running = 0, done = 0, failed = 0;
 };
 
+struct EvaluationCounts {
+  int ok = 0, diverged = 0, early_stopped = 0, failed = 0;
+  int total() const { return ok + diverged + early_stopped + failed; }
+};
+
+// A running job's training progress, as its worker's heartbeat last recorded it.
+struct JobProgress {
+  int64_t job_id = 0;
+  double fraction = 0.0;
+  bool operator==(const JobProgress&) const = default;
+};
+
 class ExperimentStore {
  public:
   // Seconds; must be comparable across the processes sharing a store.
@@ -66,7 +78,9 @@ class ExperimentStore {
   static constexpr int kSchemaVersion = 2;
 
   // Opens or creates the store at `path`. A file that cannot be opened or is not a SQLite
-  // database, or a store of another schema version, is an InputError naming the file.
+  // database, or a store of another schema version, is an InputError naming the file; a
+  // damaged one (SQLite's quick_check fails, or later reads find it corrupt) is a
+  // DamagedStoreError (damaged_store.h), and the file is left exactly as it was.
   // `clock` defaults to wall-clock seconds since the epoch.
   static std::unique_ptr<ExperimentStore> Open(const std::string& path, Clock clock = {});
 
@@ -92,6 +106,11 @@ class ExperimentStore {
   std::optional<EvaluationRecord> FindEvaluation(std::string_view functional_hash,
                                                  EvaluationPhase phase);
   std::vector<EvaluationRecord> AllEvaluations(EvaluationPhase phase);  // ordered by id
+  // The latest `limit` evaluations of the phase with an id above `after_id`, in id order
+  // (a window for measuring the cost of a job without reading every result).
+  std::vector<EvaluationRecord> LatestEvaluations(EvaluationPhase phase, int64_t after_id,
+                                                  int limit);
+  EvaluationCounts CountEvaluations(EvaluationPhase phase);
 
   // Jobs are unique per (functional hash, phase): enqueueing an existing one (in any state)
   // is a no-op returning false.
@@ -105,7 +124,7 @@ class ExperimentStore {
   bool RenewLease(int64_t job_id, std::string_view worker, double lease_seconds,
                   double progress = -1.0);
   // The recorded progress of each running job, in job order.
-  std::vector<double> RunningJobProgress();
+  std::vector<JobProgress> RunningJobProgress();
   // In one transaction: inserts the evaluation and marks the job done, only if the job is
   // still running under an unexpired lease of `worker`; returns whether it committed. A
   // worker whose lease expired or was taken away writes nothing. The record's hash and
@@ -143,6 +162,12 @@ class ExperimentStore {
 
  private:
   ExperimentStore(sqlite::Database db, Clock clock);
+  // Whether `path` is a file with content, which must then look like a SQLite database;
+  // otherwise a DamagedStoreError or ForeignStoreError, before SQLite touches it.
+  static bool CheckFileHeader(const std::string& path);
+  // Reads only: a damaged file (quick_check) or a SQLite database that is not a store is
+  // refused before anything writes to it.
+  static void CheckIntact(sqlite::Database& db);
   void CreateOrCheckSchema();
   // FailJob's work inside an open transaction.
   bool FailLocked(int64_t job_id, std::string_view worker, std::string_view reason,

@@ -13,6 +13,12 @@
 namespace metapg {
 namespace {
 
+std::vector<double> Fractions(const std::vector<JobProgress>& running) {
+  std::vector<double> out;
+  for (const JobProgress& j : running) out.push_back(j.fraction);
+  return out;
+}
+
 // A store on a clock the test moves by hand.
 class ExperimentStoreTest : public ::testing::Test {
  protected:
@@ -142,18 +148,18 @@ TEST_F(ExperimentStoreTest, HeartbeatsRecordProgressAndAClaimStartsItAtZero) {
   store_->EnqueueJob(Hash(2), EvaluationPhase::kTrain, Graph(2));
   std::optional<Job> a = store_->ClaimJob("w1", 10);
   std::optional<Job> b = store_->ClaimJob("w2", 10);
-  EXPECT_EQ(store_->RunningJobProgress(), (std::vector<double>{0.0, 0.0}));
+  EXPECT_EQ(Fractions(store_->RunningJobProgress()), (std::vector<double>{0.0, 0.0}));
   EXPECT_TRUE(store_->RenewLease(a->id, "w1", 10, 0.25));
   EXPECT_TRUE(store_->RenewLease(b->id, "w2", 10, 1.5));  // clamped
-  EXPECT_EQ(store_->RunningJobProgress(), (std::vector<double>{0.25, 1.0}));
+  EXPECT_EQ(Fractions(store_->RunningJobProgress()), (std::vector<double>{0.25, 1.0}));
   EXPECT_TRUE(store_->RenewLease(a->id, "w1", 10));        // no progress given: unchanged
   EXPECT_FALSE(store_->RenewLease(a->id, "w2", 10, 0.9));  // not the owner: unchanged
-  EXPECT_EQ(store_->RunningJobProgress(), (std::vector<double>{0.25, 1.0}));
+  EXPECT_EQ(Fractions(store_->RunningJobProgress()), (std::vector<double>{0.25, 1.0}));
   // a job that goes back to the queue and is claimed again starts from zero.
   store_->FailJob(a->id, "w1", "worker died", 3);
-  EXPECT_EQ(store_->RunningJobProgress(), (std::vector<double>{1.0}));
+  EXPECT_EQ(Fractions(store_->RunningJobProgress()), (std::vector<double>{1.0}));
   ASSERT_TRUE(store_->ClaimJob("w3", 10).has_value());
-  EXPECT_EQ(store_->RunningJobProgress(), (std::vector<double>{0.0, 1.0}));
+  EXPECT_EQ(Fractions(store_->RunningJobProgress()), (std::vector<double>{0.0, 1.0}));
 }
 
 TEST_F(ExperimentStoreTest, CompleteNeedsTheCurrentLease) {
@@ -329,7 +335,7 @@ TEST(ExperimentStoreOpenTest, AVersionOneStoreIsUpgradedKeepingItsJobs) {
   std::optional<Job> job = store->ClaimJob("w1", 10);
   ASSERT_TRUE(job.has_value());
   EXPECT_TRUE(store->RenewLease(job->id, "w1", 10, 0.5));
-  EXPECT_EQ(store->RunningJobProgress(), (std::vector<double>{0.5}));
+  EXPECT_EQ(Fractions(store->RunningJobProgress()), (std::vector<double>{0.5}));
 }
 
 TEST(ExperimentStoreOpenTest, NonDatabaseFileIsInputErrorNamingIt) {

@@ -5,6 +5,7 @@
 
 #include "metapg/core/check.h"
 #include "metapg/core/error.h"
+#include "metapg/store/damaged_store.h"
 
 namespace metapg::sqlite {
 
@@ -46,7 +47,12 @@ void Database::Fail(int code, std::string_view sql) const {
   const int primary = code & 0xff;
   const std::string message = db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(code);
   // these mean the file is wrong, not the program: the user pointed metapg at it.
-  if (primary == SQLITE_NOTADB || primary == SQLITE_CANTOPEN) {
+  if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB) {
+    // closing must not checkpoint the write-ahead log into a damaged file
+    if (db_ != nullptr) KeepFileOnClose();
+    throw DamagedStoreError(path_, message);
+  }
+  if (primary == SQLITE_CANTOPEN) {
     throw InputError("store " + path_ + " is not a usable SQLite database: " + message);
   }
   throw InternalError("sqlite error " + std::to_string(code) + " (" + message + ") in " + path_ +
@@ -76,6 +82,14 @@ Statement Database::Prepare(std::string_view sql) {
 void Database::SetBusyTimeout(int milliseconds) {
   const int code = sqlite3_busy_timeout(db_, milliseconds);
   if (code != SQLITE_OK) Fail(code, "busy_timeout");
+}
+
+void Database::KeepFileOnClose() const {
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
+}
+
+void Database::CheckpointOnClose() const {
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 0, nullptr);
 }
 
 int64_t Database::Changes() const { return sqlite3_changes64(db_); }

@@ -2,8 +2,8 @@
 
 // A small RAII layer over the SQLite C API: a connection, a prepared statement and a
 // transaction. Every failure becomes an InternalError carrying the SQL and sqlite3_errmsg,
-// except the ones that mean the file itself is wrong (not a database, cannot be opened),
-// which are InputErrors naming the path.
+// except the ones that mean the file itself is wrong (damaged, not a database, cannot be
+// opened), which are InputErrors naming the path (DamagedStoreError for the first two).
 
 #include <sqlite3.h>
 
@@ -22,6 +22,7 @@ class Database {
   // Opens or creates `path`. A path that cannot be opened is an InputError naming it.
   static Database Open(const std::string& path);
 
+  Database() = default;  // no connection: what a moved-from or closed Database holds
   Database(Database&& other) noexcept;
   Database& operator=(Database&& other) noexcept;
   Database(const Database&) = delete;
@@ -34,6 +35,10 @@ class Database {
   Statement Prepare(std::string_view sql);
   // Sets how long a statement waits for another connection's lock before SQLITE_BUSY.
   void SetBusyTimeout(int milliseconds);
+  // While kept, closing the last connection does not checkpoint the write-ahead log into the
+  // database file (SQLite does by default): for a file that may be damaged, left as found.
+  void KeepFileOnClose() const;
+  void CheckpointOnClose() const;
   // Rows changed by the last INSERT, UPDATE or DELETE on this connection.
   int64_t Changes() const;
   int64_t LastInsertRowId() const;

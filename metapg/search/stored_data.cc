@@ -1,0 +1,40 @@
+#include "metapg/search/stored_data.h"
+
+#include <optional>
+
+#include "metapg/core/error.h"
+#include "metapg/graph/graph_file.h"
+#include "metapg/store/damaged_store.h"
+
+namespace metapg {
+
+ExperimentConfig LoadStoredConfig(ExperimentStore& store) {
+  const std::optional<std::string> text = store.GetMeta("config");
+  if (!text) throw InputError(store.path() + ": the store holds no experiment config");
+  try {
+    return ParseExperimentConfig(*text, "stored config");
+  } catch (const InputError& e) {
+    throw DamagedStoreError(store.path(),
+                            std::string("its stored config does not parse: ") + e.what());
+  }
+}
+
+Graph LoadStoredGraph(ExperimentStore& store, int64_t graph_id) {
+  const std::string text = store.GraphJson(graph_id);
+  try {
+    return GraphFromJson(text, "graph " + std::to_string(graph_id));
+  } catch (const InputError& e) {
+    throw DamagedStoreError(store.path(), std::string("a stored graph does not load: ") + e.what());
+  }
+}
+
+nlohmann::json ParseStoredJson(ExperimentStore& store, const std::string& text,
+                               std::string_view what) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw DamagedStoreError(store.path(), std::string(what) + " does not parse: " + e.what());
+  }
+}
+
+}  // namespace metapg
