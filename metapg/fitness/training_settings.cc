@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <functional>
+#include <limits>
 #include <sstream>
 
 #include "metapg/core/error.h"
@@ -25,11 +26,14 @@ struct Setting {
                    "', expected " + std::string(expected));
 }
 
-long long ParseInt(std::string_view key, std::string_view value, long long min) {
+// `max` defaults to what an int field holds: a larger value must not wrap around.
+long long ParseInt(std::string_view key, std::string_view value, long long min,
+                   long long max = std::numeric_limits<int>::max()) {
   long long v = 0;
   auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
   if (ec != std::errc() || end != value.data() + value.size()) Bad(key, value, "an integer");
   if (v < min) Bad(key, value, "an integer >= " + std::to_string(min));
+  if (v > max) Bad(key, value, "an integer <= " + std::to_string(max));
   return v;
 }
 
@@ -51,7 +55,8 @@ bool ParseBool(std::string_view key, std::string_view value) {
   Bad(key, value, "true or false");
 }
 
-std::vector<long long> ParseIntList(std::string_view key, std::string_view value, long long min) {
+std::vector<long long> ParseIntList(std::string_view key, std::string_view value, long long min,
+                                    long long max = std::numeric_limits<int>::max()) {
   std::vector<long long> out;
   size_t start = 0;
   while (start <= value.size()) {
@@ -59,7 +64,7 @@ std::vector<long long> ParseIntList(std::string_view key, std::string_view value
     const std::string_view item = value.substr(
         start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     if (item.empty()) Bad(key, value, "a comma-separated list of integers");
-    out.push_back(ParseInt(key, item, min));
+    out.push_back(ParseInt(key, item, min, max));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -153,7 +158,9 @@ std::vector<Setting> BuildSettings() {
       "seeds", "training seeds, e.g. 0,1,2 (S_train: 0..9)",
       [](auto& o, auto v) {
         o.seeds.clear();
-        for (long long x : ParseIntList("seeds", v, 0)) o.seeds.push_back(static_cast<uint64_t>(x));
+        for (long long x : ParseIntList("seeds", v, 0, std::numeric_limits<long long>::max())) {
+          o.seeds.push_back(static_cast<uint64_t>(x));
+        }
       },
       [](auto& o) { return Join(o.seeds); });
   add(

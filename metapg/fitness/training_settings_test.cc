@@ -45,6 +45,10 @@ TEST(TrainingSettingsTest, BadValuesNameTheKeyAndWhatWasExpected) {
   EXPECT_NE(ErrorOf("learner.batch", "big").find("'learner.batch': got 'big', expected an integer"),
             std::string::npos);
   EXPECT_NE(ErrorOf("learner.batch", "0").find("expected an integer >= 1"), std::string::npos);
+  // found by fuzz/setting_fuzzer: a value past an int wrapped around to a negative batch
+  EXPECT_NE(ErrorOf("learner.batch", "12000000000000").find("expected an integer <= 2147483647"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("agent.hidden", "64,4294967360").find("<= 2147483647"), std::string::npos);
   EXPECT_NE(ErrorOf("learner.discount", "1.5").find("in [0, 1]"), std::string::npos);
   EXPECT_NE(ErrorOf("eval.sweeps", "maybe").find("true or false"), std::string::npos);
   EXPECT_NE(ErrorOf("agent.hidden", "64,,64").find("comma-separated"), std::string::npos);
