@@ -122,6 +122,11 @@ void BenchOurs(benchmark::State& state, const Preset& p, Precision precision, do
   }
   if (diverged > 0) state.SkipWithError("an update diverged");
   SetCounters(state, p, peak, /*per_thread_rate=*/state.threads() == 1);
+  if (learner.product_engine() != nullptr) {
+    // shapes met over the whole run: the packed backward's row buckets may add a few late.
+    state.counters["primitives"] = benchmark::Counter(learner.product_engine()->primitive_count(),
+                                                      benchmark::Counter::kAvgThreads);
+  }
 }
 
 // The graph-driven update against its own matrix products alone, interleaved in one loop so

@@ -1,6 +1,5 @@
 #include "metapg/nn/mlp.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -65,14 +64,6 @@ void GatherRows(const float* source, int cols, const std::vector<int>& rows, flo
   for (size_t i = 0; i < rows.size(); ++i) {
     std::memcpy(target + i * cols, source + static_cast<size_t>(rows[i]) * cols,
                 cols * sizeof(float));
-  }
-}
-
-// Zeroes rows [from, to) of a matrix with `cols` columns.
-void ZeroRows(float* m, int cols, int from, int to) {
-  if (to > from) {
-    std::memset(m + static_cast<size_t>(from) * cols, 0,
-                static_cast<size_t>(to - from) * cols * sizeof(float));
   }
 }
 
@@ -203,14 +194,9 @@ void MlpBackward(const Mlp& mlp, const float* params, const float* input, const 
     }
   }
   const int live = static_cast<int>(ws.live_rows_.size());
-  // A matrix engine with a primitive per shape wants few distinct M: pad the packed rows with
-  // zero rows up to its row quantum (1, no padding, on the float32 path). Zero rows add
-  // nothing to either gradient.
-  const int quantum = ProductRowQuantum();
-  const int rows = std::min(batch, (live + quantum - 1) / quantum * quantum);
   // packing costs a copy of each row's activations; below an eighth of zero rows it does not
-  // pay for itself.
-  if (8 * (batch - rows) < batch) {
+  // pay for itself. A matrix engine with a primitive per shape wants M fixed: no packing.
+  if (ProductShapesFixed() || 8 * (batch - live) < batch) {
     ws.layer_inputs_[0] = input;
     for (int l = 1; l < layers; ++l) ws.layer_inputs_[l] = ws.activations_[l - 1].data();
     BackwardOverRows(mlp, params, d_output, batch, ws.layer_inputs_, ws.d_pre_, d_params, overwrite,
@@ -218,17 +204,14 @@ void MlpBackward(const Mlp& mlp, const float* params, const float* input, const 
     return;
   }
   GatherRows(input, input_dim, ws.live_rows_, ws.packed_input_.data());
-  ZeroRows(ws.packed_input_.data(), input_dim, live, rows);
   ws.layer_inputs_[0] = ws.packed_input_.data();
   for (int l = 1; l < layers; ++l) {
     GatherRows(ws.activations_[l - 1].data(), mlp.layer_input_dim(l), ws.live_rows_,
                ws.packed_activations_[l - 1].data());
-    ZeroRows(ws.packed_activations_[l - 1].data(), mlp.layer_input_dim(l), live, rows);
     ws.layer_inputs_[l] = ws.packed_activations_[l - 1].data();
   }
   GatherRows(d_output, output_dim, ws.live_rows_, ws.packed_d_output_.data());
-  ZeroRows(ws.packed_d_output_.data(), output_dim, live, rows);
-  BackwardOverRows(mlp, params, ws.packed_d_output_.data(), rows, ws.layer_inputs_, ws.d_pre_,
+  BackwardOverRows(mlp, params, ws.packed_d_output_.data(), live, ws.layer_inputs_, ws.d_pre_,
                    d_params, overwrite, d_input == nullptr ? nullptr : ws.packed_d_input_.data(),
                    0.0f);
   if (d_input == nullptr) return;

@@ -64,6 +64,12 @@ Learner::Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerO
   METAPG_CHECK(options.batch > 0) << "batch " << options.batch;
   if (options.precision != Precision::kF32) {
     engine_ = std::make_unique<ProductEngine>(options.precision);
+    // the networks' parameters change only in ApplyGradients, after the step's products.
+    for (Network n :
+         {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kQTarget1, Network::kQTarget2}) {
+      const std::span<const float> p = agent_.parameters(n);
+      engine_->AddConstantRange(p.data(), p.size());
+    }
   }
 }
 

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <new>
 #include <vector>
 #if defined(__SSE__)
@@ -12,9 +13,11 @@
 #endif
 
 #include "metapg/core/allocation_counter_for_test.h"
+#include "metapg/core/error.h"
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/tensor/gemm.h"
+#include "metapg/tensor/product_engine.h"
 
 namespace metapg {
 namespace {
@@ -111,6 +114,79 @@ TEST(LearnerTest, UpdateAllocatesNothingAfterConstruction) {
   const long before = testing_util::AllocationCount();
   for (int i = 1; i < 10; ++i) batches.Update(learner, i, noise);
   EXPECT_EQ(testing_util::AllocationCount() - before, 0);
+}
+
+// Heap allocations one oneDNN primitive execution makes by itself (its argument map): a
+// warm matrix-engine product of a shape already seen.
+long AllocationsOfOneExecution(Precision precision) {
+  ProductEngine engine(precision);
+  std::vector<float> a(32 * 32, 0.5f), b(32 * 32, 0.25f), c(32 * 32);
+  const ScopedProductEngine use(&engine);
+  Gemm(false, false, 32, 32, 32, 1.0f, a.data(), 32, b.data(), 32, 0.0f, c.data(), 32);
+  const long before = testing_util::AllocationCount();
+  Gemm(false, false, 32, 32, 32, 1.0f, a.data(), 32, b.data(), 32, 0.0f, c.data(), 32);
+  return testing_util::AllocationCount() - before;
+}
+
+// The reduced precisions make their oneDNN primitives in the first update (one per product
+// shape) and none after. Their updates allocate nothing of their own: every allocation left
+// is oneDNN's primitive execute building its argument map, which its API does not let a
+// caller avoid (a few small allocations per product).
+TEST(LearnerTest, ReducedPrecisionUpdatesAllocateOnlyInsideOneDnnAfterTheFirst) {
+  for (Precision precision : {Precision::kBf16, Precision::kBf16x3}) {
+    if (!PrecisionUnsupportedReason(precision).empty()) {
+      Rng rng(1);
+      LearnerOptions o = SmallOptions();
+      o.precision = precision;
+      EXPECT_THROW(Learner(SacGraph(), kObs, kAction, o, rng), InputError);
+      continue;
+    }
+    const Batches batches(3, 16, 7);
+    Rng rng(1);
+    LearnerOptions o = SmallOptions();
+    o.precision = precision;
+    Learner learner(WarmStart("sac", 60, 1), kObs, kAction, o, rng);
+    StreamNoise noise(3);
+    UseOneThreadInThisThread();
+    batches.Update(learner, 0, noise);
+    const int primitives = learner.product_engine()->primitive_count();
+    EXPECT_GT(primitives, 0) << ToString(precision);
+    const long per_execution = AllocationsOfOneExecution(precision);
+    for (int i = 1; i < 10; ++i) {
+      const long before = testing_util::AllocationCount();
+      const int64_t products = learner.product_engine()->products();
+      batches.Update(learner, i, noise);
+      EXPECT_EQ(testing_util::AllocationCount() - before,
+                per_execution * (learner.product_engine()->products() - products))
+          << ToString(precision) << " update " << i;
+    }
+    EXPECT_EQ(learner.product_engine()->primitive_count(), primitives);
+  }
+}
+
+// The same config and seed give the same parameters in every precision, run twice.
+TEST(LearnerTest, ReducedPrecisionsAreDeterministicAndDifferFromF32) {
+  const Batches batches(5, 16, 3);
+  std::map<Precision, std::vector<float>> policy;
+  for (Precision precision : {Precision::kF32, Precision::kBf16x3, Precision::kBf16}) {
+    if (!PrecisionUnsupportedReason(precision).empty()) continue;
+    std::vector<float> runs[2];
+    for (int run = 0; run < 2; ++run) {
+      Rng rng(11);
+      LearnerOptions o = SmallOptions();
+      o.precision = precision;
+      Learner learner(WarmStart("sac", 60, 4), kObs, kAction, o, rng);
+      StreamNoise noise(12);
+      for (int i = 0; i < 20; ++i) ASSERT_FALSE(batches.Update(learner, i, noise).diverged);
+      runs[run] = Copy(learner.agent().parameters(Network::kPolicy));
+    }
+    EXPECT_EQ(runs[0], runs[1]) << ToString(precision);
+    policy[precision] = runs[0];
+  }
+  if (policy.size() == 3) {
+    EXPECT_NE(policy[Precision::kBf16], policy[Precision::kF32]);
+    EXPECT_NE(policy[Precision::kBf16x3], policy[Precision::kF32]);
+  }
 }
 
 #if defined(__SSE__)

@@ -56,6 +56,20 @@ METAPG_AVX512_BF16 inline void Convert16(__m512 x, __mmask16 mask, size_t at,
   }
 }
 
+// Convert16 for all 16 lanes, with plain stores.
+METAPG_AVX512_BF16 inline void Convert16Full(__m512 x, size_t at, const Bf16Parts& parts) {
+  const __m256i hi = reinterpret_cast<__m256i>(_mm512_cvtneps_pbh(x));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(parts.hi + at), hi);
+  if (parts.hi_copy != nullptr) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(parts.hi_copy + at), hi);
+  }
+  if (parts.lo != nullptr) {
+    const __m512 hi_f = _mm512_castsi512_ps(_mm512_slli_epi32(_mm512_cvtepu16_epi32(hi), 16));
+    const __m256i lo = reinterpret_cast<__m256i>(_mm512_cvtneps_pbh(_mm512_sub_ps(x, hi_f)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(parts.lo + at), lo);
+  }
+}
+
 METAPG_AVX512_BF16 void ToBf16PartsAvx512(const float* src, int rows, int cols, int ld,
                                           const Bf16Parts& parts) {
   const int body = cols - cols % 16;
@@ -63,7 +77,7 @@ METAPG_AVX512_BF16 void ToBf16PartsAvx512(const float* src, int rows, int cols, 
   for (int r = 0; r < rows; ++r) {
     const float* row = src + static_cast<size_t>(r) * ld;
     const size_t out = static_cast<size_t>(r) * parts.dst_ld;
-    for (int j = 0; j < body; j += 16) Convert16(_mm512_loadu_ps(row + j), 0xffff, out + j, parts);
+    for (int j = 0; j < body; j += 16) Convert16Full(_mm512_loadu_ps(row + j), out + j, parts);
     if (tail != 0) Convert16(_mm512_maskz_loadu_ps(tail, row + body), tail, out + body, parts);
   }
 }

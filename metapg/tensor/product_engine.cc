@@ -42,6 +42,17 @@ struct ProductEngine::Entry {
   }
 };
 
+// A constant second operand's bf16 copy, in its stored orientation and K-stacked like
+// StackOperand's (the kernel re-blocks plain bf16 weights cheaply as it reads them; oneDNN's
+// f32 -> blocked bf16 reorder was measured 3x slower than our conversion).
+struct ProductEngine::WeightCopy {
+  const float* source = nullptr;
+  int rows = 0, cols = 0, ld = 0;
+  bool k_along_rows = false;
+  std::vector<Bf16> buffer;
+  int64_t step = -1;
+};
+
 ProductEngine::ProductEngine(Precision precision)
     : precision_(precision),
       passes_(precision == Precision::kBf16x3 ? 3 : 1),
@@ -53,16 +64,28 @@ ProductEngine::ProductEngine(Precision precision)
 }
 
 ProductEngine::~ProductEngine() {
+  weight_copies_.clear();
   entries_.clear();
   if (handles_->stream != nullptr) dnnl_stream_destroy(handles_->stream);
   if (handles_->engine != nullptr) dnnl_engine_destroy(handles_->engine);
 }
 
 bool ProductEngine::UsesMatrixEngine(int m, int n, int k, float alpha) const {
-  return precision_ != Precision::kF32 && alpha == 1.0f && std::min({m, n, k}) >= kMinWideDim;
+  return precision_ != Precision::kF32 && alpha == 1.0f && std::min({m, n, k}) >= kMinDim;
 }
 
-int ProductEngine::row_quantum() const { return precision_ == Precision::kF32 ? 1 : 16; }
+bool ProductEngine::fixed_shapes() const { return precision_ != Precision::kF32; }
+
+void ProductEngine::AddConstantRange(const float* begin, size_t count) {
+  constant_ranges_.emplace_back(begin, begin + count);
+}
+
+bool ProductEngine::IsConstant(const float* p) const {
+  for (const auto& [begin, end] : constant_ranges_) {
+    if (p >= begin && p < end) return true;
+  }
+  return false;
+}
 
 ProductEngine::Entry& ProductEngine::FindOrCreate(bool transpose_a, bool transpose_b, int m, int n,
                                                   int k, bool accumulate, int ldc) {
@@ -174,28 +197,65 @@ void ProductEngine::Multiply(bool transpose_a, bool transpose_b, int m, int n, i
                              int ldc) {
   METAPG_CHECK(beta == 0.0f || beta == 1.0f)
       << "matrix-engine products take beta 0 or 1, got " << beta;
+  const bool constant_b = IsConstant(b);
   Entry& e = FindOrCreate(transpose_a, transpose_b, m, n, k, beta == 1.0f, ldc);
   // A is stored [k, m] when transposed, so its K runs along the stored rows; B is stored
   // [k, n] unless transposed.
   StackOperand(a, transpose_a ? k : m, transpose_a ? m : k, lda, /*k_along_rows=*/transpose_a,
                passes_, /*lo_in_middle=*/false, a_bf16_.data());
-  StackOperand(b, transpose_b ? n : k, transpose_b ? k : n, ldb, /*k_along_rows=*/!transpose_b,
-               passes_, /*lo_in_middle=*/true, b_bf16_.data());
+  const int b_rows = transpose_b ? n : k, b_cols = transpose_b ? k : n;
+  Bf16* weights = nullptr;
+  if (constant_b) {
+    weights = ConstantWeights(b, b_rows, b_cols, ldb, /*k_along_rows=*/!transpose_b);
+  } else {
+    StackOperand(b, b_rows, b_cols, ldb, /*k_along_rows=*/!transpose_b, passes_,
+                 /*lo_in_middle=*/true, b_bf16_.data());
+    weights = b_bf16_.data();
+  }
   METAPG_DNNL(dnnl_memory_set_data_handle(e.src, a_bf16_.data()));
-  METAPG_DNNL(dnnl_memory_set_data_handle(e.weights, b_bf16_.data()));
+  METAPG_DNNL(dnnl_memory_set_data_handle(e.weights, weights));
   METAPG_DNNL(dnnl_memory_set_data_handle(e.dst, c));
   METAPG_DNNL(dnnl_primitive_execute(e.primitive, handles_->stream, e.arg_count, e.args));
+  ++products_;
   METAPG_DNNL(dnnl_stream_wait(handles_->stream));
+}
+
+Bf16* ProductEngine::ConstantWeights(const float* b, int rows, int cols, int ld,
+                                     bool k_along_rows) {
+  WeightCopy* copy = nullptr;
+  for (const std::unique_ptr<WeightCopy>& c : weight_copies_) {
+    // bf16 copies do not depend on the orientation; bf16x3's K-stacking does.
+    if (c->source == b && c->rows == rows && c->cols == cols && c->ld == ld &&
+        (passes_ == 1 || c->k_along_rows == k_along_rows)) {
+      copy = c.get();
+      break;
+    }
+  }
+  if (copy == nullptr) {
+    auto c = std::make_unique<WeightCopy>();
+    *c = {b, rows, cols, ld, k_along_rows, {}, -1};
+    c->buffer.resize(static_cast<size_t>(passes_) * rows * cols);
+    weight_copies_.push_back(std::move(c));
+    copy = weight_copies_.back().get();
+  }
+  if (copy->step != step_) {
+    StackOperand(b, rows, cols, ld, k_along_rows, passes_, /*lo_in_middle=*/true,
+                 copy->buffer.data());
+    copy->step = step_;
+    ++constant_conversions_;
+  }
+  return copy->buffer.data();
 }
 
 ScopedProductEngine::ScopedProductEngine(ProductEngine* engine) : saved_(current_engine) {
   current_engine = engine;
+  if (engine != nullptr) engine->BeginStep();
 }
 
 ScopedProductEngine::~ScopedProductEngine() { current_engine = saved_; }
 
 ProductEngine* CurrentProductEngine() { return current_engine; }
 
-int ProductRowQuantum() { return current_engine == nullptr ? 1 : current_engine->row_quantum(); }
+bool ProductShapesFixed() { return current_engine != nullptr && current_engine->fixed_shapes(); }
 
 }  // namespace metapg

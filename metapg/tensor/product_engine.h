@@ -4,19 +4,26 @@
 // thread that installs it with ScopedProductEngine. Callers of Gemm do not change: with no
 // engine installed (or an f32 one) every product is dnnl_sgemm, bit for bit as before.
 //
-// Which products move (UsesMatrixEngine): the wide ones. The thin input and output layers
-// (K or N below kMinWideDim) stay on dnnl_sgemm, where they are as fast or faster (measured:
-// docs/PERFORMANCE.md). A moved product rounds its two operands to bf16 (or splits them into
-// bf16 high and low parts for bf16x3, stacked along K so that the three passes are one
-// product of depth 3K), multiplies on oneDNN's matmul primitive, accumulates and writes f32.
+// Which products move (UsesMatrixEngine): all but the thinnest. Products with a dimension
+// below kMinDim stay on dnnl_sgemm, where they are as fast or faster. A moved product rounds its
+// two operands to bf16 (or splits them into bf16 high and low parts for bf16x3, stacked along K so
+// that the three passes are one product of depth 3K), multiplies on oneDNN's matmul primitive,
+// accumulates and writes f32.
+//
+// Operands that stay fixed through a step (the networks' weights during one update; see
+// AddConstantRange) are converted once per step and reused by every product of the step
+// that reads them: a weight matrix is read by several products an update (forward at s_t and
+// s_t+1, backward through it).
 //
 // oneDNN's AMX matmul takes no run-time dimensions, so each shape has its own primitive,
 // created the first time the engine meets that shape and kept for the engine's life (a
 // learner meets all of its shapes in its first update; later updates create none). The
 // operands' bf16 copies live in buffers the engine owns, grown only when a primitive is made.
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "metapg/tensor/bf16.h"
@@ -38,34 +45,62 @@ class ProductEngine {
   // Whether Gemm sends a product of this shape here rather than to dnnl_sgemm.
   bool UsesMatrixEngine(int m, int n, int k, float alpha) const;
 
-  // Rows of a product's M that a caller who chooses M at run time (MlpBackward's packing of
-  // live rows) should round up to, so that few shapes, hence few primitives, arise: 1 for f32.
-  int row_quantum() const;
+  // Whether callers that could choose a product's M at run time (MlpBackward's packing of
+  // live rows) should keep it fixed, so that a learner meets every shape, hence makes every
+  // primitive, in its first update: true on the matrix engine. (Measured at Cartpole and
+  // Walker sizes: packing padded to 16- or 32-row buckets was within noise of not packing,
+  // and made new primitives hundreds of updates in.)
+  bool fixed_shapes() const;
 
   // Primitives made so far (tests: none after the first update).
   int primitive_count() const { return static_cast<int>(entries_.size()); }
+
+  // Declares [begin, begin + count) as memory that no product of a step writes and that
+  // changes only between steps (a network's parameters). Second operands (B) read from there
+  // are converted once per step. Ranges stay declared for the engine's life.
+  void AddConstantRange(const float* begin, size_t count);
+  // Starts a step: memory in the constant ranges may have changed since the last one.
+  // ScopedProductEngine calls it.
+  void BeginStep() { ++step_; }
+  // Conversions of constant operands made so far (tests: one per operand and step).
+  int64_t constant_conversions() const { return constant_conversions_; }
+  // Products run so far.
+  int64_t products() const { return products_; }
 
   // Gemm's contract (row-major, beta 0 or 1); only for shapes UsesMatrixEngine accepts.
   void Multiply(bool transpose_a, bool transpose_b, int m, int n, int k, const float* a, int lda,
                 const float* b, int ldb, float beta, float* c, int ldc);
 
-  static constexpr int kMinWideDim = 32;
+  // Products with m, n and k all at least this go to the matrix engine. Below it (a layer of
+  // 1 to 6 inputs or outputs, 5 or 6 rows of a weight gradient) dnnl_sgemm is as fast or
+  // faster; from 12 up (Walker's 24- and 30-wide inputs, its 12 policy outputs) AMX wins
+  // (update_bench's shape table, docs/PERFORMANCE.md).
+  static constexpr int kMinDim = 8;
 
  private:
   struct Entry;
+  struct WeightCopy;
   Entry& FindOrCreate(bool transpose_a, bool transpose_b, int m, int n, int k, bool accumulate,
                       int ldc);
+  bool IsConstant(const float* p) const;
+  // The bf16 copy of the stored rows×cols operand b, converted at most once per step.
+  Bf16* ConstantWeights(const float* b, int rows, int cols, int ld, bool k_along_rows);
 
   Precision precision_;
   int passes_;  // 1 (bf16) or 3 (bf16x3)
   struct Handles;
   std::unique_ptr<Handles> handles_;
   std::vector<std::unique_ptr<Entry>> entries_;
+  std::vector<std::unique_ptr<WeightCopy>> weight_copies_;
+  std::vector<std::pair<const float*, const float*>> constant_ranges_;
+  int64_t step_ = 0;
+  int64_t constant_conversions_ = 0;
+  int64_t products_ = 0;
   std::vector<Bf16> a_bf16_, b_bf16_;
 };
 
 // Installs an engine for the calling thread's Gemm calls while it lives (nullptr or an f32
-// engine: dnnl_sgemm). Scopes nest; the innermost wins.
+// engine: dnnl_sgemm), starting a step of it (BeginStep). Scopes nest; the innermost wins.
 class ScopedProductEngine {
  public:
   explicit ScopedProductEngine(ProductEngine* engine);
@@ -80,7 +115,7 @@ class ScopedProductEngine {
 // The calling thread's installed engine, or nullptr.
 ProductEngine* CurrentProductEngine();
 
-// Rows that a run-time M should be rounded up to on this thread (1 unless an engine is on).
-int ProductRowQuantum();
+// fixed_shapes() of the calling thread's engine; false with none installed.
+bool ProductShapesFixed();
 
 }  // namespace metapg

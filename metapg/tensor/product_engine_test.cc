@@ -127,7 +127,7 @@ TEST(ProductEngineScopeTest, ThinProductsAndF32StayBitIdenticalToSgemm) {
            o.ldc);
     }
     EXPECT_EQ(plain, with_f32);
-    if (k >= ProductEngine::kMinWideDim || !MatrixEngineOrRefusal(Precision::kBf16)) continue;
+    if (k >= ProductEngine::kMinDim || !MatrixEngineOrRefusal(Precision::kBf16)) continue;
     ProductEngine bf16(Precision::kBf16);
     EXPECT_FALSE(bf16.UsesMatrixEngine(m, n, k, 1.0f));
     {
@@ -149,7 +149,7 @@ TEST(ProductEngineScopeTest, OnePrimitivePerShapeAndScopesRestore) {
   {
     const ScopedProductEngine use(&engine);
     EXPECT_EQ(CurrentProductEngine(), &engine);
-    EXPECT_EQ(ProductRowQuantum(), engine.row_quantum());
+    EXPECT_TRUE(ProductShapesFixed());
     for (int rep = 0; rep < 3; ++rep) {
       Gemm(false, true, 64, 64, 64, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, 0.0f, o.c.data(),
            o.ldc);
@@ -161,11 +161,50 @@ TEST(ProductEngineScopeTest, OnePrimitivePerShapeAndScopesRestore) {
     {
       const ScopedProductEngine none(nullptr);
       EXPECT_EQ(CurrentProductEngine(), nullptr);
-      EXPECT_EQ(ProductRowQuantum(), 1);
+      EXPECT_FALSE(ProductShapesFixed());
     }
     EXPECT_EQ(CurrentProductEngine(), &engine);
   }
   EXPECT_EQ(CurrentProductEngine(), nullptr);
+}
+
+// A constant second operand (a weight matrix) is converted once per step into the kernel's
+// blocked layout and reused; the products equal those of the same operand read as ordinary
+// memory, and a new step sees the operand's new values.
+TEST(ProductEngineScopeTest, ConstantOperandsConvertOncePerStepAndFollowChanges) {
+  for (Precision precision : {Precision::kBf16, Precision::kBf16x3}) {
+    if (!MatrixEngineOrRefusal(precision)) GTEST_SKIP() << "no AMX: the refusal is checked";
+    for (const bool tb : {false, true}) {
+      Rng rng(21);
+      // B square, so that W and W^T have the same dimensions.
+      Operands o = MakeOperands(false, tb, 64, 96, 96, rng);
+      ProductEngine plain(precision), cached(precision);
+      cached.AddConstantRange(o.b.data(), o.b.size());
+      auto product = [&](ProductEngine& engine) {
+        std::vector<float> c = o.c;
+        Gemm(false, tb, o.m, o.n, o.k, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, 0.0f, c.data(),
+             o.ldc);
+        return c;
+      };
+      for (int step = 0; step < 3; ++step) {
+        std::vector<float> want, got, again;
+        {
+          const ScopedProductEngine use(&plain);
+          want = product(plain);
+        }
+        {
+          const ScopedProductEngine use(&cached);
+          got = product(cached);
+          again = product(cached);  // the same step: no new conversion
+        }
+        EXPECT_EQ(got, want) << ToString(precision) << " tb=" << tb << " step " << step;
+        EXPECT_EQ(again, want);
+        EXPECT_EQ(cached.constant_conversions(), step + 1);
+        for (float& x : o.b) x = -0.5f * x + 0.25f;  // the "optimizer step" between steps
+      }
+      EXPECT_EQ(plain.constant_conversions(), 0);
+    }
+  }
 }
 
 TEST(PrecisionTest, ParsesItsNamesAndRejectsOthers) {
