@@ -194,6 +194,25 @@ TEST(ExperimentConfigTest, DocsListEveryField) {
   EXPECT_NE(docs.str().find(ConfigFieldsMarkdown()), std::string::npos) << ConfigFieldsMarkdown();
 }
 
+// The engine's precision is part of an experiment's identity: a resume with another one is
+// refused like any other changed key, and the resolved config writes it back as a string.
+TEST(ExperimentConfigTest, APrecisionChangeIsADifference) {
+  const ExperimentConfig a = ParseExperimentConfig("[experiment]\npopulation = 20\n", "a.toml");
+  const ExperimentConfig b = ParseExperimentConfig(
+      "[experiment]\npopulation = 20\n[training]\n\"engine.precision\" = \"bf16x3\"\n", "b.toml");
+  EXPECT_EQ(b.training.train.learner.precision, Precision::kBf16x3);
+  EXPECT_EQ(ConfigDifferences(a, b),
+            (std::vector<std::string>{"training.engine.precision: \"f32\" -> \"bf16x3\""}));
+  EXPECT_NE(ConfigHash(a), ConfigHash(b));
+  EXPECT_NE(ResolvedConfigToml(b).find("\"engine.precision\" = \"bf16x3\""), std::string::npos)
+      << ResolvedConfigToml(b);
+}
+
+TEST(ExperimentConfigErrorTest, UnknownPrecision) {
+  ExpectError("[training]\n\"engine.precision\" = \"fp16\"\n", 2, "training.engine.precision",
+              "expected f32, bf16x3 or bf16");
+}
+
 // Malformed configs: one test per kind of mistake.
 
 TEST(ExperimentConfigErrorTest, UnknownKeyInExperiment) {
