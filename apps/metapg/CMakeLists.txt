@@ -5,6 +5,8 @@ target_link_libraries(metapg PRIVATE metapg_core metapg_graph metapg_loss metapg
 
 if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:metapg>)
+  add_test(NAME metapg_precision_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/precision_test.sh $<TARGET_FILE:metapg>)
 endif()
 if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_evolve_test

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# engine.precision from the command line: run as `precision_test.sh path/to/metapg`.
+# A reduced precision trains where oneDNN has the AMX kernel and gives other numbers than f32
+# for the same seed; where it has not (here forced with ONEDNN_MAX_CPU_ISA), it is refused at
+# start with one line and exit 2, before any training.
+set -u
+metapg="$1"
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+tiny=(--graph sac --env pendulum_v1 --preset quick --seeds 0 --threads 1
+      --set train.episodes=3 --set train.min_replay=200 --set agent.hidden=32,32
+      --set eval.sweeps=false --set eval.episodes=1)
+
+err=$(ONEDNN_MAX_CPU_ISA=AVX512_CORE "$metapg" train "${tiny[@]}" --set engine.precision=bf16 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "bf16 without AMX: exit $rc, expected 2 ($err)"
+grep -q 'engine.precision = "bf16" needs the CPU.s AMX matrix engine' <<<"$err" ||
+  fail "bf16 without AMX: message '$err'"
+grep -q 'ONEDNN_MAX_CPU_ISA=AVX512_CORE' <<<"$err" || fail "the refusal does not name the pin: '$err'"
+[ "$(wc -l <<<"$err")" -eq 1 ] || fail "the refusal is not one line: '$err'"
+grep -q 'episode' <<<"$err" && fail "training started before the refusal"
+
+err=$("$metapg" train "${tiny[@]}" --set engine.precision=fp16 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "fp16: exit $rc, expected 2"
+grep -q "setting 'engine.precision': got 'fp16', expected f32, bf16x3 or bf16" <<<"$err" ||
+  fail "fp16: message '$err'"
+
+# With the matrix engine: bf16 trains, records its precision and differs from f32.
+if ONEDNN_VERBOSE=0 "$metapg" train "${tiny[@]}" --set engine.precision=bf16 >/dev/null 2>&1; then
+  out_f32=$("$metapg" train "${tiny[@]}" --set engine.precision=f32 2>&1 | grep -E '^fitness|^  train ') ||
+    fail "f32 printed no fitness line"
+  out_bf16=$("$metapg" train "${tiny[@]}" --set engine.precision=bf16 2>&1 | grep -E '^fitness|^  train ') ||
+    fail "bf16 printed no fitness line"
+  [ "$out_f32" != "$out_bf16" ] || fail "bf16 gave f32's numbers: '$out_bf16'"
+  out_again=$("$metapg" train "${tiny[@]}" --set engine.precision=bf16 2>&1 | grep -E '^fitness|^  train ')
+  [ "$out_again" = "$out_bf16" ] || fail "bf16 twice differs: '$out_bf16' / '$out_again'"
+else
+  echo "note: no AMX here, only the refusal was checked"
+fi
+
+if [ $failures -eq 0 ]; then echo "precision_test: all checks passed"; fi
+exit $((failures > 0))
