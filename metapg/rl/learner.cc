@@ -46,6 +46,14 @@ class FlushDenormals {
 #endif
 };
 
+// ε = 0 for every sample: the learner's priming pass needs shapes, not values.
+class ZeroNoise : public NoiseSource {
+ public:
+  void Fill(uint64_t, std::span<float> noise) override {
+    for (float& x : noise) x = 0.0f;
+  }
+};
+
 bool AllFinite(std::span<const float> v) {
   for (float x : v) {
     if (!std::isfinite(x)) return false;
@@ -70,7 +78,24 @@ Learner::Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerO
       const std::span<const float> p = agent_.parameters(n);
       engine_->AddConstantRange(p.data(), p.size());
     }
+    PrimeProductEngine(obs_dim, action_dim);
   }
+}
+
+void Learner::PrimeProductEngine(int obs_dim, int action_dim) {
+  // One pass of the losses on an all-zero minibatch makes every primitive the updates will use
+  // (the engine keeps M fixed, so the shapes do not depend on the data). It writes only the
+  // gradient buffers and the program's node values, which every Update overwrites; the
+  // parameters and Adam's moments are untouched.
+  const FlushDenormals flush_denormals;
+  const ScopedProductEngine matrix_engine(engine_.get());
+  const Matrix states(options_.batch, obs_dim), actions(options_.batch, action_dim);
+  ZeroNoise noise;
+  program_.Run(
+      {states.data(), states.data(), actions.data(), scaled_rewards_.data(), options_.discount},
+      Params(), noise,
+      {agent_.gradients(Network::kPolicy).data(), agent_.gradients(Network::kQ1).data(),
+       agent_.gradients(Network::kQ2).data()});
 }
 
 NetworkParams Learner::Params() const {

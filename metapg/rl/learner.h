@@ -72,6 +72,8 @@ class Learner {
 
  private:
   NetworkParams Params() const;
+  // Makes the product engine's primitives before the first Update (reduced precisions).
+  void PrimeProductEngine(int obs_dim, int action_dim);
 
   LearnerOptions options_;
   Agent agent_;  // before program_: the program keeps references to the agent's networks

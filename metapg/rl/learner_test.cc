@@ -128,11 +128,11 @@ long AllocationsOfOneExecution(Precision precision) {
   return testing_util::AllocationCount() - before;
 }
 
-// The reduced precisions make their oneDNN primitives in the first update (one per product
-// shape) and none after. Their updates allocate nothing of their own: every allocation left
-// is oneDNN's primitive execute building its argument map, which its API does not let a
-// caller avoid (a few small allocations per product).
-TEST(LearnerTest, ReducedPrecisionUpdatesAllocateOnlyInsideOneDnnAfterTheFirst) {
+// The reduced precisions make their oneDNN primitives when the learner is built (one per
+// product shape) and none in any update. Their updates allocate nothing of their own: every
+// allocation left is oneDNN's primitive execute building its argument map, which its API
+// does not let a caller avoid (a few small allocations per product).
+TEST(LearnerTest, ReducedPrecisionUpdatesMakeNoPrimitiveAndAllocateOnlyInsideOneDnn) {
   for (Precision precision : {Precision::kBf16, Precision::kBf16x3}) {
     if (!PrecisionUnsupportedReason(precision).empty()) {
       Rng rng(1);
@@ -148,11 +148,10 @@ TEST(LearnerTest, ReducedPrecisionUpdatesAllocateOnlyInsideOneDnnAfterTheFirst) 
     Learner learner(WarmStart("sac", 60, 1), kObs, kAction, o, rng);
     StreamNoise noise(3);
     UseOneThreadInThisThread();
-    batches.Update(learner, 0, noise);
     const int primitives = learner.product_engine()->primitive_count();
     EXPECT_GT(primitives, 0) << ToString(precision);
     const long per_execution = AllocationsOfOneExecution(precision);
-    for (int i = 1; i < 10; ++i) {
+    for (int i = 0; i < 10; ++i) {
       const long before = testing_util::AllocationCount();
       const int64_t products = learner.product_engine()->products();
       batches.Update(learner, i, noise);

@@ -1,6 +1,7 @@
 #include "metapg/tensor/product_engine.h"
 
 #include <dnnl.h>
+#include <omp.h>
 
 #include <algorithm>
 
@@ -95,6 +96,14 @@ ProductEngine::Entry& ProductEngine::FindOrCreate(bool transpose_a, bool transpo
       return *e;
     }
   }
+  // a primitive fixes its thread count when it is made: make it for one thread whatever the
+  // caller's OpenMP setting (a training run owns one core).
+  const int saved_threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  struct RestoreThreads {
+    int n;
+    ~RestoreThreads() { omp_set_num_threads(n); }
+  } restore{saved_threads};
   auto e = std::make_unique<Entry>();
   e->transpose_a = transpose_a;
   e->transpose_b = transpose_b;

@@ -17,7 +17,7 @@
 //
 // oneDNN's AMX matmul takes no run-time dimensions, so each shape has its own primitive,
 // created the first time the engine meets that shape and kept for the engine's life (a
-// learner meets all of its shapes in its first update; later updates create none). The
+// Learner runs its losses once on zeros when it is built, so its updates create none). The
 // operands' bf16 copies live in buffers the engine owns, grown only when a primitive is made.
 
 #include <cstddef>
