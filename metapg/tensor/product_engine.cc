@@ -44,8 +44,10 @@ struct ProductEngine::Entry {
 };
 
 // A constant second operand's bf16 copy, in its stored orientation and K-stacked like
-// StackOperand's (the kernel re-blocks plain bf16 weights cheaply as it reads them; oneDNN's
-// f32 -> blocked bf16 reorder was measured 3x slower than our conversion).
+// StackOperand's. Plain, not the kernel's blocked layout: the kernel re-blocks plain bf16
+// weights cheaply as it reads them, while oneDNN's f32 -> blocked bf16 reorder took a quarter
+// of a bf16 update in a profile (jit_uni_reorder_kernel_f32, Cartpole sizes), more than the
+// products it fed.
 struct ProductEngine::WeightCopy {
   const float* source = nullptr;
   int rows = 0, cols = 0, ld = 0;
@@ -179,9 +181,8 @@ namespace {
 
 // Rounds the stored rows×cols operand into buffer, contiguous, K-stacked for bf16x3: the
 // parts go side by side along K, which is the stored rows when k_along_rows and the columns
-// otherwise. `order` says which part each of the three K blocks holds: the first operand
-// stacks (hi, hi, lo), the second (hi, lo, hi), so the depth-3K product is
-// hi·hi + hi·lo + lo·hi.
+// otherwise. The first operand stacks (hi, hi, lo), the second (lo_in_middle) (hi, lo, hi),
+// so the depth-3K product is hi·hi + hi·lo + lo·hi.
 void StackOperand(const float* src, int rows, int cols, int ld, bool k_along_rows, int passes,
                   bool lo_in_middle, Bf16* buffer) {
   if (passes == 1) {
