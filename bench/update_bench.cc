@@ -1,12 +1,15 @@
 // One SAC gradient update (forward, backward, Adam on policy and both critics, Polyak on both
-// targets), graph-driven through metapg/rl's Learner, against the same update written in
-// LibTorch (float, autograd, torch::optim::Adam, in-place Polyak) in the same process. Also
-// two learners side by side on two threads, and the update against its own matrix products
-// replayed alone. Figures are updates/s, achieved GFLOP/s of the update's matrix products
-// (nominal: counted without the row packing of MlpBackward), and that against the
-// single-thread dnnl_sgemm peak measured first.
+// targets), graph-driven through metapg/rl's Learner in each engine.precision (f32, bf16x3,
+// bf16; the reduced ones where oneDNN has AMX), against the same update written in LibTorch
+// (float, autograd, torch::optim::Adam, in-place Polyak) in the same process. Also two
+// learners side by side on two threads, and the update against its own matrix products
+// replayed alone (on an engine of the same precision). Figures are updates/s, the ratio to
+// f32 in the same run, achieved GFLOP/s of the update's matrix products (nominal: counted
+// without the row packing of MlpBackward), and that against the single-thread dnnl_sgemm
+// peak measured first. UPDATE_BENCH_SHAPES=1 adds a table of every product shape of an
+// update at the paper's sizes, timed on dnnl_sgemm and on the matrix engine.
 //
-//   OMP_NUM_THREADS=1 build-rl/bench/update_bench --benchmark_min_time=1 \
+//   OMP_NUM_THREADS=1 UPDATE_BENCH_SHAPES=1 build/bench/update_bench --benchmark_min_time=1 \
 //       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
