@@ -285,8 +285,11 @@ std::string Name(const Preset& p, const char* who, Precision precision) {
 // UsesMatrixEngine says), interleaved round by round, median of the rounds. This is the
 // measurement behind UsesMatrixEngine's rule.
 void PrintShapeTable(const Preset& p) {
+  const bool amx = PrecisionUnsupportedReason(Precision::kBf16).empty();
   Rng rng(1);
-  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, Precision::kF32), rng);
+  // the shapes of a reduced-precision update (no row packing), the ones the rule decides on.
+  Learner learner(WarmStart("sac", 60, 1), p.obs, p.action,
+                  OptionsFor(p, amx ? Precision::kBf16 : Precision::kF32), rng);
   const Batches b(p, 2);
   StreamNoise noise(3);
   std::vector<GemmCall> calls;
@@ -313,7 +316,6 @@ void PrintShapeTable(const Preset& p) {
       ++it->count;
     }
   }
-  const bool amx = PrecisionUnsupportedReason(Precision::kBf16).empty();
   std::printf("\n%s: the update's products by shape (µs each, median of 15 rounds)\n", p.name);
   std::printf("%5s %5s %5s %3s %3s %4s %5s %9s %9s %9s %8s\n", "m", "n", "k", "tA", "tB", "beta",
               "calls", "f32", "bf16x3", "bf16", "engine");
