@@ -1,6 +1,7 @@
 #include "metapg/graph/graph_file.h"
 
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -31,7 +32,7 @@ Graph GraphFromJson(std::string_view text, std::string_view source) {
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a parse error, or a number out of range
     throw fail(std::string("not valid JSON (") + e.what() + ")");
   }
   if (!doc.is_object()) throw fail("expected a JSON object at the top level");
@@ -66,7 +67,8 @@ Graph GraphFromJson(std::string_view text, std::string_view source) {
     if (entry.contains("inputs")) {
       if (!entry["inputs"].is_array()) throw fail(label + ": field 'inputs': expected an array");
       for (const json& from : entry["inputs"]) {
-        if (!from.is_number_integer()) {
+        // an id past an int would wrap around to another node
+        if (!from.is_number_integer() || from < 0 || from > std::numeric_limits<int>::max()) {
           throw fail(label + ": field 'inputs': expected node ids, got " + from.dump());
         }
         node.inputs.push_back(from.get<int>());

@@ -69,6 +69,13 @@ TEST(GraphFileTest, EveryMalformedFileGetsALineNamingTheProblem) {
       {SacWith("{\"id\":14,", "{\"id\":14,\"colour\":1,"), "node 14: unknown field 'colour'"},
       {SacWith("{\"id\":14,\"inputs\":[2,5,11]", "{\"id\":14,\"inputs\":[2,5,\"x\"]"),
        "node 14: field 'inputs': expected node ids"},
+      // found by fuzz/graph_file_fuzzer: an id past an int wrapped around to node 11, and a
+      // number too large for a double escaped as an internal error
+      {SacWith("{\"id\":14,\"inputs\":[2,5,11]", "{\"id\":14,\"inputs\":[2,5,4294967307]"),
+       "node 14: field 'inputs': expected node ids, got 4294967307"},
+      {SacWith("{\"id\":14,\"inputs\":[2,5,11]", "{\"id\":14,\"inputs\":[2,5,-1]"),
+       "node 14: field 'inputs': expected node ids, got -1"},
+      {SacWith("\"version\": 1", "\"version\": 266.6e86466"), "g.json: not valid JSON"},
   };
   for (const Case& c : cases) {
     const std::string error = ErrorOf(c.text);
