@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <string>
 #include <utility>
 
@@ -170,7 +171,25 @@ std::unique_ptr<ExperimentStore> ExperimentStore::Open(const std::string& path, 
     const bool had_shm = std::filesystem::exists(path + "-shm");
     db.KeepFileOnClose();
     try {
-      CheckIntact(db);
+      try {
+        CheckIntact(db);
+      } catch (const sqlite::SqliteError& e) {
+        // only reads ran: a failure that is not about locks or resources is about the file
+        // (e.g. "unsupported file format", an overwritten header)
+        switch (e.code() & 0xff) {
+          case SQLITE_BUSY:
+          case SQLITE_LOCKED:
+          case SQLITE_IOERR:
+          case SQLITE_INTERRUPT:
+            throw;
+          case SQLITE_NOMEM:
+            // reading a small file does not exhaust memory; a damaged one can claim huge sizes
+            throw DamagedStoreError(
+                path, "SQLite ran out of memory reading it (" + e.sqlite_message() + ")");
+          default:
+            throw DamagedStoreError(path, e.sqlite_message());
+        }
+      }
     } catch (const InputError&) {
       // reading a WAL-mode file made an empty log and its index beside it: leave the
       // folder as it was found
@@ -254,6 +273,60 @@ void ExperimentStore::CheckIntact(sqlite::Database& db) {
   METAPG_CHECK(tables.Step()) << "COUNT returned no row";
   if (tables.ColumnInt(0) > 0 && tables.ColumnInt(1) == 0) {
     throw ForeignStoreError(db.path(), "a SQLite database without a meta table");
+  }
+  if (tables.ColumnInt(0) > 0) CheckTableShapes(db);
+}
+
+namespace {
+
+// Each table's columns as `PRAGMA table_info` lists them, one line per column.
+std::map<std::string, std::string> TableShapes(sqlite::Database& db) {
+  std::vector<std::string> names;
+  {
+    sqlite::Statement list =
+        db.Prepare("SELECT name FROM sqlite_schema WHERE type = 'table' ORDER BY name");
+    while (list.Step()) names.push_back(list.ColumnText(0));
+  }
+  std::map<std::string, std::string> shapes;
+  for (const std::string& name : names) {
+    sqlite::Statement info = db.Prepare(
+        "SELECT name, type, \"notnull\", dflt_value, pk FROM "
+        "pragma_table_info(?) ORDER BY cid");
+    info.Bind(1, name);
+    std::string& shape = shapes[name];
+    while (info.Step()) {
+      for (int c = 0; c < 5; ++c) shape += info.ColumnText(c) + (c < 4 ? " " : "\n");
+    }
+  }
+  return shapes;
+}
+
+}  // namespace
+
+void ExperimentStore::CheckTableShapes(sqlite::Database& db) {
+  std::string version = "(none)";
+  {
+    sqlite::Statement stmt = db.Prepare("SELECT value FROM meta WHERE key = 'schema_version'");
+    if (stmt.Step()) version = stmt.ColumnText(0);
+  }
+  // another version is refused by name later; only the shapes this metapg writes are known
+  if (version != "1" && version != std::to_string(kSchemaVersion)) return;
+  sqlite::Database expected = sqlite::Database::Open(":memory:");
+  expected.Exec("CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)");
+  expected.Exec(kSchema);
+  // version 1 is version 2 without jobs.progress (the upgrade adds it at the end)
+  if (version == "1") expected.Exec("ALTER TABLE jobs DROP COLUMN progress");
+  const std::map<std::string, std::string> want = TableShapes(expected);
+  const std::map<std::string, std::string> got = TableShapes(db);
+  for (const auto& [table, shape] : want) {
+    const auto found = got.find(table);
+    if (found == got.end()) {
+      throw DamagedStoreError(db.path(), "it has no table " + table);
+    }
+    if (found->second != shape) {
+      throw DamagedStoreError(db.path(), "its table " + table + " does not have the columns of " +
+                                             "a version-" + version + " store");
+    }
   }
 }
 

@@ -168,6 +168,9 @@ class ExperimentStore {
   // Reads only: a damaged file (quick_check) or a SQLite database that is not a store is
   // refused before anything writes to it.
   static void CheckIntact(sqlite::Database& db);
+  // The tables of a store of this schema version (or version 1) have the columns this
+  // metapg reads: a file edited outside metapg fails here rather than in a later query.
+  static void CheckTableShapes(sqlite::Database& db);
   void CreateOrCheckSchema();
   // FailJob's work inside an open transaction.
   bool FailLocked(int64_t job_id, std::string_view worker, std::string_view reason,

@@ -55,8 +55,9 @@ void Database::Fail(int code, std::string_view sql) const {
   if (primary == SQLITE_CANTOPEN) {
     throw InputError("store " + path_ + " is not a usable SQLite database: " + message);
   }
-  throw InternalError("sqlite error " + std::to_string(code) + " (" + message + ") in " + path_ +
-                      " running: " + std::string(sql));
+  throw SqliteError("sqlite error " + std::to_string(code) + " (" + message + ") in " + path_ +
+                        " running: " + std::string(sql),
+                    code, message);
 }
 
 void Database::Exec(std::string_view sql) {

@@ -12,9 +12,25 @@
 #include <string>
 #include <string_view>
 
+#include "metapg/core/error.h"
+
 namespace metapg::sqlite {
 
 class Statement;
+
+// A SQLite failure that is not the file's fault as far as this layer can tell (an
+// InternalError); carries the result code for callers that know better.
+class SqliteError : public InternalError {
+ public:
+  SqliteError(const std::string& what, int code, std::string sqlite_message)
+      : InternalError(what), code_(code), sqlite_message_(std::move(sqlite_message)) {}
+  int code() const { return code_; }
+  const std::string& sqlite_message() const { return sqlite_message_; }  // sqlite3_errmsg
+
+ private:
+  int code_;
+  std::string sqlite_message_;
+};
 
 // One connection (sqlite3*). Not copyable; closes on destruction.
 class Database {

@@ -181,6 +181,38 @@ TEST_F(StoreDamageTest, OverwrittenBytesAnywhereNeverGiveAnInternalError) {
   }
 }
 
+// Found by fuzz/store_open_fuzzer: each escaped as an internal error.
+TEST_F(StoreDamageTest, AnUnknownSchemaFormatInTheHeaderIsRefusedUnchanged) {
+  std::string bytes = pristine_;
+  bytes.replace(44, 4, "\xff\xff\xff\xff");  // the schema format number: "unsupported file format"
+  ExpectRefusedUnchanged(bytes);
+}
+
+// Rewrites the pristine store with `sql` (as someone with the sqlite3 shell might) and
+// returns its bytes.
+std::string Edited(const TempDirForTest& dir, const std::string& pristine, const std::string& sql) {
+  const std::string path = dir.File("edited.db");
+  WriteFile(path, pristine);
+  {
+    sqlite::Database db = sqlite::Database::Open(path);
+    db.Exec(sql);
+  }
+  std::string bytes = ReadFile(path);
+  fs::remove(path);
+  return bytes;
+}
+
+TEST_F(StoreDamageTest, AVersionOneLabelOnAVersionTwoStoreIsRefusedUnchanged) {
+  ExpectRefusedUnchanged(
+      Edited(dir_, pristine_, "UPDATE meta SET value = '1' WHERE key = 'schema_version'"));
+}
+
+TEST_F(StoreDamageTest, ATableWithoutItsColumnsIsRefusedUnchanged) {
+  ExpectRefusedUnchanged(
+      Edited(dir_, pristine_, "ALTER TABLE jobs RENAME COLUMN attempts TO tries"));
+  ExpectRefusedUnchanged(Edited(dir_, pristine_, "DROP TABLE generation_members"));
+}
+
 TEST_F(StoreDamageTest, TextFileIsRefusedAsForeignUnchanged) {
   std::string toml;
   for (int i = 0; i < 50; ++i) toml += "[experiment]\npopulation = 8\n";
