@@ -427,7 +427,12 @@ std::string ExperimentStore::GraphJson(int64_t graph_id) {
   std::lock_guard lock(mutex_);
   sqlite::Statement stmt = db_.Prepare("SELECT json FROM graphs WHERE id = ?");
   stmt.Bind(1, graph_id);
-  METAPG_CHECK(stmt.Step()) << "no graph with id " << graph_id << " in " << db_.path();
+  // every id metapg passes comes from the store's own rows (members, jobs, the validation
+  // set), which name existing graphs unless the file was changed outside metapg
+  if (!stmt.Step()) {
+    throw DamagedStoreError(db_.path(), "it has no graph " + std::to_string(graph_id) +
+                                            ", which its own rows refer to");
+  }
   return stmt.ColumnText(0);
 }
 
@@ -435,7 +440,12 @@ std::string ExperimentStore::GraphHash(int64_t graph_id) {
   std::lock_guard lock(mutex_);
   sqlite::Statement stmt = db_.Prepare("SELECT functional_hash FROM graphs WHERE id = ?");
   stmt.Bind(1, graph_id);
-  METAPG_CHECK(stmt.Step()) << "no graph with id " << graph_id << " in " << db_.path();
+  // every id metapg passes comes from the store's own rows (members, jobs, the validation
+  // set), which name existing graphs unless the file was changed outside metapg
+  if (!stmt.Step()) {
+    throw DamagedStoreError(db_.path(), "it has no graph " + std::to_string(graph_id) +
+                                            ", which its own rows refer to");
+  }
   return stmt.ColumnText(0);
 }
 

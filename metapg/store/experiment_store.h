@@ -98,7 +98,7 @@ class ExperimentStore {
   // known text). The same text with another hash is an InternalError.
   int64_t PutGraph(std::string_view graph_json, std::string_view functional_hash, bool valid,
                    std::string_view invalid_reason);
-  // An unknown id is an InternalError.
+  // An unknown id is a DamagedStoreError (ids come from the store's own rows).
   std::string GraphJson(int64_t graph_id);
   std::string GraphHash(int64_t graph_id);
 

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "metapg/core/error.h"
+#include "metapg/store/damaged_store.h"
 #include "metapg/store/sqlite.h"
 #include "metapg/store/temp_dir_for_test.h"
 
@@ -62,7 +63,7 @@ TEST_F(ExperimentStoreTest, GraphsAreDeduplicatedByText) {
   EXPECT_EQ(store_->GraphJson(b), "{\"b\":1}");
   EXPECT_EQ(store_->GraphHash(b), "hb");
   EXPECT_THROW(store_->PutGraph("{\"a\":1}", "other", true, ""), InternalError);
-  EXPECT_THROW(store_->GraphJson(b + 100), InternalError);
+  EXPECT_THROW(store_->GraphJson(b + 100), DamagedStoreError);  // ids come from its rows
 }
 
 TEST_F(ExperimentStoreTest, EvaluationRoundTripsAndIsOrderedById) {

@@ -213,6 +213,12 @@ TEST_F(StoreDamageTest, ATableWithoutItsColumnsIsRefusedUnchanged) {
   ExpectRefusedUnchanged(Edited(dir_, pristine_, "DROP TABLE generation_members"));
 }
 
+TEST_F(StoreDamageTest, AMemberWhoseGraphIsGoneIsRefusedUnchanged) {
+  ExpectRefusedUnchanged(Edited(dir_, pristine_,
+                                "PRAGMA foreign_keys = OFF; DELETE FROM graphs WHERE id = "
+                                "(SELECT MIN(graph_id) FROM generation_members)"));
+}
+
 TEST_F(StoreDamageTest, TextFileIsRefusedAsForeignUnchanged) {
   std::string toml;
   for (int i = 0; i < 50; ++i) toml += "[experiment]\npopulation = 8\n";
