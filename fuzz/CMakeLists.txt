@@ -1,0 +1,13 @@
+# libFuzzer harnesses, built only in the clang sub-build (METAPG_FUZZ=ON, cmake/fuzz_flags.cmake)
+# with ASan and UBSan; cmake/fuzz_tests.cmake runs each for a bounded time in ctest.
+add_custom_target(metapg_fuzzers)
+function(metapg_fuzzer name)
+  add_executable(${name}_fuzzer ${name}_fuzzer.cc)
+  target_link_libraries(${name}_fuzzer PRIVATE ${ARGN})
+  target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
+  add_dependencies(metapg_fuzzers ${name}_fuzzer)
+endfunction()
+metapg_fuzzer(graph_file metapg_graph metapg_loss)
+metapg_fuzzer(experiment_config metapg_config)
+metapg_fuzzer(setting metapg_fitness)
+metapg_fuzzer(store_open metapg_store)
