@@ -1,8 +1,8 @@
 // The random-graph check (issue 12): 10,000 graphs made by the project's own mutation, from
 // the SAC warm start and from random graphs, each through validation, the functional hash
-// and one training update on tiny networks (half of them on a hostile batch of huge values). Nothing may crash or throw, and every
-// non-finite case must be reported: as invalid by the hash, or as a diverged update. The
-// counts are printed for the record.
+// and one training update on tiny networks (half of them on a hostile batch of huge values).
+// Nothing may crash or throw, and every non-finite case must be reported: as invalid by the hash,
+// or as a diverged update. The counts are printed for the record.
 
 #include <gtest/gtest.h>
 
@@ -93,8 +93,7 @@ TEST(RandomGraphCheckTest, TenThousandGraphsValidateHashAndTrainOrReportWhyNot) 
     // a walk of mutations from SAC, restarted every few steps; every fourth walk starts from
     // a random graph instead
     if (i % 8 == 0) {
-      parent = (i / 8) % 4 == 3 ? RandomGraph(rng, 10 + static_cast<int>(rng.UniformInt(40)))
-                                : sac;
+      parent = (i / 8) % 4 == 3 ? RandomGraph(rng, 10 + static_cast<int>(rng.UniformInt(40))) : sac;
     }
     const bool random_origin = (i / 8) % 4 == 3;
     Graph graph;
@@ -126,12 +125,12 @@ TEST(RandomGraphCheckTest, TenThousandGraphsValidateHashAndTrainOrReportWhyNot) 
     for (float& x : actions) x = static_cast<float>(init.Uniform(-1, 1));
     for (float& x : rewards) x = static_cast<float>(reward_scale * init.Normal());
     StreamNoise noise(init.NextU64());
-    const UpdateResult update = learner.Update(states.data(), actions.data(), rewards.data(),
-                                               next_states.data(), noise);
+    const UpdateResult update =
+        learner.Update(states.data(), actions.data(), rewards.data(), next_states.data(), noise);
     bool finite = std::isfinite(update.policy_loss) && std::isfinite(update.critic_loss) &&
                   std::isfinite(update.policy_grad_norm) && std::isfinite(update.critic_grad_norm);
-    for (Network n : {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kQTarget1,
-                      Network::kQTarget2}) {
+    for (Network n :
+         {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kQTarget1, Network::kQTarget2}) {
       finite = finite && AllFinite(learner.agent().parameters(n));
     }
     if (update.diverged) {
@@ -143,9 +142,10 @@ TEST(RandomGraphCheckTest, TenThousandGraphsValidateHashAndTrainOrReportWhyNot) 
       ++trained;
     }
   }
-  std::printf("random-graph check: %d graphs (%d from SAC, %d from random graphs): %d invalid, "
-              "%d diverged on their first update, %d trained\n",
-              kGraphs, from_sac, from_random, invalid, diverged, trained);
+  std::printf(
+      "random-graph check: %d graphs (%d from SAC, %d from random graphs): %d invalid, "
+      "%d diverged on their first update, %d trained\n",
+      kGraphs, from_sac, from_random, invalid, diverged, trained);
   for (const auto& [reason, count] : reasons) std::printf("  %5d %s\n", count, reason.c_str());
   EXPECT_EQ(invalid + diverged + trained, kGraphs);
   EXPECT_GT(trained, 0);
