@@ -69,8 +69,9 @@ TEST(GraphFileTest, EveryMalformedFileGetsALineNamingTheProblem) {
       {SacWith("{\"id\":14,", "{\"id\":14,\"colour\":1,"), "node 14: unknown field 'colour'"},
       {SacWith("{\"id\":14,\"inputs\":[2,5,11]", "{\"id\":14,\"inputs\":[2,5,\"x\"]"),
        "node 14: field 'inputs': expected node ids"},
-      // found by fuzz/graph_file_fuzzer: an id past an int wrapped around to node 11, and a
-      // number too large for a double escaped as an internal error
+      // a number too large for a double escaped as an internal error (found by
+      // fuzz/graph_file_fuzzer); an id past an int wrapped around to node 11 (seen while
+      // fixing that)
       {SacWith("{\"id\":14,\"inputs\":[2,5,11]", "{\"id\":14,\"inputs\":[2,5,4294967307]"),
        "node 14: field 'inputs': expected node ids, got 4294967307"},
       {SacWith("{\"id\":14,\"inputs\":[2,5,11]", "{\"id\":14,\"inputs\":[2,5,-1]"),
