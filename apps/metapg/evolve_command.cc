@@ -21,6 +21,7 @@
 #include "metapg/search/worker.h"
 #include "metapg/search/worker_pool.h"
 #include "metapg/store/experiment_store.h"
+#include "metapg/tensor/precision.h"
 
 namespace metapg::cli {
 namespace {
@@ -117,13 +118,17 @@ void Evolve(const EvolveArgs& args) {
   if (!exists && args.resume) throw InputError(store_path.string() + ": no experiment to resume");
   // a bad config must not leave an empty experiment behind that blocks the corrected rerun
   std::optional<ExperimentConfig> fresh;
-  if (!args.resume) fresh = LoadExperimentConfig(args.config_path);
+  if (!args.resume) {
+    fresh = LoadExperimentConfig(args.config_path);
+    RequirePrecisionSupported(fresh->training.train.learner.precision);
+  }
   fs::create_directories(out);
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
 
   ExperimentConfig config;
   if (args.resume) {
     config = LoadStoredConfig(*store);
+    RequirePrecisionSupported(config.training.train.learner.precision);
     if (!args.config_path.empty()) {
       const ExperimentConfig given = LoadExperimentConfig(args.config_path);
       std::vector<std::string> differences;

@@ -20,6 +20,29 @@ grep -q 'ONEDNN_MAX_CPU_ISA=AVX512_CORE' <<<"$err" || fail "the refusal does not
 [ "$(wc -l <<<"$err")" -eq 1 ] || fail "the refusal is not one line: '$err'"
 grep -q 'episode' <<<"$err" && fail "training started before the refusal"
 
+# the paper preset trains in bf16: without AMX it is refused in the same way, saying how to
+# choose f32, and runs once f32 is chosen.
+paper=(--graph sac --env pendulum_v1 --preset paper --seeds 0 --threads 1
+       --set train.episodes=2 --set train.min_replay=100 --set agent.hidden=16,16
+       --set eval.sweeps=false --set eval.episodes=1)
+err=$(ONEDNN_MAX_CPU_ISA=AVX512_CORE "$metapg" train "${paper[@]}" 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "paper preset without AMX: exit $rc, expected 2"
+grep -q -- '--set engine.precision=f32' <<<"$err" || fail "the refusal does not say how: '$err'"
+ONEDNN_MAX_CPU_ISA=AVX512_CORE "$metapg" train "${paper[@]}" --set engine.precision=f32 \
+  >/dev/null 2>&1 || fail "paper preset with f32 failed without AMX"
+
+# evolve refuses before it creates the output directory, and a worker refuses too.
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+printf '[experiment]\nenv = "pendulum"\npreset = "quick"\n[training]\n"engine.precision" = "bf16"\n' \
+  >"$tmp/bf16.toml"
+err=$(ONEDNN_MAX_CPU_ISA=AVX512_CORE "$metapg" evolve "$tmp/bf16.toml" --out "$tmp/run" 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "evolve bf16 without AMX: exit $rc, expected 2 ($err)"
+grep -q 'needs the CPU.s AMX matrix engine' <<<"$err" || fail "evolve: message '$err'"
+[ -e "$tmp/run" ] && fail "evolve left $tmp/run behind"
+
 err=$("$metapg" train "${tiny[@]}" --set engine.precision=fp16 2>&1)
 rc=$?
 [ $rc -eq 2 ] || fail "fp16: exit $rc, expected 2"

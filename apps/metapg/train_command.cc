@@ -22,6 +22,7 @@
 #include "metapg/fitness/training_settings.h"
 #include "metapg/graph/graph_file.h"
 #include "metapg/graph/warm_start.h"
+#include "metapg/tensor/precision.h"
 
 namespace metapg::cli {
 namespace {
@@ -139,6 +140,7 @@ void Run(const TrainArgs& args) {
   }
   if (!args.seeds.empty()) ApplySetting(options, "seeds", args.seeds);
   if (args.threads >= 0) options.threads = args.threads;
+  RequirePrecisionSupported(options.train.learner.precision);  // before any training
   const Graph graph = args.graph == "sac" ? WarmStart("sac") : LoadGraphFile(args.graph);
   Validate(graph);
 

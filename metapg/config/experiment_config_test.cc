@@ -47,6 +47,10 @@ TEST(ExperimentConfigTest, EveryPresetFileParses) {
     const ExperimentConfig c = LoadPreset(preset);
     EXPECT_EQ(c.source, kSourceDir + "/" + preset);
     EXPECT_EQ(c.training.train.env, c.env);
+    // the paper files train in bf16 on the matrix engine (docs/PERFORMANCE.md), the quick
+    // one in f32 on any CPU.
+    EXPECT_EQ(c.training.train.learner.precision,
+              c.preset == "paper" ? Precision::kBf16 : Precision::kF32);
   }
 }
 
@@ -197,9 +201,12 @@ TEST(ExperimentConfigTest, DocsListEveryField) {
 // The engine's precision is part of an experiment's identity: a resume with another one is
 // refused like any other changed key, and the resolved config writes it back as a string.
 TEST(ExperimentConfigTest, APrecisionChangeIsADifference) {
-  const ExperimentConfig a = ParseExperimentConfig("[experiment]\npopulation = 20\n", "a.toml");
+  const ExperimentConfig a =
+      ParseExperimentConfig("[experiment]\npreset = \"quick\"\npopulation = 20\n", "a.toml");
   const ExperimentConfig b = ParseExperimentConfig(
-      "[experiment]\npopulation = 20\n[training]\n\"engine.precision\" = \"bf16x3\"\n", "b.toml");
+      "[experiment]\npreset = \"quick\"\npopulation = 20\n[training]\n"
+      "\"engine.precision\" = \"bf16x3\"\n",
+      "b.toml");
   EXPECT_EQ(b.training.train.learner.precision, Precision::kBf16x3);
   EXPECT_EQ(ConfigDifferences(a, b),
             (std::vector<std::string>{"training.engine.precision: \"f32\" -> \"bf16x3\""}));

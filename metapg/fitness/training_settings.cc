@@ -7,7 +7,7 @@
 
 #include "metapg/core/error.h"
 #include "metapg/env/registry.h"
-#include "metapg/tensor/precision.h"
+#include "metapg/tensor/precision.h"  // ParsePrecision; support is checked where training starts
 
 namespace metapg {
 namespace {
@@ -191,7 +191,6 @@ std::vector<Setting> BuildSettings() {
         } catch (const InputError&) {
           Bad("engine.precision", v, "f32, bf16x3 or bf16");
         }
-        RequirePrecisionSupported(p);  // fail at start, with the reason, on a CPU without AMX
         o.train.learner.precision = p;
       },
       [](auto& o) { return ToString(o.train.learner.precision); });
@@ -249,7 +248,12 @@ CandidateOptions PresetOptions(std::string_view preset, const std::string& env) 
   o.train.env = env;
   o.train.training_episodes = PaperEpisodes(env);
   o.train.learner.batch = env.starts_with("walker") ? 128 : 64;
-  if (preset == "paper") return o;
+  if (preset == "paper") {
+    // bf16 products learn on par with f32 and land on f32's paper-budget Cartpole score
+    // (docs/RESULTS.md) at PERFORMANCE.md's speed-up; refused at start without AMX.
+    o.train.learner.precision = Precision::kBf16;
+    return o;
+  }
   if (preset != "quick") {
     throw InputError("unknown preset '" + std::string(preset) + "'; known: paper, quick");
   }

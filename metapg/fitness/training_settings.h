@@ -28,9 +28,12 @@ void ApplySetting(CandidateOptions& options, std::string_view key, std::string_v
 std::string GetSetting(const CandidateOptions& options, std::string_view key);
 
 // "paper": App. F Table 3 and Table 2 for the environment (256×256, batch 64 or 128 for
-// Walker, reward scale 5, 10,000 warm-up samples, 10 seeds, 20 evaluation episodes).
+// Walker, reward scale 5, 10,000 warm-up samples, 10 seeds, 20 evaluation episodes), with
+// the update's products in bf16 on the CPU's matrix engine (engine.precision; the commands
+// that train refuse it at start where there is none).
 // "quick": the same configuration scaled down to finish on a laptop in a minute or two
-// (64×64 networks, shorter training, 3 seeds, 5 evaluation episodes, 200-step Pendulum).
+// (64×64 networks, shorter training, 3 seeds, 5 evaluation episodes, 200-step Pendulum),
+// in f32 (any CPU).
 CandidateOptions PresetOptions(std::string_view preset, const std::string& env);
 
 }  // namespace metapg

@@ -19,6 +19,7 @@
 #include "metapg/search/evaluate_job.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/store/experiment_store.h"
+#include "metapg/tensor/precision.h"
 
 namespace metapg {
 namespace {
@@ -49,6 +50,9 @@ void RunWorker(const std::string& store_path, const std::string& name) {
   const QuietMujocoWarnings quiet;
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path);
   const ExperimentConfig config = LoadStoredConfig(*store);
+  // a machine that cannot run the experiment's precision takes no job (on a cluster, the
+  // others do), rather than failing them or changing their numbers
+  RequirePrecisionSupported(config.training.train.learner.precision);
   if (config.workers.memory_limit_mb > 0) {
     const rlim_t bytes = static_cast<rlim_t>(config.workers.memory_limit_mb) << 20;
     const rlimit limit{bytes, bytes};

@@ -71,7 +71,7 @@ std::string PrecisionUnsupportedReason(Precision precision) {
   if (std::getenv("ONEDNN_MAX_CPU_ISA") != nullptr) {
     reason += " (ONEDNN_MAX_CPU_ISA=" + std::string(std::getenv("ONEDNN_MAX_CPU_ISA")) + ")";
   }
-  return reason + "; use engine.precision = \"f32\"";
+  return reason + "; set engine.precision = \"f32\" (--set engine.precision=f32, or in [training])";
 }
 
 void RequirePrecisionSupported(Precision precision) {
