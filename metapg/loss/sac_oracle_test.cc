@@ -16,6 +16,7 @@
 #include "metapg/loss/loss_program.h"
 #include "metapg/loss/torch_sac_reference.h"
 #include "metapg/nn/torch_test_util.h"
+#include "metapg/tensor/matrix_engine_for_test.h"
 #include "metapg/tensor/precision.h"
 #include "metapg/tensor/product_engine.h"
 
@@ -23,6 +24,7 @@ namespace metapg {
 namespace {
 
 using testing_util::ExpectClose;
+using testing_util::MatrixEngineOrRefusal;
 using testing_util::ToTorch;
 namespace ref = torch_reference;
 
@@ -159,14 +161,6 @@ void CheckSacAgainstLibTorch(const OracleCase& c, uint64_t seed,
   ExpectClose(g2.data(), critic_grads[1], tolerance, "Q2 gradient");
 }
 
-// Where oneDNN has no AMX kernel the reduced precisions refuse to start (ProductEngine
-// throws); these tests then check that refusal.
-bool HasMatrixEngine(Precision precision) {
-  if (PrecisionUnsupportedReason(precision).empty()) return true;
-  EXPECT_THROW(ProductEngine engine(precision), InputError);
-  return false;
-}
-
 TEST(SacOracleTest, SmallNetworksMatchLibTorch) { CheckSacAgainstLibTorch({8, 3, 2, 16}, 1); }
 
 TEST(SacOracleTest, CartpoleSizesMatchLibTorch) { CheckSacAgainstLibTorch({64, 5, 1, 256}, 2); }
@@ -174,13 +168,13 @@ TEST(SacOracleTest, CartpoleSizesMatchLibTorch) { CheckSacAgainstLibTorch({64, 5
 TEST(SacOracleTest, WalkerSizesMatchLibTorch) { CheckSacAgainstLibTorch({128, 24, 6, 256}, 3); }
 
 TEST(SacOracleTest, Bf16x3AtPaperSizesMatchesLibTorchAndF32) {
-  if (!HasMatrixEngine(Precision::kBf16x3)) GTEST_SKIP() << "no AMX: the refusal is checked";
+  if (!MatrixEngineOrRefusal(Precision::kBf16x3)) GTEST_SKIP() << "no AMX: the refusal is checked";
   CheckSacAgainstLibTorch({64, 5, 1, 256}, 2, Precision::kBf16x3);
   CheckSacAgainstLibTorch({128, 24, 6, 256}, 3, Precision::kBf16x3);
 }
 
 TEST(SacOracleTest, Bf16AtPaperSizesMatchesLibTorchAndF32) {
-  if (!HasMatrixEngine(Precision::kBf16)) GTEST_SKIP() << "no AMX: the refusal is checked";
+  if (!MatrixEngineOrRefusal(Precision::kBf16)) GTEST_SKIP() << "no AMX: the refusal is checked";
   CheckSacAgainstLibTorch({64, 5, 1, 256}, 2, Precision::kBf16);
   CheckSacAgainstLibTorch({128, 24, 6, 256}, 3, Precision::kBf16);
 }

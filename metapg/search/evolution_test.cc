@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <initializer_list>
 #include <set>
 
 #include "metapg/config/experiment_config.h"
@@ -65,6 +66,18 @@ class CrashingRunner : public JobRunner {
   const ExperimentConfig& config_;
   int left_;
 };
+
+// Runs the experiment on the store at `path` once per entry of crash_after, each run killed
+// (CrashingRunner) after that many evaluations, as a coordinator killed and restarted would be.
+void RunAndCrash(const ExperimentConfig& config, const std::string& path,
+                 std::initializer_list<int> crash_after) {
+  for (int jobs : crash_after) {
+    auto store = ExperimentStore::Open(path);
+    CrashingRunner crashing(config, jobs);
+    Evolution interrupted(config, *store, crashing);
+    EXPECT_THROW(interrupted.Run(), std::runtime_error);
+  }
+}
 
 TEST(EvolutionTest, RunsAlgorithmOneAndValidatesTheFinalPopulation) {
   const ExperimentConfig config = TinyConfig();
@@ -143,12 +156,7 @@ TEST(EvolutionTest, AResumedRunEndsWithTheUninterruptedParetoSet) {
                             reference_store->AllEvaluations(EvaluationPhase::kValidate).size();
 
   const std::string path = TempStore("resumed");
-  for (int crash_after : {1, 3}) {
-    auto store = ExperimentStore::Open(path);
-    CrashingRunner crashing(config, crash_after);
-    Evolution interrupted(config, *store, crashing);
-    EXPECT_THROW(interrupted.Run(), std::runtime_error);
-  }
+  RunAndCrash(config, path, {1, 3});
   auto store = ExperimentStore::Open(path);
   Evolution resumed(config, *store, runner);
   resumed.Run();
@@ -171,12 +179,7 @@ TEST(EvolutionTest, AResumedRunCountsTheWholeExperimentAsAnUninterruptedOne) {
 
   // killed in generation 1 and again in generation 2, then resumed
   const std::string path = TempStore("count_resumed");
-  for (int crash_after : {8, 3}) {
-    auto store = ExperimentStore::Open(path);
-    CrashingRunner crashing(config, crash_after);
-    Evolution interrupted(config, *store, crashing);
-    EXPECT_THROW(interrupted.Run(), std::runtime_error);
-  }
+  RunAndCrash(config, path, {8, 3});
   auto store = ExperimentStore::Open(path);
   ASSERT_GE(store->LastGeneration(0).value_or(-1), 1);
   EvolutionProgress resumed_last;

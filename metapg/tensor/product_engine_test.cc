@@ -8,18 +8,12 @@
 #include "metapg/core/error.h"
 #include "metapg/core/rng.h"
 #include "metapg/tensor/gemm.h"
+#include "metapg/tensor/matrix_engine_for_test.h"
 
 namespace metapg {
 namespace {
 
-// On a CPU without AMX the reduced precisions refuse to start, with the reason; the numeric
-// tests below need the matrix engine and check that refusal instead.
-bool MatrixEngineOrRefusal(Precision precision) {
-  const std::string reason = PrecisionUnsupportedReason(precision);
-  if (reason.empty()) return true;
-  EXPECT_THROW(ProductEngine engine(precision), InputError);
-  return false;
-}
+using testing_util::MatrixEngineOrRefusal;
 
 struct Operands {
   int m, n, k, lda, ldb, ldc;
