@@ -73,8 +73,8 @@ class ProductEngine {
 
   // Products with m, n and k all at least this go to the matrix engine. Below it (a layer of
   // 1 to 6 inputs or outputs, 5 or 6 rows of a weight gradient) dnnl_sgemm is as fast or
-  // faster; from 12 up (Walker's 24- and 30-wide inputs, its 12 policy outputs) AMX wins
-  // (update_bench's shape table, docs/PERFORMANCE.md).
+  // faster; Walker's 24- and 30-wide layers run ~2x faster on AMX, its 12-wide policy outputs
+  // about the same either way (update_bench's shape table, docs/PERFORMANCE.md).
   static constexpr int kMinDim = 8;
 
  private:
