@@ -1,6 +1,6 @@
 # Modules in dependency order (lower never includes higher). METAPG_MODULES can narrow the
 # build to a prefix of them while working on one module.
-set(METAPG_MODULES core graph moo tensor nn loss env rl fitness store config search CACHE STRING "metapg modules to build")
+set(METAPG_MODULES core graph moo tensor nn loss env rl fitness store config search export CACHE STRING "metapg modules to build")
 foreach(module ${METAPG_MODULES})
   add_subdirectory(${module})
 endforeach()

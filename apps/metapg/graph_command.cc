@@ -1,11 +1,15 @@
-// metapg graph show|dot|check|save: inspect loss graphs and the warm start.
+// metapg graph show|dot|check|save|export: inspect loss graphs and the warm start, and export
+// them as PyTorch code.
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "apps/metapg/commands.h"
+#include "metapg/core/error.h"
+#include "metapg/export/pytorch_export.h"
 #include "metapg/graph/dot_printer.h"
 #include "metapg/graph/equation_printer.h"
 #include "metapg/graph/graph_file.h"
@@ -17,7 +21,8 @@ namespace {
 
 struct GraphArgs {
   std::string source;  // a warm-start name or a graph file
-  std::string path;    // output file for save
+  std::string path;    // output file for save and export
+  std::string format = "pytorch";
   int max_size = kDefaultMaxGraphSize;
   uint64_t seed = 0;
   bool dead_nodes = false;
@@ -40,7 +45,7 @@ void AddSourceOptions(CLI::App* command, GraphArgs& args) {
 }  // namespace
 
 void AddGraphCommand(CLI::App& app) {
-  CLI::App* graph = app.add_subcommand("graph", "show, check and save loss graphs");
+  CLI::App* graph = app.add_subcommand("graph", "show, check, save and export loss graphs");
   graph->require_subcommand(1);
   auto args = std::make_shared<GraphArgs>();
 
@@ -76,6 +81,26 @@ void AddGraphCommand(CLI::App& app) {
   save->add_option("file", args->path, "where to write the graph")->required();
   save->callback([args] {
     SaveGraphFile(LoadGraphArg(*args), args->path);
+    std::cout << "wrote " << args->path << "\n";
+  });
+
+  CLI::App* export_command = graph->add_subcommand(
+      "export", "write a graph's two losses as code: a PyTorch function (docs/EXPORT.md)");
+  AddSourceOptions(export_command, *args);
+  export_command->add_option("--format", args->format, "the code to write")
+      ->check(CLI::IsMember({"pytorch"}))
+      ->capture_default_str();
+  export_command->add_option("--out", args->path, "write to this file instead of stdout");
+  export_command->callback([args] {
+    const std::string code = ExportPytorch(LoadGraphArg(*args), {.source = args->source});
+    if (args->path.empty()) {
+      std::cout << code;
+      return;
+    }
+    std::ofstream out(args->path, std::ios::binary);
+    out << code;
+    out.close();
+    if (!out) throw InputError(args->path + ": cannot write the exported code");
     std::cout << "wrote " << args->path << "\n";
   });
 }

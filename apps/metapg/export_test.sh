@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# End-to-end test of `metapg graph export`: SAC's exported losses drive a few steps of a
+# CleanRL-style SAC update under Debian's python3-torch (the loop of docs/EXPORT.md), and bad
+# input fails as the other graph subcommands do. The numerics are held to the interpreter's
+# in metapg/export/pytorch_export_test.cc.
+set -u
+metapg="$1"
+python=/usr/bin/python3  # Debian's, with python3-torch (scripts/install-deps)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+out=$("$metapg" graph export sac --format pytorch --out "$tmp/sac_loss.py") ||
+  fail "export sac exited $?"
+[ "$out" = "wrote $tmp/sac_loss.py" ] || fail "export printed '$out'"
+grep -q '^    L_π = E\[log π(ã_t|s_t) − min(Q1(s_t, ã_t), Q2(s_t, ã_t))\]$' "$tmp/sac_loss.py" ||
+  fail "the docstring lacks SAC's policy loss"
+"$metapg" graph export sac | cmp -s - "$tmp/sac_loss.py" || fail "stdout differs from --out"
+
+# A CleanRL-style loop: each loss trains its own networks through its own optimizer; both
+# gradients are taken at the same parameters (as metapg trains) before either step.
+"$python" - "$tmp" <<'PY' || fail "the CleanRL-style loop failed"
+import copy, sys
+import torch
+sys.path.insert(0, sys.argv[1])
+import sac_loss
+
+torch.manual_seed(0)
+obs, act, batch_size = 3, 1, 32
+
+class Actor(torch.nn.Module):  # states -> [batch, 2 * act]: loc, raw scale
+    def __init__(self):
+        super().__init__()
+        self.net = torch.nn.Sequential(torch.nn.Linear(obs, 16), torch.nn.ReLU(),
+                                       torch.nn.Linear(16, 2 * act))
+    def forward(self, states):
+        return self.net(states)
+
+class Critic(torch.nn.Module):  # (states, actions) -> [batch, 1]
+    def __init__(self):
+        super().__init__()
+        self.net = torch.nn.Sequential(torch.nn.Linear(obs + act, 16), torch.nn.ReLU(),
+                                       torch.nn.Linear(16, 1))
+    def forward(self, states, actions):
+        return self.net(torch.cat([states, actions], -1))
+
+actor, qf1, qf2 = Actor(), Critic(), Critic()
+qf1_target, qf2_target = copy.deepcopy(qf1), copy.deepcopy(qf2)
+q_optimizer = torch.optim.Adam(list(qf1.parameters()) + list(qf2.parameters()), lr=1e-3)
+actor_optimizer = torch.optim.Adam(actor.parameters(), lr=1e-3)
+target_before = [p.clone() for p in qf1_target.parameters()]
+for step in range(5):
+    data = {"states": torch.randn(batch_size, obs), "actions": torch.rand(batch_size, act) * 2 - 1,
+            "rewards": torch.randn(batch_size), "next_states": torch.randn(batch_size, obs)}
+    loss_pi, loss_q = sac_loss.losses(actor, qf1, qf2, qf1_target, qf2_target, data, 0.99)
+    q_optimizer.zero_grad(set_to_none=True)
+    actor_optimizer.zero_grad(set_to_none=True)
+    loss_q.backward()
+    assert all(p.grad is None or not p.grad.any() for p in actor.parameters()), \
+        "loss_q trained the actor"
+    critic_grads = [p.grad.clone() for p in qf1.parameters()]
+    loss_pi.backward()
+    assert all(p.grad is not None and p.grad.any() for p in actor.parameters()), \
+        "loss_pi missed the actor"
+    assert all(torch.equal(g, p.grad) for g, p in zip(critic_grads, qf1.parameters())), \
+        "loss_pi trained a critic"
+    q_optimizer.step()
+    actor_optimizer.step()
+    assert torch.isfinite(loss_pi) and torch.isfinite(loss_q)
+    with torch.no_grad():  # Polyak averaging, outside the losses
+        for p, tp in zip(qf1.parameters(), qf1_target.parameters()):
+            tp.mul_(0.995).add_(0.005 * p)
+assert all(p.grad is None for p in qf1_target.parameters()), "a target critic took a gradient"
+
+# SB3's ReplayBufferSamples (rewards [batch, 1]) reads as the dict does, given the same noise.
+import collections
+Samples = collections.namedtuple(
+    "ReplayBufferSamples", "observations actions next_observations dones rewards")
+sb3 = Samples(data["states"], data["actions"], data["next_states"],
+              torch.zeros(batch_size, 1), data["rewards"].reshape(-1, 1))
+noise = [torch.randn(batch_size, act) for _ in range(sac_loss.NUM_SAMPLES)]
+args = (actor, qf1, qf2, qf1_target, qf2_target)
+from_dict = sac_loss.losses(*args, data, 0.99, noise=noise)
+from_sb3 = sac_loss.losses(*args, sb3, 0.99, noise=noise)
+assert all(torch.equal(x, y) for x, y in zip(from_dict, from_sb3)), "SB3 samples read differently"
+
+# a policy may return (loc, scale) itself: the same head gives the same losses.
+def loc_scale_policy(states):
+    out = actor(states)
+    return out[:, :act], (torch.nn.functional.softplus(out[:, act:].double()) + 1e-3).float()
+from_pair = sac_loss.losses(loc_scale_policy, *args[1:], data, 0.99, noise=noise)
+assert all(torch.allclose(x, y, rtol=1e-6) for x, y in zip(from_dict, from_pair)), \
+    "a (loc, scale) policy reads differently"
+assert any(not torch.equal(a, b) for a, b in zip(target_before, qf1_target.parameters()))
+PY
+
+# bad input: exit 2 naming the file, as the other graph subcommands
+echo '{"format": "metapg-graph", "version": 9, "nodes": []}' >"$tmp/bad.json"
+err=$("$metapg" graph export "$tmp/bad.json" --format pytorch 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "bad graph file: exit $rc, expected 2"
+grep -q "bad.json: field 'version'" <<<"$err" || fail "bad graph file: message '$err'"
+err=$("$metapg" graph export "$tmp/missing.json" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "missing graph file: exit $rc, expected 2"
+grep -q "missing.json" <<<"$err" || fail "missing graph file: message '$err'"
+err=$("$metapg" graph export sac --out "$tmp/no/such/dir/x.py" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "unwritable --out: exit $rc, expected 2"
+grep -q "no/such/dir/x.py: cannot write" <<<"$err" || fail "unwritable --out: message '$err'"
+"$metapg" graph export sac --format jax >/dev/null 2>&1 && fail "an unknown --format succeeded"
+echo "export_test: ok"

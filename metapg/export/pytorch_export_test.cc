@@ -1,0 +1,319 @@
+// The exported PyTorch code computes what the interpreter computes: for SAC, the quick
+// preset's Pareto front and the next graphs of its run (testdata/), a graph where
+// stop-gradients and ties matter, and graphs made by the mutation code, the test writes a
+// fixture from C++ (tiny networks' weights, a batch, the noise of every sample, the exported
+// modules), runs them under Debian's python3-torch (pytorch_export_check.py), and compares
+// both losses and every parameter gradient with the interpreter's, and the routing: what
+// loss_pi.backward() and loss_q.backward() may train.
+
+#include "metapg/export/pytorch_export.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "metapg/core/rng.h"
+#include "metapg/graph/canonical.h"
+#include "metapg/graph/graph_file.h"
+#include "metapg/graph/warm_start.h"
+#include "metapg/loss/loss_program.h"
+#include "metapg/search/mutation.h"
+
+namespace metapg {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Tiny networks and batch (the test is about the ops, not the sizes).
+constexpr int kBatch = 6, kObs = 3, kAction = 2;
+const std::vector<int> kHidden = {8};
+constexpr float kDiscount = 0.99f;
+
+// Tolerance, relative to the largest magnitude of the quantity compared (at least 1): both
+// sides compute in float32 with different association (LibTorch's blocked matrix products
+// and reductions, our double accumulators rounded once), so they differ by a few float32
+// roundings (6e-8 each) per op on the path, amplified by the graph's own conditioning; a
+// graph chains up to ~50 ops, and mutated graphs hold products, exponentials and divisions
+// that amplify an input's rounding by up to ~10x each. 1e-4 is three orders above float32's
+// unit roundoff and far below any error of form (a wrong op, a missing stop-gradient or a
+// mis-routed gradient changes results at order 1).
+constexpr double kTolerance = 1e-4;
+
+struct Case {
+  std::string name;
+  Graph graph;
+};
+
+// What the interpreter computed on one case, and the inputs it computed it from.
+struct Computed {
+  json fixture;
+  LossValues losses;
+  std::vector<float> grad_policy, grad_q1, grad_q2;
+  bool finite = true;
+  bool trains_both = false;  // each loss reaches the parameters it trains
+};
+
+std::vector<float> Draw(size_t n, Rng& rng, double low, double high) {
+  std::vector<float> v(n);
+  for (float& x : v) x = static_cast<float>(rng.Uniform(low, high));
+  return v;
+}
+
+bool AllFinite(const std::vector<float>& v) {
+  return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
+}
+
+Computed RunInterpreter(const Case& c, uint64_t seed) {
+  const Mlp policy({kObs, kHidden, 2 * kAction});
+  const Mlp critic({kObs + kAction, kHidden, 1});
+  Rng rng(seed);
+  // weights and biases all drawn (metapg's initializer zeroes biases; the test wants them).
+  const std::vector<float> p = Draw(policy.parameter_count(), rng, -0.7, 0.7);
+  const std::vector<float> q1 = Draw(critic.parameter_count(), rng, -0.7, 0.7);
+  const std::vector<float> q2 = Draw(critic.parameter_count(), rng, -0.7, 0.7);
+  const std::vector<float> t1 = Draw(critic.parameter_count(), rng, -0.7, 0.7);
+  const std::vector<float> t2 = Draw(critic.parameter_count(), rng, -0.7, 0.7);
+  const std::vector<float> s = Draw(kBatch * kObs, rng, -2, 2);
+  const std::vector<float> s1 = Draw(kBatch * kObs, rng, -2, 2);
+  std::vector<float> a = Draw(kBatch * kAction, rng, -1, 1);
+  // actions in both clipped tails of log_prob, and on the clip itself
+  a[0] = 1.0f;
+  a[3] = -0.9995f;
+  a[5] = 0.999f;
+  const std::vector<float> r = Draw(kBatch, rng, 0, 5);
+
+  Computed out;
+  LossProgram program(c.graph, policy, critic, {kBatch, kObs, kAction});
+  out.grad_policy.resize(p.size());
+  out.grad_q1.resize(q1.size());
+  out.grad_q2.resize(q2.size());
+  StreamNoise noise(seed);
+  out.losses = program.Run({s.data(), s1.data(), a.data(), r.data(), kDiscount},
+                           {p.data(), q1.data(), q2.data(), t1.data(), t2.data()}, noise,
+                           {out.grad_policy.data(), out.grad_q1.data(), out.grad_q2.data()});
+  out.trains_both = program.policy_loss_reaches_policy() && program.critic_loss_reaches_critics();
+  out.finite = std::isfinite(out.losses.policy_loss) && std::isfinite(out.losses.critic_loss) &&
+               AllFinite(out.grad_policy) && AllFinite(out.grad_q1) && AllFinite(out.grad_q2);
+
+  // the ε each sample drew, in canonical node order (the order the export numbers them).
+  json noises = json::array();
+  const Graph& g = program.graph();
+  for (int i = 0; i < g.size(); ++i) {
+    if (g.node(i).op != Op::kSample) continue;
+    const Matrix& e = program.value(i).noise;
+    noises.push_back(std::vector<float>(e.data(), e.data() + e.size()));
+  }
+  out.fixture = {{"name", c.name},    {"module", c.name + ".py"},
+                 {"obs", kObs},       {"action", kAction},
+                 {"batch", kBatch},   {"hidden", kHidden},
+                 {"policy", p},       {"q1", q1},
+                 {"q2", q2},          {"q1_target", t1},
+                 {"q2_target", t2},   {"states", s},
+                 {"next_states", s1}, {"actions", a},
+                 {"rewards", r},      {"gamma", kDiscount},
+                 {"noise", noises}};
+  return out;
+}
+
+// The ops of the code an export holds: those of the canonical (live) graph.
+std::set<Op> LiveOps(const Graph& graph) {
+  const Graph canonical = Canonicalize(graph);
+  std::set<Op> ops;
+  for (const Node& node : canonical.nodes()) ops.insert(node.op);
+  return ops;
+}
+
+// Graphs from the mutation code: random walks from SAC with a fixed seed (restarted every
+// kWalkLength mutations, so they stay near graphs that train), keeping each graph whose live
+// ops add to what the cases so far exercise, where both losses reach the parameters they
+// train (so gradients flow through the new ops), and whose interpreter results are finite
+// (a non-finite loss is a divergence, scored as such; nothing to compare).
+constexpr int kWalkLength = 40;
+std::vector<Case> MutatedCases(std::set<Op>& covered, int max_cases) {
+  std::vector<Case> cases;
+  Rng rng(20261215);
+  const Graph sac = WarmStart("sac", kDefaultMaxGraphSize, 7);
+  Graph graph = sac;
+  for (int step = 0; step < 20000 && static_cast<int>(cases.size()) < max_cases; ++step) {
+    graph = Mutate(step % kWalkLength == 0 ? sac : graph, rng).child;
+    const std::set<Op> ops = LiveOps(graph);
+    if (std::includes(covered.begin(), covered.end(), ops.begin(), ops.end())) continue;
+    Case c{"mutated_" + std::to_string(step), graph};
+    const Computed computed = RunInterpreter(c, step);
+    if (!computed.finite || !computed.trains_both) continue;
+    covered.insert(ops.begin(), ops.end());
+    cases.push_back(std::move(c));
+    if (covered.size() == static_cast<size_t>(Op::kCount)) break;
+  }
+  return cases;
+}
+
+constexpr int In(Op input) { return static_cast<int>(input); }
+
+// Where a stop-gradient changes a gradient (in SAC it does not: the target it guards reads
+// only networks the critic pass does not train) and where a tie splits one:
+//   L_π = E[sg(log π(ã|s)) · (log π(ã|s) − Q1(s, ã))] + E[max(sg(Q2(s, ã)), Q2(s, ã))]
+//   L_Q = E[(sg(Q1(s, a)) − Q2(s, a))²] + E[min(sg(Q1(s, a)), Q1(s, a))]
+Case StopGradientAndTieCase() {
+  Graph g = Graph::WithInputs();
+  const int dist = g.Add(Op::kActionDist, {In(Op::kPolicy), In(Op::kState)});
+  const int sample = g.Add(Op::kSample, {dist});
+  const int log_pi = g.Add(Op::kLogProb, {dist, sample});
+  const int q1_pi = g.Add(Op::kQValue, {In(Op::kQ1), In(Op::kState), sample});
+  const int weighted =
+      g.Add(Op::kMul2, {g.Add(Op::kStopGradient, {log_pi}), g.Add(Op::kSub, {log_pi, q1_pi})});
+  const int q2_pi = g.Add(Op::kQValue, {In(Op::kQ2), In(Op::kState), sample});
+  const int tie_pi = g.Add(Op::kMax2, {g.Add(Op::kStopGradient, {q2_pi}), q2_pi});
+  const int policy_loss =
+      g.Add(Op::kAdd2, {g.Add(Op::kMeanAll, {weighted}), g.Add(Op::kMeanAll, {tie_pi})});
+  const int q1 = g.Add(Op::kQValue, {In(Op::kQ1), In(Op::kState), In(Op::kAction)});
+  const int q2 = g.Add(Op::kQValue, {In(Op::kQ2), In(Op::kState), In(Op::kAction)});
+  const int sg_q1 = g.Add(Op::kStopGradient, {q1});
+  const int fit = g.Add(Op::kMeanAll, {g.Add(Op::kSquaredDiff, {sg_q1, q2})});
+  const int tie_q = g.Add(Op::kMeanAll, {g.Add(Op::kMin2, {sg_q1, q1})});
+  g.AddOutputs(policy_loss, g.Add(Op::kAdd2, {fit, tie_q}));
+  return {"stop_gradients_and_ties", g};
+}
+
+// The quick preset's front and the next meta-validated graphs of its run (testdata/README.md).
+std::vector<Case> EvolvedCases() {
+  std::vector<Case> cases;
+  for (const auto& entry : fs::directory_iterator(METAPG_EXPORT_TESTDATA)) {
+    if (entry.path().extension() != ".json") continue;
+    cases.push_back({entry.path().stem().string(), LoadGraphFile(entry.path())});
+  }
+  std::sort(cases.begin(), cases.end(),
+            [](const Case& a, const Case& b) { return a.name < b.name; });
+  return cases;
+}
+
+// The largest difference seen over every compared quantity (printed, for the record).
+double worst_seen = 0.0;
+
+double WorstRelative(const std::vector<float>& ours, const json& theirs) {
+  double scale = 1.0, worst = 0.0;
+  for (float v : ours) scale = std::max(scale, std::abs(static_cast<double>(v)));
+  for (size_t i = 0; i < ours.size(); ++i) {
+    worst = std::max(worst, std::abs(ours[i] - theirs[i].get<double>()) / scale);
+  }
+  worst_seen = std::max(worst_seen, worst);
+  return worst;
+}
+
+// A gradient PyTorch reports for a network: absent (null) or all zeros.
+bool IsZero(const json& grad) {
+  if (grad.is_null()) return true;
+  return std::all_of(grad.begin(), grad.end(), [](const json& x) { return x.get<double>() == 0; });
+}
+
+void ExpectGradient(const std::vector<float>& ours, const json& theirs, const std::string& what) {
+  if (theirs.is_null()) {  // no path to these parameters in PyTorch: ours must be zero too
+    EXPECT_TRUE(std::all_of(ours.begin(), ours.end(), [](float x) { return x == 0.0f; }))
+        << what << ": PyTorch computed none, the interpreter a non-zero one";
+    return;
+  }
+  ASSERT_EQ(theirs.size(), ours.size()) << what;
+  EXPECT_LE(WorstRelative(ours, theirs), kTolerance) << what;
+}
+
+TEST(PytorchExportTest, SacFrontAndMutatedGraphsMatchTheInterpreter) {
+  std::vector<Case> cases = {{"sac", WarmStart("sac", kDefaultMaxGraphSize, 1)},
+                             StopGradientAndTieCase()};
+  const std::vector<Case> evolved = EvolvedCases();
+  ASSERT_TRUE(std::any_of(evolved.begin(), evolved.end(),
+                          [](const Case& c) { return c.name.starts_with("quick_front_"); }))
+      << "no front graph in " << METAPG_EXPORT_TESTDATA;
+  cases.insert(cases.end(), evolved.begin(), evolved.end());
+  std::set<Op> covered;
+  for (const Case& c : cases) {
+    const std::set<Op> ops = LiveOps(c.graph);
+    covered.insert(ops.begin(), ops.end());
+  }
+  const std::vector<Case> mutated = MutatedCases(covered, 40);
+  cases.insert(cases.end(), mutated.begin(), mutated.end());
+  for (const OpInfo& info : AllOps()) {
+    EXPECT_TRUE(covered.count(info.op)) << "no exported graph exercises " << info.name;
+  }
+
+  const fs::path dir = fs::temp_directory_path() / "metapg_pytorch_export_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::map<std::string, Computed> computed;
+  json manifest = {{"cases", json::array()}};
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    Computed result = RunInterpreter(c, 1000 + k);
+    ASSERT_TRUE(result.finite) << c.name << ": the interpreter's results are not finite";
+    std::ofstream(dir / (c.name + ".py")) << ExportPytorch(c.graph, {.source = c.name});
+    manifest["cases"].push_back(result.fixture);
+    computed.emplace(c.name, std::move(result));
+  }
+  std::ofstream(dir / "manifest.json") << manifest.dump();
+
+  const std::string command =
+      std::string(METAPG_PYTHON3) + " " + METAPG_EXPORT_CHECK_SCRIPT + " " + dir.string() + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << "the exported code failed to run: " << command;
+  std::ifstream results_file(dir / "results.json");
+  ASSERT_TRUE(results_file) << "no results.json";
+  const json results = json::parse(results_file)["results"];
+
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const Computed& ours = computed.at(c.name);
+    const json& theirs = results.at(c.name);
+    const double pi = theirs["loss_pi"].get<double>(), q = theirs["loss_q"].get<double>();
+    worst_seen =
+        std::max({worst_seen, std::abs(ours.losses.policy_loss - pi) / std::max(1.0, std::abs(pi)),
+                  std::abs(ours.losses.critic_loss - q) / std::max(1.0, std::abs(q))});
+    EXPECT_NEAR(ours.losses.policy_loss, pi, kTolerance * std::max(1.0, std::abs(pi)));
+    EXPECT_NEAR(ours.losses.critic_loss, q, kTolerance * std::max(1.0, std::abs(q)));
+    // L_π: the policy only
+    ExpectGradient(ours.grad_policy, theirs["grad_pi"]["policy"], "policy gradient of L_π");
+    for (const char* net : {"q1", "q2", "q1_target", "q2_target"}) {
+      EXPECT_TRUE(IsZero(theirs["grad_pi"][net])) << "L_π trained " << net;
+    }
+    // L_Q: Q1 and Q2 only
+    ExpectGradient(ours.grad_q1, theirs["grad_q"]["q1"], "Q1 gradient of L_Q");
+    ExpectGradient(ours.grad_q2, theirs["grad_q"]["q2"], "Q2 gradient of L_Q");
+    for (const char* net : {"policy", "q1_target", "q2_target"}) {
+      EXPECT_TRUE(IsZero(theirs["grad_q"][net])) << "L_Q trained " << net;
+    }
+  }
+  std::printf(
+      "compared %zu exported graphs (SAC, 1 by hand, %zu evolved, %zu mutated): worst relative "
+      "difference %.3g (tolerance %.3g)\n",
+      cases.size(), evolved.size(), mutated.size(), worst_seen, kTolerance);
+}
+
+TEST(PytorchExportTest, ExportsTheLiveGraphOnlyAndDeterministically) {
+  // two paddings of SAC differ only in nodes that reach no output
+  const Graph a = WarmStart("sac", kDefaultMaxGraphSize, 1);
+  const Graph b = WarmStart("sac", kDefaultMaxGraphSize, 5);
+  ASSERT_NE(a, b);
+  const std::string code = ExportPytorch(a, {.source = "sac"});
+  EXPECT_EQ(code, ExportPytorch(a, {.source = "sac"}));
+  EXPECT_EQ(code, ExportPytorch(b, {.source = "sac"}));
+  EXPECT_NE(code.find("NUM_SAMPLES = 2"), std::string::npos);
+  EXPECT_NE(code.find("L_π = E[log π(ã_t|s_t) − min(Q1(s_t, ã_t), Q2(s_t, ã_t))]"),
+            std::string::npos)
+      << "the docstring lacks SAC's policy loss";
+}
+
+TEST(PytorchExportTest, InvalidGraphIsAGraphError) {
+  Graph graph = WarmStart("sac", kDefaultMaxGraphSize, 1);
+  graph.mutable_nodes()[kNumInputs].inputs = {static_cast<int>(Op::kQ1), 5};  // not a policy
+  EXPECT_THROW(ExportPytorch(graph), GraphError);
+}
+
+}  // namespace
+}  // namespace metapg
