@@ -182,7 +182,7 @@ std::string_view HelperOf(Op op) {
   }
 }
 
-// Comments longer than this print the op's name instead of the whole expression.
+// A node's expression longer than this is not repeated as its line's comment.
 constexpr size_t kMaxCommentBytes = 72;
 
 class Exporter {
@@ -248,9 +248,10 @@ class Exporter {
       args.push_back(Operand(i, static_cast<int>(slot)));
     }
     if (node.op == Op::kSample) args.push_back(std::to_string(sample_number_[i]));
-    std::string comment = PrintExpression(graph_, i);
-    if (comment.size() > kMaxCommentBytes) comment = std::string(Info(node.op).name) + " (...)";
-    return "    " + Name(i) + " = " + Format(PythonForm(node.op), args) + "  # " + comment + "\n";
+    std::string line = "    " + Name(i) + " = " + Format(PythonForm(node.op), args);
+    const std::string expression = PrintExpression(graph_, i);
+    if (expression.size() <= kMaxCommentBytes) line += "  # " + expression;
+    return line + "\n";
   }
 
   // The function computing one loss: every operation node it reads, in graph order.

@@ -161,8 +161,10 @@ std::vector<Case> MutatedCases(std::set<Op>& covered, int max_cases) {
 constexpr int In(Op input) { return static_cast<int>(input); }
 
 // Where a stop-gradient changes a gradient (in SAC it does not: the target it guards reads
-// only networks the critic pass does not train) and where a tie splits one:
+// only networks the critic pass does not train), where a tie splits one, and log_prob's
+// clipped tails (the batch's actions reach them; SAC's own samples do not):
 //   L_π = E[sg(log π(ã|s)) · (log π(ã|s) − Q1(s, ã))] + E[max(sg(Q2(s, ã)), Q2(s, ã))]
+//         + E[log π(a|s)]
 //   L_Q = E[(sg(Q1(s, a)) − Q2(s, a))²] + E[min(sg(Q1(s, a)), Q1(s, a))]
 Case StopGradientAndTieCase() {
   Graph g = Graph::WithInputs();
@@ -174,8 +176,11 @@ Case StopGradientAndTieCase() {
       g.Add(Op::kMul2, {g.Add(Op::kStopGradient, {log_pi}), g.Add(Op::kSub, {log_pi, q1_pi})});
   const int q2_pi = g.Add(Op::kQValue, {In(Op::kQ2), In(Op::kState), sample});
   const int tie_pi = g.Add(Op::kMax2, {g.Add(Op::kStopGradient, {q2_pi}), q2_pi});
+  // the batch's actions sit in both clipped tails of log_prob (RunInterpreter)
+  const int log_pi_taken = g.Add(Op::kLogProb, {dist, In(Op::kAction)});
   const int policy_loss =
-      g.Add(Op::kAdd2, {g.Add(Op::kMeanAll, {weighted}), g.Add(Op::kMeanAll, {tie_pi})});
+      g.Add(Op::kAdd3, {g.Add(Op::kMeanAll, {weighted}), g.Add(Op::kMeanAll, {tie_pi}),
+                        g.Add(Op::kMeanAll, {log_pi_taken})});
   const int q1 = g.Add(Op::kQValue, {In(Op::kQ1), In(Op::kState), In(Op::kAction)});
   const int q2 = g.Add(Op::kQValue, {In(Op::kQ2), In(Op::kState), In(Op::kAction)});
   const int sg_q1 = g.Add(Op::kStopGradient, {q1});
