@@ -9,6 +9,7 @@
 #include "metapg/export/pytorch_export.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -42,11 +43,12 @@ constexpr float kDiscount = 0.99f;
 // Tolerance, relative to the largest magnitude of the quantity compared (at least 1): both
 // sides compute in float32 with different association (LibTorch's blocked matrix products
 // and reductions, our double accumulators rounded once), so they differ by a few float32
-// roundings (6e-8 each) per op on the path, amplified by the graph's own conditioning; a
-// graph chains up to ~50 ops, and mutated graphs hold products, exponentials and divisions
-// that amplify an input's rounding by up to ~10x each. 1e-4 is three orders above float32's
-// unit roundoff and far below any error of form (a wrong op, a missing stop-gradient or a
-// mis-routed gradient changes results at order 1).
+// roundings (6e-8 each) per op on the path, amplified by the graph's own conditioning (a
+// graph chains up to ~50 ops; products, exponentials and divisions amplify an input's
+// rounding). Measured worst over these graphs: 4.2e-6. 1e-4 leaves room for another BLAS and
+// torch version, and stays far below any error of form: a wrong op, a missing stop-gradient
+// or a mis-routed gradient changes results at order 1 (removing the detach, the tie rule or
+// log_prob's tails each fails this test).
 constexpr double kTolerance = 1e-4;
 
 struct Case {
@@ -250,7 +252,9 @@ TEST(PytorchExportTest, SacFrontAndMutatedGraphsMatchTheInterpreter) {
     EXPECT_TRUE(covered.count(info.op)) << "no exported graph exercises " << info.name;
   }
 
-  const fs::path dir = fs::temp_directory_path() / "metapg_pytorch_export_test";
+  // one directory per process (worktrees may run this test at once); kept if a check fails
+  const fs::path dir =
+      fs::temp_directory_path() / ("metapg_pytorch_export_test." + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::map<std::string, Computed> computed;
@@ -298,6 +302,7 @@ TEST(PytorchExportTest, SacFrontAndMutatedGraphsMatchTheInterpreter) {
       "compared %zu exported graphs (SAC, 1 by hand, %zu evolved, %zu mutated): worst relative "
       "difference %.3g (tolerance %.3g)\n",
       cases.size(), evolved.size(), mutated.size(), worst_seen, kTolerance);
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
 TEST(PytorchExportTest, ExportsTheLiveGraphOnlyAndDeterministically) {
