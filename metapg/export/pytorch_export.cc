@@ -200,7 +200,8 @@ class Exporter {
     std::ostringstream out;
     const std::string policy = LossFunction("_policy_loss", graph_.policy_loss_index(), "L_π");
     const std::string critic = LossFunction("_critic_loss", graph_.critic_loss_index(), "L_Q");
-    out << "r\"\"\"The loss of " << options.source << ", exported by `metapg graph export`.\n\n";
+    out << "r\"\"\"L_π and L_Q of a metapg loss graph, exported by `metapg graph export`.\n\n"
+        << "Source: " << options.source << "\n\n";
     std::istringstream equations(PrintEquations(graph_));
     for (std::string line; std::getline(equations, line);) out << "    " << line << "\n";
     out << "\nCall losses(...) from a SAC-style training loop: docs/EXPORT.md, and losses'\n"
