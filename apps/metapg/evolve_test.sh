@@ -61,9 +61,13 @@ grep -q "typo.toml:2:1: experiment.populaton: unknown key" <<<"$err" || fail "co
 [ -e "$tmp/typo" ] && fail "a rejected config left an output directory behind"
 
 # kill -9 of the coordinator mid-run, then resume
-"$metapg" evolve "$config" --out "$tmp/killed" --workers 2 >"$tmp/killed.log" 2>&1 &
+# Every job of this run sleeps a second first (a test-only fault that changes no result), so
+# that the run is still going when the kill lands, however loaded the machine is.
+METAPG_TEST_FAULT=slow METAPG_TEST_FAULT_HASH= \
+  "$metapg" evolve "$config" --out "$tmp/killed" --workers 2 >"$tmp/killed.log" 2>&1 &
 pid=$!
 wait_for_done "$tmp/killed" 3 60 || fail "the run to be killed made no progress"
+kill -0 $pid 2>/dev/null || fail "the run to be killed had already finished"
 kill -9 $pid; wait $pid 2>/dev/null
 sleep 0.5
 pgrep -f "worker --store $tmp/killed" >/dev/null && fail "workers outlived their coordinator"

@@ -33,6 +33,9 @@ void MaybeInjectFault(const Job& job) {
     raise(SIGSEGV);
   } else if (kind == "hang") {
     for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+  } else if (kind == "slow") {
+    // a job that takes at least a second, so a test's kill lands mid-run on a loaded machine
+    std::this_thread::sleep_for(std::chrono::seconds(1));
   } else if (kind == "alloc") {
     std::vector<std::vector<char>> hog;
     for (;;) hog.emplace_back(64 << 20, 1);  // touched, so it is really used
