@@ -86,11 +86,12 @@ err=$("$metapg" evolve "$tmp/changed.toml" --out "$tmp/killed" --resume 2>&1) &&
 grep -q "population: 4 -> 5" <<<"$err" || fail "refusal does not name the changed key: $err"
 
 # kill -9 of a worker mid-run: the run still ends with the same Pareto set
-"$metapg" evolve "$config" --out "$tmp/worker" --workers 2 >"$tmp/worker.log" 2>&1 &
+METAPG_TEST_FAULT=slow METAPG_TEST_FAULT_HASH= \
+  "$metapg" evolve "$config" --out "$tmp/worker" --workers 2 >"$tmp/worker.log" 2>&1 &
 pid=$!
 wait_for_done "$tmp/worker" 1 60
 victim=$(pgrep -f "worker --store $tmp/worker" | head -1)
-[ -n "$victim" ] && kill -9 "$victim"
+if [ -n "$victim" ]; then kill -9 "$victim"; else fail "no worker running to kill"; fi
 wait $pid || fail "run with a killed worker exited non-zero"
 cmp -s "$tmp/worker/pareto.csv" "$tmp/two/pareto.csv" || fail "killing a worker changed the Pareto set"
 
