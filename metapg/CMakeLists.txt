@@ -4,3 +4,8 @@ set(METAPG_MODULES core graph moo tensor nn loss env rl fitness store config sea
 foreach(module ${METAPG_MODULES})
   add_subdirectory(${module})
 endforeach()
+# The report sits on top of search (it reads the store through it); outside the cached list
+# above so that build folders configured before it existed pick it up.
+if("search" IN_LIST METAPG_MODULES)
+  add_subdirectory(report)
+endif()

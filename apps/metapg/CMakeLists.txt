@@ -1,7 +1,7 @@
 add_executable(metapg main.cc env_command.cc graph_command.cc train_command.cc
-  evolve_command.cc)
+  evolve_command.cc report_command.cc)
 target_include_directories(metapg PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(metapg PRIVATE metapg_core metapg_graph metapg_loss metapg_env metapg_fitness metapg_search CLI11::CLI11)
+target_link_libraries(metapg PRIVATE metapg_core metapg_graph metapg_loss metapg_env metapg_fitness metapg_search metapg_report CLI11::CLI11)
 
 if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:metapg>)

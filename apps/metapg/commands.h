@@ -2,6 +2,8 @@
 
 // Each subcommand lives in its own file and registers itself on the root CLI::App here.
 
+#include <string>
+
 namespace CLI {
 class App;
 }
@@ -12,5 +14,9 @@ void AddGraphCommand(CLI::App& app);
 void AddEnvCommand(CLI::App& app);
 void AddTrainCommand(CLI::App& app);
 void AddEvolveCommands(CLI::App& app);  // evolve, show, worker
+void AddReportCommand(CLI::App& app);
+
+// Where `metapg report DIR` and `metapg evolve` write the report: DIR/report.html.
+std::string DefaultReportPath(const std::string& dir);
 
 }  // namespace metapg::cli

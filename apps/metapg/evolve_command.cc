@@ -10,10 +10,14 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <tuple>
 
 #include "apps/metapg/commands.h"
 #include "metapg/config/experiment_config.h"
 #include "metapg/core/error.h"
+#include "metapg/report/html_report.h"
+#include "metapg/report/run_environment.h"
 #include "metapg/search/evolution.h"
 #include "metapg/search/interrupt.h"
 #include "metapg/search/results_output.h"
@@ -98,6 +102,40 @@ class StatusPrinter {
   double last_print_ = -1e9;
 };
 
+// Rewrites DIR/report.html when a generation is saved or a stage begins, so a user can keep it
+// open during a long run. A report that cannot be written (the JavaScript bundles missing)
+// is a warning, once: the run goes on without it.
+class ReportRefresher {
+ public:
+  ReportRefresher(ExperimentStore& store, std::string out) : store_(store), out_(std::move(out)) {}
+  void operator()(const EvolutionProgress& p) {
+    const std::tuple<int, int, std::string> step{p.repeat, p.generation, p.stage};
+    if (step == last_) return;
+    last_ = step;
+    Write();
+  }
+  // Returns whether the report was written.
+  bool Write() {
+    if (disabled_) return false;
+    try {
+      if (!assets_) assets_ = LoadWebAssets(WebDir());
+      WriteHtmlReport(store_, DefaultReportPath(out_), *assets_);
+      return true;
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "\nwarning: no report: %s\n", e.what());
+      disabled_ = true;
+      return false;
+    }
+  }
+
+ private:
+  ExperimentStore& store_;
+  std::string out_;
+  std::optional<WebAssets> assets_;
+  std::tuple<int, int, std::string> last_{-1, -1, ""};
+  bool disabled_ = false;
+};
+
 void Evolve(const EvolveArgs& args) {
   if (args.config_path.empty() && !args.resume) {
     throw InputError("evolve: give a config file, or --resume DIR");
@@ -155,6 +193,7 @@ void Evolve(const EvolveArgs& args) {
   }
   // the workers read the config from the store: keep their settings current there
   store->SetMeta("config", ResolvedConfigToml(config));
+  RecordRunEnvironment(*store);  // the version and this machine, for the report
 
   // only one coordinator runs on a store: jobs still marked running belong to workers of a
   // coordinator that died (they died with it), so they go back to the queue at once
@@ -170,7 +209,11 @@ void Evolve(const EvolveArgs& args) {
               pool.size(), config.evolution.population, config.evolution.offspring,
               config.evolution.generations, config.evolution.repeats);
   StatusPrinter printer;
-  Evolution evolution(config, *store, pool, [&](const EvolutionProgress& p) { printer(p); });
+  ReportRefresher report(*store, out);
+  Evolution evolution(config, *store, pool, [&](const EvolutionProgress& p) {
+    printer(p);
+    report(p);
+  });
   try {
     evolution.Run();
   } catch (const Interrupted& e) {
@@ -185,6 +228,7 @@ void Evolve(const EvolveArgs& args) {
   std::printf("%s", FormatRunSummary(evolution.Summarize()).c_str());
   std::printf("\nwrote %s/pareto.json, %s/pareto.csv and %s/graphs/\n", out.c_str(), out.c_str(),
               out.c_str());
+  if (report.Write()) std::printf("report: %s\n", DefaultReportPath(out).c_str());
 }
 
 void Show(const std::string& dir, bool all) {

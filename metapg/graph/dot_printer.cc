@@ -30,6 +30,9 @@ std::string PrintDot(const Graph& graph, const DotOptions& options) {
         info.role == OpRole::kOperation ? std::string(info.name) : std::string(info.print);
     out << "  n" << i << " [label=\"" << Escape(label) << "\", shape=" << shape;
     if (!live[i]) out << ", color=gray, fontcolor=gray";
+    if (static_cast<size_t>(i) < options.highlighted.size() && options.highlighted[i]) {
+      out << ", style=filled, fillcolor=\"#ffc966\"";
+    }
     out << "];\n";
   }
   for (int i = 0; i < graph.size(); ++i) {

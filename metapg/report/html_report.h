@@ -1,0 +1,53 @@
+#pragma once
+
+// The report as one self-contained HTML file: the data and the Vega-Lite specs as JSON, the
+// Vega, Vega-Lite and vega-embed bundles and the page's own script and style inlined, the
+// graph drawings as inline SVG. It opens from disk with no server and no network.
+
+#include <string>
+#include <vector>
+
+#include "metapg/report/report_charts.h"
+#include "metapg/report/report_data.h"
+#include "metapg/store/experiment_store.h"
+
+namespace metapg {
+
+// The scripts and the style the page inlines, read from the web folder.
+struct WebAssets {
+  std::string vega, vega_lite, vega_embed;  // node_modules/*/build/*.min.js (npm ci)
+  std::string script, style;                // report.js, report.css
+};
+
+// The web folder: $METAPG_REPORT_WEB_DIR, else the source tree's metapg/report/web (compiled
+// in). The report cannot be written without it.
+std::string WebDir();
+
+// Reads the assets from `dir`; a missing file is an InputError naming it and saying how to
+// install it (scripts/install-deps runs `npm ci` there).
+WebAssets LoadWebAssets(const std::string& dir);
+
+// A file a card offers for download.
+struct Download {
+  std::string file_name;  // "sac_1a2b.json"
+  std::string label;      // "graph file (JSON)"
+  std::string mime;       // "application/json"
+  std::string text;
+};
+
+// What an algorithm's card offers: its graph file, its DOT drawing and its equations. The
+// place to add more per-algorithm artifacts (exported code, say).
+std::vector<Download> CardDownloads(const AlgorithmData& algorithm);
+
+// The command line that retrains the algorithm as the run evaluated it (its graph file saved
+// from the card as `graph_file`).
+std::string RetrainCommand(const ReportData& data, const std::string& graph_file);
+
+std::string RenderHtmlReport(const ReportData& data, const std::vector<ChartSpec>& charts,
+                             const WebAssets& assets);
+
+// Reads the store, renders and writes `out_path` atomically (a temporary file beside it,
+// then a rename): a reader never sees half a report.
+void WriteHtmlReport(ExperimentStore& store, const std::string& out_path, const WebAssets& assets);
+
+}  // namespace metapg

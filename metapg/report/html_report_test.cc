@@ -1,0 +1,114 @@
+#include "metapg/report/html_report.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "metapg/core/error.h"
+#include "metapg/report/tiny_run_for_test.h"
+
+namespace metapg {
+namespace {
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// Stand-ins for the bundles: the test checks where they land, not what they do.
+WebAssets FakeAssets() {
+  WebAssets a;
+  a.vega = "var vega = 1; // a string with </script> inside";
+  a.vega_lite = "var vegaLite = 1;";
+  a.vega_embed = "var vegaEmbed = 1;";
+  a.script = "var report = 1;";
+  a.style = "body { color: black; }";
+  return a;
+}
+
+TEST(HtmlReportTest, HasEveryChartAndACardPerAlgorithmAndNothingFromTheNetwork) {
+  TinyRunForTest run;
+  const ReportData data = ReadReportData(run.store());
+  const std::vector<ChartSpec> charts = BuildCharts(data);
+  const std::string html = RenderHtmlReport(data, charts, FakeAssets());
+  for (const ChartSpec& c : charts) {
+    EXPECT_EQ(Count(html, "id=\"chart-" + c.id + "\""), 1) << c.id;
+  }
+  for (const AlgorithmData& a : data.algorithms) {
+    EXPECT_EQ(Count(html, "data-card=\"" + a.hash + "\""), 1) << a.hash;
+  }
+  // every card draws its graph, offers its downloads and says how to retrain it
+  EXPECT_EQ(Count(html, "<div class=\"card-graph\"><svg"),
+            static_cast<int>(data.algorithms.size()));
+  EXPECT_EQ(Count(html, "<a download="), 3 * static_cast<int>(data.algorithms.size()));
+  EXPECT_EQ(Count(html, "metapg train --graph"), static_cast<int>(data.algorithms.size()));
+  // self-contained: no script or style is fetched
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  // the bundle's "</script>" cannot end its element: five scripts, data and code
+  EXPECT_EQ(Count(html, "</script>"), 6);
+  EXPECT_NE(html.find("<\\/script> inside"), std::string::npos);
+  EXPECT_NE(html.find("pendulum_v1"), std::string::npos);
+}
+
+TEST(HtmlReportTest, TheRetrainCommandRepeatsTheRunsSettings) {
+  TinyRunForTest run;
+  const ReportData data = ReadReportData(run.store());
+  const std::string command = RetrainCommand(data, "graph.json");
+  EXPECT_EQ(command.rfind("metapg train --graph graph.json --env pendulum_v1 --preset quick", 0),
+            0u)
+      << command;
+  EXPECT_NE(command.find("--seeds 100,101"), std::string::npos) << command;  // validation seeds
+  EXPECT_NE(command.find("--set env.episode_length=50"), std::string::npos) << command;
+  EXPECT_NE(command.find("--set train.episodes=3"), std::string::npos) << command;
+  EXPECT_EQ(command.find("threads"), std::string::npos) << command;
+}
+
+TEST(HtmlReportTest, WritesTheFileWholeAndLeavesNoTemporary) {
+  TinyRunForTest run;
+  const std::string out = run.File("report.html");
+  {
+    std::ofstream old(out);
+    old << "an older report";
+  }
+  WriteHtmlReport(run.store(), out, FakeAssets());
+  std::ifstream in(out);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str().rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(text.str().find("</html>"), std::string::npos);
+  int files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(out).parent_path())) {
+    ++files;
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+  EXPECT_GE(files, 2);
+}
+
+TEST(HtmlReportTest, MissingBundlesAreAnInputErrorSayingHowToInstallThem) {
+  TempDirForTest dir;
+  try {
+    LoadWebAssets(dir.File("web"));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("vega.min.js"), std::string::npos) << message;
+    EXPECT_NE(message.find("npm ci"), std::string::npos) << message;
+    EXPECT_NE(message.find("scripts/install-deps"), std::string::npos) << message;
+  }
+}
+
+TEST(HtmlReportTest, TheSourceTreesWebFolderHasEverything) {
+  // scripts/install-deps ran `npm ci` there (the build and the CLI rely on it)
+  const WebAssets assets = LoadWebAssets(WebDir());
+  EXPECT_GT(assets.vega.size(), 100000u);
+  EXPECT_NE(assets.script.find("vegaEmbed"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace metapg

@@ -1,0 +1,416 @@
+#include "metapg/report/report_charts.h"
+
+#include <algorithm>
+
+namespace metapg {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kSchema = "https://vega.github.io/schema/vega-lite/v5.json";
+// the warm start in near-black, then Tableau 10
+const std::vector<std::string> kPalette = {"#222222", "#4e79a7", "#f28e2b", "#e15759",
+                                           "#76b7b2", "#59a14f", "#edc948", "#b07aa1",
+                                           "#ff9da7", "#9c755f", "#bab0ac"};
+
+json Base(const std::string& title, int width = 520, int height = 320) {
+  return {{"$schema", kSchema},
+          {"title", title},
+          {"width", width},
+          {"height", height},
+          {"config",
+           {{"font", "Helvetica, Arial, sans-serif"},
+            {"axis", {{"labelFontSize", 12}, {"titleFontSize", 13}}},
+            {"legend", {{"labelFontSize", 12}, {"titleFontSize", 12}, {"labelLimit", 260}}},
+            {"title", {{"fontSize", 15}}}}}};
+}
+
+// A colour per algorithm of the cards, the same in every chart.
+json AlgorithmColor(const ReportData& data) {
+  json domain = json::array(), range = json::array();
+  for (size_t i = 0; i < data.algorithms.size(); ++i) {
+    domain.push_back(data.algorithms[i].label);
+    range.push_back(metapg::AlgorithmColor(i));
+  }
+  return {{"field", "algorithm"},
+          {"type", "nominal"},
+          {"title", "algorithm"},
+          {"scale", {{"domain", domain}, {"range", range}}}};
+}
+
+std::string StepLabel(const ReportData& data, const GenerationData& g) {
+  std::string label = "g" + std::to_string(g.generation);
+  if (data.config.evolution.repeats > 1) label = "r" + std::to_string(g.repeat + 1) + " " + label;
+  return label;
+}
+
+ChartSpec ParetoChart(const ReportData& data) {
+  json rows = json::array();
+  for (size_t i = 0; i < data.pareto.size(); ++i) {
+    const ParetoEntry& e = data.pareto[i];
+    const EvaluationRecord& v = e.validation;
+    const std::string kind = e.warm_start ? "warm start"
+                             : e.on_front ? "Pareto front"
+                                          : "validated";
+    rows.push_back({{"hash", e.functional_hash},
+                    {"kind", kind},
+                    {"on_front", e.on_front},
+                    {"f_perf", v.perf},
+                    {"f_gen", v.gen},
+                    {"perf_mean", v.perf_mean},
+                    {"perf_std", v.perf_std},
+                    {"gen_mean", v.gen_mean},
+                    {"gen_std", v.gen_std},
+                    {"perf_lo", v.perf_mean - v.perf_std},
+                    {"perf_hi", v.perf_mean + v.perf_std},
+                    {"gen_lo", v.gen_mean - v.gen_std},
+                    {"gen_hi", v.gen_mean + v.gen_std},
+                    {"train_perf", e.train.perf},
+                    {"train_gen", e.train.gen},
+                    {"seeds", v.seeds},
+                    {"equations", data.pareto_equations[i]}});
+  }
+  const json kind_color = {{"field", "kind"},
+                           {"type", "nominal"},
+                           {"title", nullptr},
+                           {"scale",
+                            {{"domain", {"Pareto front", "validated", "warm start"}},
+                             {"range", {"#e15759", "#9aa5b1", "#222222"}}}}};
+  const json x = {{"field", "f_perf"},
+                  {"type", "quantitative"},
+                  {"title", "f_perf (stability-adjusted performance)"},
+                  {"scale", {{"zero", false}}}};
+  const json y = {{"field", "f_gen"},
+                  {"type", "quantitative"},
+                  {"title", "f_gen (stability-adjusted generalizability)"},
+                  {"scale", {{"zero", false}}}};
+  json spec = Base("Meta-validated algorithms");
+  spec["data"] = {{"values", rows}};
+  const json mean_x = {{"field", "perf_mean"}, {"type", "quantitative"}};
+  const json mean_y = {{"field", "gen_mean"}, {"type", "quantitative"}};
+  spec["layer"] = json::array(
+      {{{"mark", {{"type", "rule"}, {"opacity", 0.5}}},
+        {"encoding",
+         {{"x", {{"field", "perf_lo"}, {"type", "quantitative"}}},
+          {"x2", {{"field", "perf_hi"}}},
+          {"y", mean_y},
+          {"color", kind_color}}}},
+       {{"mark", {{"type", "rule"}, {"opacity", 0.5}}},
+        {"encoding",
+         {{"y", {{"field", "gen_lo"}, {"type", "quantitative"}}},
+          {"y2", {{"field", "gen_hi"}}},
+          {"x", mean_x},
+          {"color", kind_color}}}},
+       // the mean over seeds joined to the stability-adjusted score it yields
+       {{"mark", {{"type", "rule"}, {"opacity", 0.35}, {"strokeDash", {2, 2}}}},
+        {"encoding",
+         {{"x", mean_x},
+          {"y", mean_y},
+          {"x2", {{"field", "f_perf"}}},
+          {"y2", {{"field", "f_gen"}}},
+          {"color", kind_color}}}},
+       {{"mark", {{"type", "point"}, {"filled", false}, {"size", 40}, {"opacity", 0.6}}},
+        {"encoding", {{"x", mean_x}, {"y", mean_y}, {"color", kind_color}}}},
+       {{"transform", {{{"filter", "datum.on_front"}}}},
+        {"mark", {{"type", "line"}, {"color", "#e15759"}, {"strokeDash", {4, 3}}}},
+        {"encoding", {{"x", x}, {"y", y}, {"order", {{"field", "f_perf"}}}}}},
+       {{"mark", {{"type", "point"}, {"filled", true}, {"size", 90}, {"cursor", "pointer"}}},
+        {"encoding",
+         {{"x", x},
+          {"y", y},
+          {"color", kind_color},
+          {"shape",
+           {{"field", "kind"},
+            {"type", "nominal"},
+            {"title", nullptr},
+            {"scale",
+             {{"domain", {"Pareto front", "validated", "warm start"}},
+              {"range", {"circle", "circle", "square"}}}}}},
+          {"tooltip", json::array({{{"field", "hash"}},
+                                   {{"field", "kind"}},
+                                   {{"field", "f_perf"}, {"format", ".4f"}},
+                                   {{"field", "f_gen"}, {"format", ".4f"}},
+                                   {{"field", "perf_mean"}, {"format", ".4f"}},
+                                   {{"field", "perf_std"}, {"format", ".4f"}},
+                                   {{"field", "gen_mean"}, {"format", ".4f"}},
+                                   {{"field", "gen_std"}, {"format", ".4f"}},
+                                   {{"field", "equations"}}})}}}}});
+  return {"pareto", "pareto", "Validated Pareto set",
+          "Every meta-validated algorithm on the validation seeds. Filled points: the "
+          "stability-adjusted scores (mean − κ·std over seeds); hollow circles with bars: the "
+          "mean ± std over seeds, joined to the score by a dotted line; the dashed line joins "
+          "the front. Hover for hash, scores and equations; click a front point or "
+          "the warm start to open its card.",
+          spec};
+}
+
+ChartSpec GenerationFrontChart(const ReportData& data) {
+  json rows = json::array();
+  for (const GenerationData& g : data.generations) {
+    for (size_t i = 0; i < g.parents.size(); ++i) {
+      if (g.parents[i][0] == 0.0 && g.parents[i][1] == 0.0) continue;  // invalid or failed
+      rows.push_back({{"step", StepLabel(data, g)},
+                      {"generation", g.generation},
+                      {"repeat", g.repeat + 1},
+                      {"f_perf", g.parents[i][0]},
+                      {"f_gen", g.parents[i][1]},
+                      {"on_front", static_cast<bool>(g.on_front[i])}});
+    }
+  }
+  const json color = {
+      {"field", "generation"}, {"type", "ordinal"}, {"scale", {{"scheme", "viridis"}}}};
+  const json x = {{"field", "f_perf"},
+                  {"type", "quantitative"},
+                  {"title", "f_perf (training)"},
+                  {"scale", {{"zero", false}}}};
+  const json y = {{"field", "f_gen"},
+                  {"type", "quantitative"},
+                  {"title", "f_gen (training)"},
+                  {"scale", {{"zero", false}}}};
+  json spec = Base("Population and first front per generation");
+  spec["data"] = {{"values", rows}};
+  spec["layer"] = json::array(
+      {{{"mark", {{"type", "point"}, {"filled", true}, {"opacity", 0.35}, {"size", 40}}},
+        {"encoding",
+         {{"x", x},
+          {"y", y},
+          {"color", color},
+          {"tooltip", json::array({{{"field", "step"}},
+                                   {{"field", "f_perf"}, {"format", ".4f"}},
+                                   {{"field", "f_gen"}, {"format", ".4f"}}})}}}},
+       {{"transform", {{{"filter", "datum.on_front"}}}},
+        {"mark", {{"type", "line"}, {"point", true}, {"strokeWidth", 2}}},
+        {"encoding",
+         {{"x", x},
+          {"y", y},
+          {"color", color},
+          {"detail", {{"field", "repeat"}}},
+          {"order", {{"field", "f_perf"}}}}}}});
+  return {"generation-fronts", "search", "Training front per generation",
+          "The parents of each generation on their meta-training fitness; lines join each "
+          "generation's first front. Parents scored 0, 0 (invalid, or failed on every attempt) "
+          "are left out.",
+          spec};
+}
+
+ChartSpec HypervolumeChart(const ReportData& data) {
+  json rows = json::array();
+  for (const GenerationData& g : data.generations) {
+    rows.push_back({{"step", StepLabel(data, g)},
+                    {"generation", g.generation},
+                    {"repeat", "repeat " + std::to_string(g.repeat + 1)},
+                    {"hypervolume", g.hypervolume}});
+  }
+  json spec = Base("Hypervolume of the training front", 420, 260);
+  spec["data"] = {{"values", rows}};
+  spec["mark"] = {{"type", "line"}, {"point", {{"size", 60}}}};
+  spec["encoding"] = {
+      {"x", {{"field", "generation"}, {"type", "quantitative"}, {"axis", {{"tickMinStep", 1}}}}},
+      {"y", {{"field", "hypervolume"}, {"type", "quantitative"}, {"scale", {{"zero", false}}}}},
+      {"color", {{"field", "repeat"}, {"type", "nominal"}}},
+      {"tooltip",
+       json::array({{{"field", "step"}}, {{"field", "hypervolume"}, {"format", ".4f"}}})}};
+  return {"hypervolume", "search", "Hypervolume",
+          "Hypervolume (reference point 0, 0) of each generation's first front on training "
+          "fitness.",
+          spec};
+}
+
+ChartSpec CountsChart(const ReportData& data) {
+  json rows = json::array();
+  for (const GenerationData& g : data.generations) {
+    const std::pair<const char*, int> counts[] = {
+        {"evaluations", g.evaluations}, {"cache hits", g.cache_hits},       {"invalid", g.invalid},
+        {"diverged", g.diverged},       {"early stopped", g.early_stopped}, {"failed", g.failed}};
+    for (const auto& [what, count] : counts) {
+      rows.push_back({{"step", StepLabel(data, g)}, {"what", what}, {"count", count}});
+    }
+  }
+  json spec = Base("Children and evaluations per generation", 520, 260);
+  spec["data"] = {{"values", rows}};
+  spec["mark"] = {{"type", "bar"}, {"tooltip", true}};
+  spec["encoding"] = {
+      {"x",
+       {{"field", "step"},
+        {"type", "nominal"},
+        {"sort", nullptr},
+        {"title", "generation"},
+        {"axis", {{"labelAngle", 0}}}}},
+      {"xOffset", {{"field", "what"}, {"sort", nullptr}}},
+      {"y", {{"field", "count"}, {"type", "quantitative"}, {"axis", {{"tickMinStep", 1}}}}},
+      {"color", {{"field", "what"}, {"type", "nominal"}, {"sort", nullptr}, {"title", nullptr}}}};
+  return {"generation-counts", "search", "Evaluations per generation",
+          "Per generation: new functional hashes trained (generation 0 includes the warm "
+          "start), children whose hash was already known (cache hits, never retrained), "
+          "children with unusable gradients (invalid), and the evaluations that diverged on "
+          "every seed, stopped early or failed after every attempt.",
+          spec};
+}
+
+ChartSpec TimeChart(const ReportData& data) {
+  json rows = json::array();
+  for (const GenerationData& g : data.generations) {
+    rows.push_back({{"step", StepLabel(data, g)}, {"seconds", g.job_seconds}});
+  }
+  json spec = Base("Evaluation time per generation", 420, 260);
+  spec["data"] = {{"values", rows}};
+  spec["mark"] = {{"type", "bar"}, {"color", "#4e79a7"}, {"tooltip", true}};
+  spec["encoding"] = {
+      {"x",
+       {{"field", "step"},
+        {"type", "nominal"},
+        {"sort", nullptr},
+        {"title", "generation"},
+        {"axis", {{"labelAngle", 0}}}}},
+      {"y", {{"field", "seconds"}, {"type", "quantitative"}, {"title", "job seconds (sum)"}}}};
+  return {"generation-time", "search", "Time per generation",
+          "Wall-clock seconds of the generation's evaluation jobs, summed over jobs (workers run "
+          "them side by side, so the generation took less).",
+          spec};
+}
+
+ChartSpec SweepChart(const ReportData& data, const SweepInfo& sweep) {
+  json rows = json::array();
+  for (const AlgorithmData& a : data.algorithms) {
+    for (const ConfigReturn& c : a.details.configs) {
+      if (c.sweep != sweep.name) continue;
+      rows.push_back({{"algorithm", a.label},
+                      {"value", c.value},
+                      {"mean_return", c.mean_return},
+                      {"hash", a.hash}});
+    }
+  }
+  json spec = Base("Return against " + sweep.param + " (sweep " + sweep.name + ")", 420, 280);
+  const json x = {{"field", "value"},
+                  {"type", "quantitative"},
+                  {"title", sweep.param},
+                  {"scale", {{"zero", false}}}};
+  spec["layer"] = json::array(
+      {{{"data", {{"values", rows}}},
+        {"mark", {{"type", "line"}, {"point", true}, {"tooltip", true}}},
+        {"encoding",
+         {{"x", x},
+          {"y",
+           {{"field", "mean_return"},
+            {"type", "quantitative"},
+            {"title", "mean evaluation return"}}},
+          {"color", AlgorithmColor(data)}}}},
+       {{"data",
+         {{"values", json::array({{{"value", sweep.training_value}, {"label", "training"}}})}}},
+        {"mark", {{"type", "rule"}, {"strokeDash", {5, 4}}, {"color", "#666666"}}},
+        {"encoding", {{"x", {{"field", "value"}, {"type", "quantitative"}}}}}},
+       {{"data",
+         {{"values", json::array({{{"value", sweep.training_value}, {"label", "training"}}})}}},
+        {"mark", {{"type", "text"}, {"align", "left"}, {"dx", 4}, {"y", 8}, {"color", "#666666"}}},
+        {"encoding",
+         {{"x", {{"field", "value"}, {"type", "quantitative"}}},
+          {"text", {{"field", "label"}}}}}}});
+  return {"sweep-" + sweep.name, "generalization", sweep.param,
+          "Mean evaluation return over seeds and episodes as " + sweep.param +
+              " varies, the other parameters at their training values; the dashed line marks "
+              "the training configuration.",
+          spec};
+}
+
+struct Metric {
+  const char* id;
+  const char* title;
+  double EpisodePoint::*field;
+};
+
+ChartSpec TrainingChart(const ReportData& data, const Metric& metric) {
+  json rows = json::array();
+  for (const AlgorithmData& a : data.algorithms) {
+    size_t longest = 0;
+    for (const SeedSeries& s : a.details.series) {
+      longest = std::max(longest, s.episodes.size());
+      for (const EpisodePoint& e : s.episodes) {
+        rows.push_back({{"algorithm", a.label},
+                        {"line", a.label + " seed " + std::to_string(s.seed)},
+                        {"kind", "seed"},
+                        {"env_steps", e.env_steps},
+                        {"value", e.*metric.field}});
+      }
+    }
+    // the mean over the seeds that reached each episode (a diverged seed stops early)
+    for (size_t k = 0; k < longest; ++k) {
+      double sum = 0;
+      int n = 0;
+      int64_t steps = 0;
+      for (const SeedSeries& s : a.details.series) {
+        if (k >= s.episodes.size()) continue;
+        sum += s.episodes[k].*metric.field;
+        steps = s.episodes[k].env_steps;
+        ++n;
+      }
+      rows.push_back({{"algorithm", a.label},
+                      {"line", a.label + " mean"},
+                      {"kind", "mean"},
+                      {"env_steps", steps},
+                      {"value", sum / n}});
+    }
+  }
+  json spec = Base(metric.title, 520, 280);
+  spec["data"] = {{"values", rows}};
+  const json x = {{"field", "env_steps"}, {"type", "quantitative"}, {"title", "environment steps"}};
+  const json y = {{"field", "value"},
+                  {"type", "quantitative"},
+                  {"title", metric.title},
+                  {"scale", {{"zero", false}}}};
+  spec["layer"] = json::array(
+      {{{"transform", {{{"filter", "datum.kind == 'seed'"}}}},
+        {"mark", {{"type", "line"}, {"strokeWidth", 1}, {"opacity", 0.3}}},
+        {"encoding",
+         {{"x", x}, {"y", y}, {"color", AlgorithmColor(data)}, {"detail", {{"field", "line"}}}}}},
+       {{"transform", {{{"filter", "datum.kind == 'mean'"}}}},
+        {"mark", {{"type", "line"}, {"strokeWidth", 2.5}, {"tooltip", true}}},
+        {"encoding",
+         {{"x", x}, {"y", y}, {"color", AlgorithmColor(data)}, {"detail", {{"field", "line"}}}}}}});
+  return {std::string("training-") + metric.id, "training", metric.title,
+          std::string(metric.title) +
+              " per training episode: thin lines per seed, thick lines the mean over seeds.",
+          spec};
+}
+
+bool AnySeries(const ReportData& data) {
+  return std::any_of(data.algorithms.begin(), data.algorithms.end(),
+                     [](const AlgorithmData& a) { return !a.details.series.empty(); });
+}
+
+bool AnySweepReturn(const ReportData& data, const SweepInfo& sweep) {
+  for (const AlgorithmData& a : data.algorithms) {
+    for (const ConfigReturn& c : a.details.configs) {
+      if (c.sweep == sweep.name) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+std::string AlgorithmColor(size_t index) { return kPalette[std::min(index, kPalette.size() - 1)]; }
+
+std::vector<ChartSpec> BuildCharts(const ReportData& data) {
+  std::vector<ChartSpec> charts;
+  if (data.validated) charts.push_back(ParetoChart(data));
+  if (!data.generations.empty()) {
+    charts.push_back(GenerationFrontChart(data));
+    charts.push_back(HypervolumeChart(data));
+    charts.push_back(CountsChart(data));
+    charts.push_back(TimeChart(data));
+  }
+  for (const SweepInfo& sweep : data.sweeps) {
+    if (AnySweepReturn(data, sweep)) charts.push_back(SweepChart(data, sweep));
+  }
+  if (AnySeries(data)) {
+    for (const Metric& m :
+         {Metric{"return", "episode return", &EpisodePoint::episode_return},
+          Metric{"entropy", "policy entropy", &EpisodePoint::policy_entropy},
+          Metric{"grad-norm", "actor gradient norm", &EpisodePoint::policy_grad_norm}}) {
+      charts.push_back(TrainingChart(data, m));
+    }
+  }
+  return charts;
+}
+
+}  // namespace metapg

@@ -1,0 +1,126 @@
+// Opens a metapg report from disk in headless Chromium (Debian's, driven by puppeteer-core)
+// and fails on any console error or network request, on a chart that draws no marks, on a
+// missing or empty algorithm card, or when clicking the warm start's point in the Pareto
+// chart does not open its card. Saves screenshots.
+//   node browser_test.mjs REPORT.html SCREENSHOT_DIR
+import fs from 'node:fs';
+import path from 'node:path';
+import puppeteer from 'puppeteer-core';
+
+const [reportPath, shotDir] = process.argv.slice(2);
+if (!reportPath || !shotDir) {
+  console.error('usage: node browser_test.mjs REPORT.html SCREENSHOT_DIR');
+  process.exit(2);
+}
+fs.mkdirSync(shotDir, { recursive: true });
+const chromium = process.env.CHROMIUM || '/usr/bin/chromium';
+const failures = [];
+const fail = (message) => { failures.push(message); console.log('FAIL: ' + message); };
+
+const browser = await puppeteer.launch({
+  executablePath: chromium,
+  headless: true,
+  // root (CI) needs --no-sandbox; no GPU and a small /dev/shm in containers
+  args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'],
+});
+try {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1400, height: 1000 });
+  page.on('console', (m) => { if (m.type() === 'error') fail('console error: ' + m.text()); });
+  page.on('pageerror', (e) => fail('page error: ' + e));
+  page.on('request', (r) => {
+    if (!/^(file|data|blob):/.test(r.url())) fail('network request: ' + r.url());
+  });
+  await page.goto('file://' + path.resolve(reportPath), { waitUntil: 'load' });
+  await page.waitForFunction(() => document.body.getAttribute('data-ready') === 'true',
+                             { timeout: 60000 });
+  const seen = await page.evaluate(() => {
+    const r = window.metapgReport;
+    const charts = JSON.parse(document.getElementById('metapg-charts').textContent);
+    const algorithms = JSON.parse(document.getElementById('metapg-algorithms').textContent);
+    return {
+      errors: r.errors,
+      charts: charts.map((c) => ({
+        id: c.id,
+        marks: r.views[c.id] ? r.countMarks(r.views[c.id].scenegraph().root) : -1,
+        svg: document.querySelectorAll('#chart-' + c.id + ' svg').length,
+      })),
+      cards: algorithms.map((a) => {
+        const card = document.querySelector('[data-card="' + a.hash + '"]');
+        const equations = card && card.querySelector('pre.equations');
+        return {
+          hash: a.hash,
+          present: !!card,
+          graphNodes: card ? card.querySelectorAll('.card-graph svg g.node').length : 0,
+          equations: equations ? equations.textContent.trim().length : 0,
+          downloads: card ? card.querySelectorAll('a[download]').length : 0,
+        };
+      }),
+    };
+  });
+  for (const e of seen.errors) fail('chart error: ' + e);
+  const ids = seen.charts.map((c) => c.id);
+  for (const id of ['pareto', 'generation-fronts', 'hypervolume', 'generation-counts',
+                    'generation-time', 'training-return', 'training-entropy',
+                    'training-grad-norm']) {
+    if (!ids.includes(id)) fail('chart missing: ' + id);
+  }
+  if (!ids.some((id) => id.startsWith('sweep-'))) fail('no generalization chart');
+  for (const c of seen.charts) {
+    console.log('chart ' + c.id + ': ' + c.marks + ' marks');
+    if (c.marks <= 0) fail('chart ' + c.id + ' draws no marks');
+    if (c.svg !== 1) fail('chart ' + c.id + ' has ' + c.svg + ' svg elements');
+  }
+  if (seen.cards.length === 0) fail('no algorithm cards');
+  for (const c of seen.cards) {
+    console.log('card ' + c.hash + ': ' + c.graphNodes + ' graph nodes, ' + c.downloads +
+                ' downloads');
+    if (!c.present) fail('card missing: ' + c.hash);
+    if (c.graphNodes === 0) fail('card ' + c.hash + ' draws no graph');
+    if (c.equations === 0) fail('card ' + c.hash + ' shows no equations');
+    if (c.downloads === 0) fail('card ' + c.hash + ' offers no downloads');
+  }
+  await page.screenshot({ path: path.join(shotDir, 'report-top.png') });
+
+  // click the warm start's point in the Pareto chart: its card must open and flash
+  const target = await page.evaluate(() => {
+    const view = window.metapgReport.views['pareto'];
+    let found = null;
+    const visit = (node) => {
+      if (!node || found) return;
+      if (node.marktype === 'symbol' && node.role === 'mark') {
+        for (const item of node.items) {
+          if (item.datum && item.datum.kind === 'warm start') found = item;
+        }
+      }
+      for (const child of node.items || []) visit(child);
+    };
+    visit(view.scenegraph().root);
+    // the SVG renderer keeps each item's element; click the middle of the drawn symbol
+    if (!found || !found._svg) return null;
+    const box = found._svg.getBoundingClientRect();
+    return { x: box.left + box.width / 2, y: box.top + box.height / 2, hash: found.datum.hash };
+  });
+  if (!target) {
+    fail('the Pareto chart has no warm start point');
+  } else {
+    const card = await page.$('[data-card="' + target.hash + '"]');
+    await page.evaluate(() => { document.querySelectorAll('details').forEach((d) => { d.open = false; }); });
+    await page.mouse.click(target.x, target.y);
+    await new Promise((resolve) => setTimeout(resolve, 300));
+    const opened = await page.evaluate((el) => el.classList.contains('flash') &&
+                                               el.querySelector('details').open, card);
+    if (!opened) fail('clicking the warm start point did not open its card');
+    await page.evaluate(() => { document.querySelectorAll('details').forEach((d) => { d.open = true; }); });
+  }
+  await page.screenshot({ path: path.join(shotDir, 'report-full.png'), fullPage: true });
+  for (const section of ['pareto', 'search', 'generalization', 'training', 'algorithms']) {
+    const element = await page.$('#' + section);
+    if (element) await element.screenshot({ path: path.join(shotDir, 'section-' + section + '.png') });
+  }
+} finally {
+  await browser.close();
+}
+console.log(failures.length === 0 ? 'browser test passed' : failures.length + ' failure(s)');
+console.log('screenshots in ' + shotDir);
+process.exit(failures.length === 0 ? 0 : 1);

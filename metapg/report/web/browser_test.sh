@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The report in a real browser: a tiny evolution, `metapg report`, then headless Chromium
+# (Debian's chromium, driven by puppeteer-core from node_modules here) opens the file from disk
+# (browser_test.mjs says what fails it). Screenshots go to $METAPG_SCREENSHOT_DIR, by default
+# ./report_screenshots in the directory ctest runs it in.
+#   browser_test.sh path/to/metapg
+set -u
+metapg="$1"
+here="$(cd "$(dirname "$0")" && pwd)"
+config="$here/../../../apps/metapg/testdata/tiny_evolution.toml"
+shots="${METAPG_SCREENSHOT_DIR:-$PWD/report_screenshots}"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+for need in node "${CHROMIUM:-/usr/bin/chromium}"; do
+  command -v "$need" >/dev/null || { echo "FAIL: $need is missing (scripts/install-deps installs it)"; exit 1; }
+done
+[ -d "$here/node_modules/puppeteer-core" ] \
+  || { echo "FAIL: $here/node_modules lacks puppeteer-core (scripts/install-deps runs npm ci)"; exit 1; }
+"$metapg" evolve "$config" --out "$tmp/run" --workers 1 >"$tmp/evolve.log" 2>&1 \
+  || { echo "FAIL: the tiny run exited $?: $(tail -5 "$tmp/evolve.log")"; exit 1; }
+grep -q "^report: $tmp/run/report.html" "$tmp/evolve.log" \
+  || { echo "FAIL: evolve did not say where the report is: $(tail -3 "$tmp/evolve.log")"; exit 1; }
+"$metapg" report "$tmp/run" --out "$tmp/report.html" >"$tmp/report.log" 2>&1 \
+  || { echo "FAIL: metapg report exited $?: $(cat "$tmp/report.log")"; exit 1; }
+cd "$here" && node browser_test.mjs "$tmp/report.html" "$shots"
