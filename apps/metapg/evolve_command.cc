@@ -103,8 +103,8 @@ class StatusPrinter {
 };
 
 // Rewrites DIR/report.html when a generation is saved or a stage begins, so a user can keep it
-// open during a long run. A report that cannot be written (the JavaScript bundles missing)
-// is a warning, once: the run goes on without it.
+// open during a long run. A report that cannot be written (the JavaScript bundles missing,
+// say) is a warning, once: the run goes on without it.
 class ReportRefresher {
  public:
   ReportRefresher(ExperimentStore& store, std::string out) : store_(store), out_(std::move(out)) {}
@@ -121,7 +121,7 @@ class ReportRefresher {
       if (!assets_) assets_ = LoadWebAssets(WebDir());
       WriteHtmlReport(store_, DefaultReportPath(out_), *assets_);
       return true;
-    } catch (const InputError& e) {
+    } catch (const std::exception& e) {  // the report is a view: it never stops the run
       std::fprintf(stderr, "\nwarning: no report: %s\n", e.what());
       disabled_ = true;
       return false;

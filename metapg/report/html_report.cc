@@ -196,6 +196,27 @@ void Card(std::ostringstream& out, const ReportData& data, size_t index, const G
   out << "</ul>\n</div></div></details></article>\n";
 }
 
+// The front and the warm start in a table beside the Pareto chart, each linked to its card.
+std::string FrontTable(const ReportData& d) {
+  std::ostringstream out;
+  out << "<figure class=\"front-table\"><table><tr><th>colour</th><th>algorithm</th><th>f_perf</th>"
+         "<th>f_gen</th><th>hash</th></tr>\n";
+  for (size_t i = 0; i < d.algorithms.size(); ++i) {
+    const AlgorithmData& a = d.algorithms[i];
+    const std::optional<EvaluationRecord>& r = d.validated ? a.validation : a.train;
+    out << "<tr><td><span class=\"swatch\" style=\"background:" << AlgorithmColor(i)
+        << "\"></span></td><td><a href=\"#card-" << Escape(a.hash) << "\">" << Escape(a.label)
+        << "</a></td><td>" << (r ? Fixed(r->perf) : "") << "</td><td>" << (r ? Fixed(r->gen) : "")
+        << "</td><td><code>" << Escape(a.hash) << "</code></td></tr>\n";
+  }
+  out << "</table><figcaption>"
+      << (d.validated ? "The validated front and the warm start (meta-validation scores)."
+                      : "The latest generation's training front and the warm start "
+                        "(meta-training scores).")
+      << " Each links to its card below.</figcaption></figure>\n";
+  return out.str();
+}
+
 std::string StatusText(const ReportData& d) {
   std::ostringstream out;
   if (d.validated) {
@@ -220,7 +241,7 @@ std::string NowUtc() {
 }
 
 void Charts(std::ostringstream& out, const std::vector<ChartSpec>& charts,
-            const std::string& section) {
+            const std::string& section, const std::string& beside = "") {
   out << "<div class=\"charts\">\n";
   for (const ChartSpec& c : charts) {
     if (c.section != section) continue;
@@ -229,7 +250,7 @@ void Charts(std::ostringstream& out, const std::vector<ChartSpec>& charts,
         << " <a class=\"spec-link\" data-spec=\"" << c.id << "\" href=\"#\">Vega-Lite spec</a>"
         << "</figcaption></figure>\n";
   }
-  out << "</div>\n";
+  out << beside << "</div>\n";
 }
 
 }  // namespace
@@ -306,7 +327,7 @@ std::string RenderHtmlReport(const ReportData& d, const std::vector<ChartSpec>& 
     out << "<p class=\"note\">Meta-validation has not run yet; the cards below show the latest "
            "generation's training front.</p>\n";
   }
-  Charts(out, charts, "pareto");
+  Charts(out, charts, "pareto", FrontTable(d));
   out << "</section>\n<section id=\"search\"><h2>The search over generations</h2>\n";
   if (d.generations.empty()) out << "<p class=\"note\">No generation saved yet.</p>\n";
   Charts(out, charts, "search");

@@ -13,7 +13,7 @@ const std::vector<std::string> kPalette = {"#222222", "#4e79a7", "#f28e2b", "#e1
                                            "#76b7b2", "#59a14f", "#edc948", "#b07aa1",
                                            "#ff9da7", "#9c755f", "#bab0ac"};
 
-json Base(const std::string& title, int width = 520, int height = 320) {
+json Base(const std::string& title, int width = 400, int height = 260) {
   return {{"$schema", kSchema},
           {"title", title},
           {"width", width},
@@ -55,6 +55,7 @@ ChartSpec ParetoChart(const ReportData& data) {
     rows.push_back({{"hash", e.functional_hash},
                     {"kind", kind},
                     {"on_front", e.on_front},
+                    {"on_top", kind == "validated" ? 0 : 1},
                     {"f_perf", v.perf},
                     {"f_gen", v.gen},
                     {"perf_mean", v.perf_mean},
@@ -84,7 +85,7 @@ ChartSpec ParetoChart(const ReportData& data) {
                   {"type", "quantitative"},
                   {"title", "f_gen (stability-adjusted generalizability)"},
                   {"scale", {{"zero", false}}}};
-  json spec = Base("Meta-validated algorithms");
+  json spec = Base("Meta-validated algorithms", 580, 400);
   spec["data"] = {{"values", rows}};
   const json mean_x = {{"field", "perf_mean"}, {"type", "quantitative"}};
   const json mean_y = {{"field", "gen_mean"}, {"type", "quantitative"}};
@@ -114,10 +115,13 @@ ChartSpec ParetoChart(const ReportData& data) {
        {{"transform", {{{"filter", "datum.on_front"}}}},
         {"mark", {{"type", "line"}, {"color", "#e15759"}, {"strokeDash", {4, 3}}}},
         {"encoding", {{"x", x}, {"y", y}, {"order", {{"field", "f_perf"}}}}}},
-       {{"mark", {{"type", "point"}, {"filled", true}, {"size", 90}, {"cursor", "pointer"}}},
+       {{"mark", {{"type", "point"}, {"filled", true}, {"cursor", "pointer"}}},
         {"encoding",
          {{"x", x},
           {"y", y},
+          {"size",
+           {{"condition", {{"test", "datum.kind != 'validated'"}, {"value", 150}}}, {"value", 60}}},
+          {"order", {{"field", "on_top"}}},
           {"color", kind_color},
           {"shape",
            {{"field", "kind"},
@@ -205,7 +209,12 @@ ChartSpec HypervolumeChart(const ReportData& data) {
   spec["data"] = {{"values", rows}};
   spec["mark"] = {{"type", "line"}, {"point", {{"size", 60}}}};
   spec["encoding"] = {
-      {"x", {{"field", "generation"}, {"type", "quantitative"}, {"axis", {{"tickMinStep", 1}}}}},
+      {"x",
+       {{"field", "step"},
+        {"type", "ordinal"},
+        {"sort", nullptr},
+        {"title", "generation"},
+        {"axis", {{"labelAngle", 0}}}}},
       {"y", {{"field", "hypervolume"}, {"type", "quantitative"}, {"scale", {{"zero", false}}}}},
       {"color", {{"field", "repeat"}, {"type", "nominal"}}},
       {"tooltip",
@@ -280,11 +289,22 @@ ChartSpec SweepChart(const ReportData& data, const SweepInfo& sweep) {
                       {"hash", a.hash}});
     }
   }
-  json spec = Base("Return against " + sweep.param + " (sweep " + sweep.name + ")", 420, 280);
+  double low = 0, high = 0;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const double v = rows[k]["value"].get<double>();
+    low = k == 0 ? v : std::min(low, v);
+    high = k == 0 ? v : std::max(high, v);
+  }
+  // multiplicative sweeps (0.1 to 10 times the training value) read best on a log axis
+  const bool log = low > 0 && high >= 10 * low;
+  const std::string title = sweep.name == sweep.param
+                                ? "Return against " + sweep.param
+                                : "Return against " + sweep.param + " (" + sweep.name + ")";
+  json spec = Base(title);
   const json x = {{"field", "value"},
                   {"type", "quantitative"},
-                  {"title", sweep.param},
-                  {"scale", {{"zero", false}}}};
+                  {"title", sweep.param + (log ? " (log scale)" : "")},
+                  {"scale", log ? json{{"type", "log"}} : json{{"zero", false}}}};
   spec["layer"] = json::array(
       {{{"data", {{"values", rows}}},
         {"mark", {{"type", "line"}, {"point", true}, {"tooltip", true}}},
@@ -298,13 +318,11 @@ ChartSpec SweepChart(const ReportData& data, const SweepInfo& sweep) {
        {{"data",
          {{"values", json::array({{{"value", sweep.training_value}, {"label", "training"}}})}}},
         {"mark", {{"type", "rule"}, {"strokeDash", {5, 4}}, {"color", "#666666"}}},
-        {"encoding", {{"x", {{"field", "value"}, {"type", "quantitative"}}}}}},
+        {"encoding", {{"x", x}}}},
        {{"data",
          {{"values", json::array({{{"value", sweep.training_value}, {"label", "training"}}})}}},
         {"mark", {{"type", "text"}, {"align", "left"}, {"dx", 4}, {"y", 8}, {"color", "#666666"}}},
-        {"encoding",
-         {{"x", {{"field", "value"}, {"type", "quantitative"}}},
-          {"text", {{"field", "label"}}}}}}});
+        {"encoding", {{"x", x}, {"text", {{"field", "label"}}}}}}});
   return {"sweep-" + sweep.name, "generalization", sweep.param,
           "Mean evaluation return over seeds and episodes as " + sweep.param +
               " varies, the other parameters at their training values; the dashed line marks "
@@ -350,7 +368,9 @@ ChartSpec TrainingChart(const ReportData& data, const Metric& metric) {
                       {"value", sum / n}});
     }
   }
-  json spec = Base(metric.title, 520, 280);
+  json spec = Base(metric.title);
+  json seed_color = AlgorithmColor(data);
+  seed_color["legend"] = nullptr;  // the legend shows the thick mean lines
   spec["data"] = {{"values", rows}};
   const json x = {{"field", "env_steps"}, {"type", "quantitative"}, {"title", "environment steps"}};
   const json y = {{"field", "value"},
@@ -360,8 +380,7 @@ ChartSpec TrainingChart(const ReportData& data, const Metric& metric) {
   spec["layer"] = json::array(
       {{{"transform", {{{"filter", "datum.kind == 'seed'"}}}},
         {"mark", {{"type", "line"}, {"strokeWidth", 1}, {"opacity", 0.3}}},
-        {"encoding",
-         {{"x", x}, {"y", y}, {"color", AlgorithmColor(data)}, {"detail", {{"field", "line"}}}}}},
+        {"encoding", {{"x", x}, {"y", y}, {"color", seed_color}, {"detail", {{"field", "line"}}}}}},
        {{"transform", {{{"filter", "datum.kind == 'mean'"}}}},
         {"mark", {{"type", "line"}, {"strokeWidth", 2.5}, {"tooltip", true}}},
         {"encoding",

@@ -2,12 +2,14 @@
 // and fails on any console error or network request, on a chart that draws no marks, on a
 // missing or empty algorithm card, or when clicking the warm start's point in the Pareto
 // chart does not open its card. Saves screenshots.
-//   node browser_test.mjs REPORT.html SCREENSHOT_DIR
+//   node browser_test.mjs REPORT.html SCREENSHOT_DIR [running]
+// "running": the report of a run before meta-validation, which has no Pareto chart.
 import fs from 'node:fs';
 import path from 'node:path';
 import puppeteer from 'puppeteer-core';
 
-const [reportPath, shotDir] = process.argv.slice(2);
+const [reportPath, shotDir, mode] = process.argv.slice(2);
+const running = mode === 'running';
 if (!reportPath || !shotDir) {
   console.error('usage: node browser_test.mjs REPORT.html SCREENSHOT_DIR');
   process.exit(2);
@@ -60,7 +62,8 @@ try {
   });
   for (const e of seen.errors) fail('chart error: ' + e);
   const ids = seen.charts.map((c) => c.id);
-  for (const id of ['pareto', 'generation-fronts', 'hypervolume', 'generation-counts',
+  if (running && ids.includes('pareto')) fail('a run before validation has a Pareto chart');
+  for (const id of [...(running ? [] : ['pareto']), 'generation-fronts', 'hypervolume', 'generation-counts',
                     'generation-time', 'training-return', 'training-entropy',
                     'training-grad-norm']) {
     if (!ids.includes(id)) fail('chart missing: ' + id);
@@ -83,7 +86,7 @@ try {
   await page.screenshot({ path: path.join(shotDir, 'report-top.png') });
 
   // click the warm start's point in the Pareto chart: its card must open and flash
-  const target = await page.evaluate(() => {
+  const target = running ? null : await page.evaluate(() => {
     const view = window.metapgReport.views['pareto'];
     let found = null;
     const visit = (node) => {
@@ -101,7 +104,9 @@ try {
     const box = found._svg.getBoundingClientRect();
     return { x: box.left + box.width / 2, y: box.top + box.height / 2, hash: found.datum.hash };
   });
-  if (!target) {
+  if (running) {
+    // no Pareto chart to click
+  } else if (!target) {
     fail('the Pareto chart has no warm start point');
   } else {
     const card = await page.$('[data-card="' + target.hash + '"]');

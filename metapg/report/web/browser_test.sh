@@ -22,4 +22,16 @@ grep -q "^report: $tmp/run/report.html" "$tmp/evolve.log" \
   || { echo "FAIL: evolve did not say where the report is: $(tail -3 "$tmp/evolve.log")"; exit 1; }
 "$metapg" report "$tmp/run" --out "$tmp/report.html" >"$tmp/report.log" 2>&1 \
   || { echo "FAIL: metapg report exited $?: $(cat "$tmp/report.log")"; exit 1; }
-cd "$here" && node browser_test.mjs "$tmp/report.html" "$shots"
+# the same run as a reader sees it before meta-validation: no Pareto chart, the latest
+# training front in the cards
+cp "$tmp/run/experiment.db" "$tmp/running.db"
+mkdir -p "$tmp/running" && mv "$tmp/running.db" "$tmp/running/experiment.db"
+python3 -c "import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); db.execute(\"update meta set value='[]' where key='validation_set'\"); db.commit()" "$tmp/running/experiment.db" \
+  || { echo "FAIL: could not make the unvalidated copy"; exit 1; }
+"$metapg" report "$tmp/running" >"$tmp/report.log" 2>&1 \
+  || { echo "FAIL: metapg report of the unvalidated copy exited $?: $(cat "$tmp/report.log")"; exit 1; }
+cd "$here" || exit 1
+status=0
+node browser_test.mjs "$tmp/report.html" "$shots" || status=1
+node browser_test.mjs "$tmp/running/report.html" "$shots/running" running || status=1
+exit $status
