@@ -3,19 +3,19 @@
 # run time from web/node_modules, which scripts/install-deps fills with `npm ci`.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc)
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE METAPG_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT METAPG_GIT_VERSION)
-  set(METAPG_GIT_VERSION "unknown")
-endif()
+# the version `metapg report` and `metapg evolve` record, refreshed at every build
+set(version_header ${CMAKE_CURRENT_BINARY_DIR}/generated/metapg/report/git_version.h)
+add_custom_target(metapg_git_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${version_header}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/git_version.cmake
+  BYPRODUCTS ${version_header}
+  COMMENT "metapg version (git describe)")
 
 metapg_library(metapg_report
   SOURCES run_environment.cc graph_svg.cc report_data.cc report_charts.cc html_report.cc
   DEPS metapg_search PkgConfig::GVC)
-set_source_files_properties(run_environment.cc PROPERTIES
-  COMPILE_DEFINITIONS "METAPG_GIT_VERSION=\"${METAPG_GIT_VERSION}\"")
+add_dependencies(metapg_report metapg_git_version)
+target_include_directories(metapg_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_source_files_properties(html_report.cc PROPERTIES
   COMPILE_DEFINITIONS "METAPG_REPORT_WEB_DIR_DEFAULT=\"${CMAKE_CURRENT_SOURCE_DIR}/web\"")
 metapg_test(metapg_report_test SOURCES graph_svg_test.cc report_data_test.cc html_report_test.cc

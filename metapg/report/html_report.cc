@@ -174,7 +174,10 @@ void Card(std::ostringstream& out, const ReportData& data, size_t index, const G
     out << "</table>\n";
   }
   if (!a.details.configs.empty()) {
-    out << "<h4>Mean return per configuration</h4><table class=\"configs\"><tr><th>sweep</th>"
+    // one row per swept value: folded, the charts above show them at a glance
+    out << "<details class=\"configs\"><summary><b>Mean return per configuration</b> ("
+        << a.details.configs.size()
+        << " configurations)</summary><table class=\"configs\"><tr><th>sweep</th>"
            "<th>configuration</th><th>mean return</th><th>episodes</th></tr>\n";
     for (const ConfigReturn& c : a.details.configs) {
       out << "<tr" << (c.training ? " class=\"training\"" : "") << "><td>" << Escape(c.sweep)
@@ -183,7 +186,7 @@ void Card(std::ostringstream& out, const ReportData& data, size_t index, const G
                               : Escape(c.param) + " = " + Fixed(c.value, 3))
           << "</td><td>" << Fixed(c.mean_return, 1) << "</td><td>" << c.episodes << "</td></tr>\n";
     }
-    out << "</table>\n";
+    out << "</table></details>\n";
   }
   out << "<h4>Retrain it</h4><pre class=\"command\">"
       << Escape(RetrainCommand(data, GraphFileName(a))) << "</pre>\n<h4>Download</h4><ul "

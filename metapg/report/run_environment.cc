@@ -6,11 +6,8 @@
 #include <fstream>
 #include <thread>
 
+#include "metapg/report/git_version.h"  // generated at build time (git_version.cmake)
 #include "metapg/search/stored_data.h"
-
-#ifndef METAPG_GIT_VERSION
-#define METAPG_GIT_VERSION "unknown"
-#endif
 
 namespace metapg {
 namespace {

@@ -11,7 +11,7 @@
 
 namespace metapg {
 
-// `git describe` of the source tree when the build was configured ("unknown" outside git).
+// `git describe` of the source tree at build time ("unknown" outside git).
 std::string MetapgVersion();
 
 // This machine: {"host", "cpu", "cores", "os"}.

@@ -110,13 +110,13 @@ try {
     fail('the Pareto chart has no warm start point');
   } else {
     const card = await page.$('[data-card="' + target.hash + '"]');
-    await page.evaluate(() => { document.querySelectorAll('details').forEach((d) => { d.open = false; }); });
+    await page.evaluate(() => { document.querySelectorAll('.card > details').forEach((d) => { d.open = false; }); });
     await page.mouse.click(target.x, target.y);
     await new Promise((resolve) => setTimeout(resolve, 300));
     const opened = await page.evaluate((el) => el.classList.contains('flash') &&
-                                               el.querySelector('details').open, card);
+                                               el.querySelector(':scope > details').open, card);
     if (!opened) fail('clicking the warm start point did not open its card');
-    await page.evaluate(() => { document.querySelectorAll('details').forEach((d) => { d.open = true; }); });
+    await page.evaluate(() => { document.querySelectorAll('.card > details').forEach((d) => { d.open = true; }); });
   }
   await page.screenshot({ path: path.join(shotDir, 'report-full.png'), fullPage: true });
   for (const section of ['pareto', 'search', 'generalization', 'training', 'algorithms']) {

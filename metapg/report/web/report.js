@@ -22,7 +22,7 @@
   function openCard(hash) {
     const card = document.getElementById('card-' + hash);
     if (!card) return false;
-    const details = card.querySelector('details');
+    const details = card.querySelector(':scope > details');
     if (details) details.open = true;
     card.scrollIntoView({ behavior: 'smooth', block: 'start' });
     card.classList.remove('flash');
