@@ -12,7 +12,8 @@ add_custom_target(metapg_git_version
   COMMENT "metapg version (git describe)")
 
 metapg_library(metapg_report
-  SOURCES run_environment.cc graph_svg.cc report_data.cc report_charts.cc html_report.cc
+  SOURCES run_environment.cc graph_svg.cc report_data.cc report_charts.cc html_text.cc
+          algorithm_card.cc html_report.cc
   DEPS metapg_search PkgConfig::GVC)
 add_dependencies(metapg_report metapg_git_version)
 target_include_directories(metapg_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -2,12 +2,13 @@
 
 #include <unistd.h>
 
-#include <chrono>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "metapg/core/error.h"
@@ -16,7 +17,7 @@
 #include "metapg/graph/equation_printer.h"
 #include "metapg/graph/graph_file.h"
 #include "metapg/graph/warm_start.h"
-#include "metapg/report/graph_svg.h"
+#include "metapg/report/html_text.h"
 #include "metapg/report/run_environment.h"
 
 #ifndef METAPG_REPORT_WEB_DIR_DEFAULT
@@ -28,30 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string Escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 // A script's text: only "</script" could end the element early (the bundles hold it only in
 // strings, where "<\/" means the same).
@@ -80,123 +57,12 @@ std::string JsonScriptSafe(const nlohmann::json& value) {
   return out;
 }
 
-std::string PercentEncode(std::string_view text) {
-  std::string out;
-  char hex[4];
-  for (unsigned char c : text) {
-    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~') {
-      out += static_cast<char>(c);
-    } else {
-      std::snprintf(hex, sizeof hex, "%%%02X", c);
-      out += hex;
-    }
-  }
-  return out;
-}
-
-std::string Fixed(double x, int digits = 4) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, x);
-  return text;
-}
-
 std::string ReadFile(const fs::path& path, const std::string& remedy) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": missing; " + remedy);
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-std::string ShellWord(const std::string& word) {
-  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                              "0123456789._,=/:-") == std::string::npos) {
-    return word;
-  }
-  std::string out = "'";
-  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string ShortHash(const std::string& hash) { return hash.substr(0, 12); }
-
-std::string GraphFileName(const AlgorithmData& a) {
-  return (a.warm_start ? std::string("warm_start") : "algorithm") + "_" + ShortHash(a.hash) +
-         ".json";
-}
-
-void ScoreRow(std::ostringstream& out, const char* phase,
-              const std::optional<EvaluationRecord>& r) {
-  out << "<tr><td>" << phase << "</td>";
-  if (!r) {
-    out << "<td colspan=\"7\">not evaluated</td></tr>\n";
-    return;
-  }
-  out << "<td>" << Fixed(r->perf) << "</td><td>" << Fixed(r->gen) << "</td><td>"
-      << Fixed(r->perf_mean) << " ± " << Fixed(r->perf_std) << "</td><td>" << Fixed(r->gen_mean)
-      << " ± " << Fixed(r->gen_std) << "</td><td>" << r->seeds << "</td><td>"
-      << StatusName(r->status) << "</td><td>" << Escape(r->reason) << "</td></tr>\n";
-}
-
-void Card(std::ostringstream& out, const ReportData& data, size_t index, const Graph& warm_start) {
-  const AlgorithmData& a = data.algorithms[index];
-  out << "<article class=\"card\" id=\"card-" << Escape(a.hash) << "\" data-card=\""
-      << Escape(a.hash) << "\"" << (a.warm_start ? " data-warm-start=\"true\"" : "") << ">\n"
-      << "<details open><summary><span class=\"swatch\" style=\"background:"
-      << AlgorithmColor(index) << "\"></span><b>" << Escape(a.label) << "</b> <code>"
-      << Escape(a.hash) << "</code>";
-  if (a.validation) {
-    out << " · validation f_perf " << Fixed(a.validation->perf) << ", f_gen "
-        << Fixed(a.validation->gen);
-  } else if (a.train) {
-    out << " · training f_perf " << Fixed(a.train->perf) << ", f_gen " << Fixed(a.train->gen);
-  }
-  out << "</summary>\n<div class=\"card-body\">\n<div class=\"card-graph\">"
-      << DrawGraphSvg(a.graph, warm_start) << "</div>\n<div class=\"card-text\">\n";
-  if (!a.warm_start)
-    out << "<p class=\"legend\"><span class=\"changed\"></span> nodes that compute "
-           "something the warm start does not</p>\n";
-  out << "<h4>Equations</h4><pre class=\"equations\">" << Escape(PrintEquations(a.graph))
-      << "</pre>\n<h4>Scores</h4><table><tr><th>phase</th><th>f_perf</th><th>f_gen</th>"
-         "<th>perf mean ± std</th><th>gen mean ± std</th><th>seeds</th><th>status</th>"
-         "<th>reason</th></tr>\n";
-  ScoreRow(out, "meta-validation", a.validation);
-  ScoreRow(out, "meta-training", a.train);
-  out << "</table>\n";
-  if (!a.details.seeds.empty()) {
-    out << "<h4>Per seed (" << (a.details_phase == "validate" ? "meta-validation" : "meta-training")
-        << ")</h4><table class=\"seeds\"><tr><th>seed</th><th>status</th><th>perf</th>"
-           "<th>gen</th><th>reason</th></tr>\n";
-    for (const SeedRow& s : a.details.seeds) {
-      out << "<tr><td>" << s.seed << "</td><td>" << Escape(s.status) << "</td><td>" << Fixed(s.perf)
-          << "</td><td>" << Fixed(s.gen) << "</td><td>" << Escape(s.reason) << "</td></tr>\n";
-    }
-    out << "</table>\n";
-  }
-  if (!a.details.configs.empty()) {
-    // one row per swept value: folded, the charts above show them at a glance
-    out << "<details class=\"configs\"><summary><b>Mean return per configuration</b> ("
-        << a.details.configs.size()
-        << " configurations)</summary><table class=\"configs\"><tr><th>sweep</th>"
-           "<th>configuration</th><th>mean return</th><th>episodes</th></tr>\n";
-    for (const ConfigReturn& c : a.details.configs) {
-      out << "<tr" << (c.training ? " class=\"training\"" : "") << "><td>" << Escape(c.sweep)
-          << "</td><td>"
-          << (c.param.empty() ? std::string("training")
-                              : Escape(c.param) + " = " + Fixed(c.value, 3))
-          << "</td><td>" << Fixed(c.mean_return, 1) << "</td><td>" << c.episodes << "</td></tr>\n";
-    }
-    out << "</table></details>\n";
-  }
-  out << "<h4>Retrain it</h4><pre class=\"command\">"
-      << Escape(RetrainCommand(data, GraphFileName(a))) << "</pre>\n<h4>Download</h4><ul "
-      << "class=\"downloads\">\n";
-  for (const Download& d : CardDownloads(a)) {
-    out << "<li><a download=\"" << Escape(d.file_name) << "\" href=\"data:" << d.mime
-        << ";charset=utf-8," << PercentEncode(d.text) << "\">" << Escape(d.label) << "</a> <code>"
-        << Escape(d.file_name) << "</code></li>\n";
-  }
-  out << "</ul>\n</div></div></details></article>\n";
 }
 
 // The front and the warm start in a table beside the Pareto chart, each linked to its card.
@@ -208,9 +74,10 @@ std::string FrontTable(const ReportData& d) {
     const AlgorithmData& a = d.algorithms[i];
     const std::optional<EvaluationRecord>& r = d.validated ? a.validation : a.train;
     out << "<tr><td><span class=\"swatch\" style=\"background:" << AlgorithmColor(i)
-        << "\"></span></td><td><a href=\"#card-" << Escape(a.hash) << "\">" << Escape(a.label)
-        << "</a></td><td>" << (r ? Fixed(r->perf) : "") << "</td><td>" << (r ? Fixed(r->gen) : "")
-        << "</td><td><code>" << Escape(a.hash) << "</code></td></tr>\n";
+        << "\"></span></td><td><a href=\"#card-" << HtmlEscape(a.hash) << "\">"
+        << HtmlEscape(a.label) << "</a></td><td>" << (r ? Fixed(r->perf) : "") << "</td><td>"
+        << (r ? Fixed(r->gen) : "") << "</td><td><code>" << HtmlEscape(a.hash)
+        << "</code></td></tr>\n";
   }
   out << "</table><figcaption>"
       << (d.validated ? "The validated front and the warm start (meta-validation scores)."
@@ -249,7 +116,7 @@ void Charts(std::ostringstream& out, const std::vector<ChartSpec>& charts,
   for (const ChartSpec& c : charts) {
     if (c.section != section) continue;
     out << "<figure class=\"chart\"><div class=\"vega\" id=\"chart-" << c.id << "\" data-chart=\""
-        << c.id << "\"></div><figcaption>" << Escape(c.caption)
+        << c.id << "\"></div><figcaption>" << HtmlEscape(c.caption)
         << " <a class=\"spec-link\" data-spec=\"" << c.id << "\" href=\"#\">Vega-Lite spec</a>"
         << "</figcaption></figure>\n";
   }
@@ -283,44 +150,16 @@ WebAssets LoadWebAssets(const std::string& dir) {
   return assets;
 }
 
-std::vector<Download> CardDownloads(const AlgorithmData& a) {
-  const std::string stem =
-      a.warm_start ? "warm_start_" + ShortHash(a.hash) : "algorithm_" + ShortHash(a.hash);
-  return {{GraphFileName(a), "graph file (JSON)", "application/json", GraphToJson(a.graph)},
-          {stem + ".dot", "drawing (Graphviz DOT)", "text/vnd.graphviz", PrintDot(a.graph)},
-          {stem + ".txt", "equations", "text/plain", PrintEquations(a.graph)}};
-}
-
-std::string RetrainCommand(const ReportData& data, const std::string& graph_file) {
-  const CandidateOptions& options = data.config.training;
-  const CandidateOptions preset = PresetOptions(data.config.preset, options.train.env);
-  std::string out = "metapg train --graph " + ShellWord(graph_file) + " --env " +
-                    ShellWord(options.train.env) + " --preset " + ShellWord(data.config.preset);
-  std::string seeds;
-  const std::vector<uint64_t>& list =
-      data.validated ? data.config.evolution.validation_seeds : options.seeds;
-  for (size_t i = 0; i < list.size(); ++i) seeds += (i ? "," : "") + std::to_string(list[i]);
-  out += " --seeds " + seeds;
-  for (const SettingInfo& s : TrainingSettings()) {
-    if (s.key == "seeds" || s.key == "threads") continue;
-    const std::string value = GetSetting(options, s.key);
-    if (value != GetSetting(preset, s.key)) {
-      out += " \\\n    --set " + ShellWord(std::string(s.key) + "=" + value);
-    }
-  }
-  return out;
-}
-
 std::string RenderHtmlReport(const ReportData& d, const std::vector<ChartSpec>& charts,
                              const WebAssets& assets) {
   std::ostringstream out;
   const std::string title = "metapg report: " + d.config.source;
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
-      << Escape(title) << "</title>\n<meta name=\"viewport\" content=\"width=device-width\">\n"
+      << HtmlEscape(title) << "</title>\n<meta name=\"viewport\" content=\"width=device-width\">\n"
       << "<style>\n"
       << assets.style << "\n</style>\n</head><body>\n<header><h1>metapg report</h1>"
-      << "<p class=\"subtitle\"><code>" << Escape(d.store_path) << "</code> · "
-      << Escape(d.config.env) << " · " << Escape(StatusText(d)) << " · written " << NowUtc()
+      << "<p class=\"subtitle\"><code>" << HtmlEscape(d.store_path) << "</code> · "
+      << HtmlEscape(d.config.env) << " · " << HtmlEscape(StatusText(d)) << " · written " << NowUtc()
       << "</p>\n<nav><a href=\"#pareto\">Pareto set</a><a href=\"#search\">Search</a>"
       << "<a href=\"#generalization\">Generalization</a><a href=\"#training\">Training</a>"
       << "<a href=\"#algorithms\">Algorithms</a><a href=\"#run\">Run</a></nav></header>\n<main>\n";
@@ -345,7 +184,7 @@ std::string RenderHtmlReport(const ReportData& d, const std::vector<ChartSpec>& 
     out << "<p class=\"failures\">none</p>\n";
   } else {
     out << "<ul class=\"failures\">\n";
-    for (const std::string& f : failures) out << "<li><code>" << Escape(f) << "</code></li>\n";
+    for (const std::string& f : failures) out << "<li><code>" << HtmlEscape(f) << "</code></li>\n";
     out << "</ul>\n";
   }
   out << "</section>\n<section id=\"generalization\"><h2>Generalization</h2>\n";
@@ -359,12 +198,12 @@ std::string RenderHtmlReport(const ReportData& d, const std::vector<ChartSpec>& 
   Charts(out, charts, "training");
   out << "</section>\n<section id=\"algorithms\"><h2>Algorithms</h2>\n";
   const Graph warm_start = WarmStart(d.config.evolution.warm_start);
-  for (size_t i = 0; i < d.algorithms.size(); ++i) Card(out, d, i, warm_start);
+  for (size_t i = 0; i < d.algorithms.size(); ++i) out << RenderAlgorithmCard(d, i, warm_start);
   out << "</section>\n<section id=\"run\"><h2>Run</h2>\n<table class=\"run\">"
       << "<tr><th>ran with</th><td>metapg "
-      << Escape(d.run_version.empty() ? "(not recorded)" : d.run_version)
-      << "</td></tr><tr><th>report written by</th><td>metapg " << Escape(MetapgVersion())
-      << "</td></tr><tr><th>config hash</th><td><code>" << Escape(d.config_hash)
+      << HtmlEscape(d.run_version.empty() ? "(not recorded)" : d.run_version)
+      << "</td></tr><tr><th>report written by</th><td>metapg " << HtmlEscape(MetapgVersion())
+      << "</td></tr><tr><th>config hash</th><td><code>" << HtmlEscape(d.config_hash)
       << "</code></td></tr><tr><th>summary</th><td>" << d.summary.generations << " generations, "
       << d.summary.children << " children (" << d.summary.cache_hits << " cache hits, "
       << d.summary.invalid << " invalid), " << d.summary.trained.total() << " meta-trained ("
@@ -375,15 +214,15 @@ std::string RenderHtmlReport(const ReportData& d, const std::vector<ChartSpec>& 
     out << "<tr>";
     for (const char* key : {"host", "cpu", "cores", "os"}) {
       out << "<td>"
-          << Escape(m.contains(key)
-                        ? (m[key].is_string() ? m[key].get<std::string>() : m[key].dump())
-                        : "")
+          << HtmlEscape(m.contains(key)
+                            ? (m[key].is_string() ? m[key].get<std::string>() : m[key].dump())
+                            : "")
           << "</td>";
     }
     out << "</tr>\n";
   }
   if (d.machines.empty()) out << "<tr><td colspan=\"4\">not recorded</td></tr>\n";
-  out << "</table>\n<h3>Config (resolved)</h3>\n<pre class=\"config\">" << Escape(d.config_toml)
+  out << "</table>\n<h3>Config (resolved)</h3>\n<pre class=\"config\">" << HtmlEscape(d.config_toml)
       << "</pre>\n</section>\n</main>\n";
 
   json specs = json::array();

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "metapg/report/algorithm_card.h"
 #include "metapg/report/report_charts.h"
 #include "metapg/report/report_data.h"
 #include "metapg/store/experiment_store.h"
@@ -26,22 +27,6 @@ std::string WebDir();
 // Reads the assets from `dir`; a missing file is an InputError naming it and saying how to
 // install it (scripts/install-deps runs `npm ci` there).
 WebAssets LoadWebAssets(const std::string& dir);
-
-// A file a card offers for download.
-struct Download {
-  std::string file_name;  // "sac_1a2b.json"
-  std::string label;      // "graph file (JSON)"
-  std::string mime;       // "application/json"
-  std::string text;
-};
-
-// What an algorithm's card offers: its graph file, its DOT drawing and its equations. The
-// place to add more per-algorithm artifacts (exported code, say).
-std::vector<Download> CardDownloads(const AlgorithmData& algorithm);
-
-// The command line that retrains the algorithm as the run evaluated it (its graph file saved
-// from the card as `graph_file`).
-std::string RetrainCommand(const ReportData& data, const std::string& graph_file);
 
 std::string RenderHtmlReport(const ReportData& data, const std::vector<ChartSpec>& charts,
                              const WebAssets& assets);
