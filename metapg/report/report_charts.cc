@@ -2,28 +2,18 @@
 
 #include <algorithm>
 
+#include "metapg/report/chart_style.h"
+#include "metapg/report/search_charts.h"
+
 namespace metapg {
 namespace {
 
 using nlohmann::json;
 
-constexpr const char* kSchema = "https://vega.github.io/schema/vega-lite/v5.json";
 // the warm start in near-black, then Tableau 10
 const std::vector<std::string> kPalette = {"#222222", "#4e79a7", "#f28e2b", "#e15759",
                                            "#76b7b2", "#59a14f", "#edc948", "#b07aa1",
                                            "#ff9da7", "#9c755f", "#bab0ac"};
-
-json Base(const std::string& title, int width = 400, int height = 260) {
-  return {{"$schema", kSchema},
-          {"title", title},
-          {"width", width},
-          {"height", height},
-          {"config",
-           {{"font", "Helvetica, Arial, sans-serif"},
-            {"axis", {{"labelFontSize", 12}, {"titleFontSize", 13}}},
-            {"legend", {{"labelFontSize", 12}, {"titleFontSize", 12}, {"labelLimit", 260}}},
-            {"title", {{"fontSize", 15}}}}}};
-}
 
 // A colour per algorithm of the cards, the same in every chart.
 json AlgorithmColor(const ReportData& data) {
@@ -36,12 +26,6 @@ json AlgorithmColor(const ReportData& data) {
           {"type", "nominal"},
           {"title", "algorithm"},
           {"scale", {{"domain", domain}, {"range", range}}}};
-}
-
-std::string StepLabel(const ReportData& data, const GenerationData& g) {
-  std::string label = "g" + std::to_string(g.generation);
-  if (data.config.evolution.repeats > 1) label = "r" + std::to_string(g.repeat + 1) + " " + label;
-  return label;
 }
 
 ChartSpec ParetoChart(const ReportData& data) {
@@ -85,7 +69,7 @@ ChartSpec ParetoChart(const ReportData& data) {
                   {"type", "quantitative"},
                   {"title", "f_gen (stability-adjusted generalizability)"},
                   {"scale", {{"zero", false}}}};
-  json spec = Base("Meta-validated algorithms", 580, 400);
+  json spec = ChartBase("Meta-validated algorithms", 580, 400);
   spec["data"] = {{"values", rows}};
   const json mean_x = {{"field", "perf_mean"}, {"type", "quantitative"}};
   const json mean_y = {{"field", "gen_mean"}, {"type", "quantitative"}};
@@ -148,136 +132,6 @@ ChartSpec ParetoChart(const ReportData& data) {
           spec};
 }
 
-ChartSpec GenerationFrontChart(const ReportData& data) {
-  json rows = json::array();
-  for (const GenerationData& g : data.generations) {
-    for (size_t i = 0; i < g.parents.size(); ++i) {
-      if (g.parents[i][0] == 0.0 && g.parents[i][1] == 0.0) continue;  // invalid or failed
-      rows.push_back({{"step", StepLabel(data, g)},
-                      {"generation", g.generation},
-                      {"repeat", g.repeat + 1},
-                      {"f_perf", g.parents[i][0]},
-                      {"f_gen", g.parents[i][1]},
-                      {"on_front", static_cast<bool>(g.on_front[i])}});
-    }
-  }
-  const json color = {
-      {"field", "generation"}, {"type", "ordinal"}, {"scale", {{"scheme", "viridis"}}}};
-  const json x = {{"field", "f_perf"},
-                  {"type", "quantitative"},
-                  {"title", "f_perf (training)"},
-                  {"scale", {{"zero", false}}}};
-  const json y = {{"field", "f_gen"},
-                  {"type", "quantitative"},
-                  {"title", "f_gen (training)"},
-                  {"scale", {{"zero", false}}}};
-  json spec = Base("Population and first front per generation");
-  spec["data"] = {{"values", rows}};
-  spec["layer"] = json::array(
-      {{{"mark", {{"type", "point"}, {"filled", true}, {"opacity", 0.35}, {"size", 40}}},
-        {"encoding",
-         {{"x", x},
-          {"y", y},
-          {"color", color},
-          {"tooltip", json::array({{{"field", "step"}},
-                                   {{"field", "f_perf"}, {"format", ".4f"}},
-                                   {{"field", "f_gen"}, {"format", ".4f"}}})}}}},
-       {{"transform", {{{"filter", "datum.on_front"}}}},
-        {"mark", {{"type", "line"}, {"point", true}, {"strokeWidth", 2}}},
-        {"encoding",
-         {{"x", x},
-          {"y", y},
-          {"color", color},
-          {"detail", {{"field", "repeat"}}},
-          {"order", {{"field", "f_perf"}}}}}}});
-  return {"generation-fronts", "search", "Training front per generation",
-          "The parents of each generation on their meta-training fitness; lines join each "
-          "generation's first front. Parents scored 0, 0 (invalid, or failed on every attempt) "
-          "are left out.",
-          spec};
-}
-
-ChartSpec HypervolumeChart(const ReportData& data) {
-  json rows = json::array();
-  for (const GenerationData& g : data.generations) {
-    rows.push_back({{"step", StepLabel(data, g)},
-                    {"generation", g.generation},
-                    {"repeat", "repeat " + std::to_string(g.repeat + 1)},
-                    {"hypervolume", g.hypervolume}});
-  }
-  json spec = Base("Hypervolume of the training front", 420, 260);
-  spec["data"] = {{"values", rows}};
-  spec["mark"] = {{"type", "line"}, {"point", {{"size", 60}}}};
-  spec["encoding"] = {
-      {"x",
-       {{"field", "step"},
-        {"type", "ordinal"},
-        {"sort", nullptr},
-        {"title", "generation"},
-        {"axis", {{"labelAngle", 0}}}}},
-      {"y", {{"field", "hypervolume"}, {"type", "quantitative"}, {"scale", {{"zero", false}}}}},
-      {"color", {{"field", "repeat"}, {"type", "nominal"}}},
-      {"tooltip",
-       json::array({{{"field", "step"}}, {{"field", "hypervolume"}, {"format", ".4f"}}})}};
-  return {"hypervolume", "search", "Hypervolume",
-          "Hypervolume (reference point 0, 0) of each generation's first front on training "
-          "fitness.",
-          spec};
-}
-
-ChartSpec CountsChart(const ReportData& data) {
-  json rows = json::array();
-  for (const GenerationData& g : data.generations) {
-    const std::pair<const char*, int> counts[] = {
-        {"evaluations", g.evaluations}, {"cache hits", g.cache_hits},       {"invalid", g.invalid},
-        {"diverged", g.diverged},       {"early stopped", g.early_stopped}, {"failed", g.failed}};
-    for (const auto& [what, count] : counts) {
-      rows.push_back({{"step", StepLabel(data, g)}, {"what", what}, {"count", count}});
-    }
-  }
-  json spec = Base("Children and evaluations per generation", 520, 260);
-  spec["data"] = {{"values", rows}};
-  spec["mark"] = {{"type", "bar"}, {"tooltip", true}};
-  spec["encoding"] = {
-      {"x",
-       {{"field", "step"},
-        {"type", "nominal"},
-        {"sort", nullptr},
-        {"title", "generation"},
-        {"axis", {{"labelAngle", 0}}}}},
-      {"xOffset", {{"field", "what"}, {"sort", nullptr}}},
-      {"y", {{"field", "count"}, {"type", "quantitative"}, {"axis", {{"tickMinStep", 1}}}}},
-      {"color", {{"field", "what"}, {"type", "nominal"}, {"sort", nullptr}, {"title", nullptr}}}};
-  return {"generation-counts", "search", "Evaluations per generation",
-          "Per generation: new functional hashes trained (generation 0 includes the warm "
-          "start), children whose hash was already known (cache hits, never retrained), "
-          "children with unusable gradients (invalid), and the evaluations that diverged on "
-          "every seed, stopped early or failed after every attempt.",
-          spec};
-}
-
-ChartSpec TimeChart(const ReportData& data) {
-  json rows = json::array();
-  for (const GenerationData& g : data.generations) {
-    rows.push_back({{"step", StepLabel(data, g)}, {"seconds", g.job_seconds}});
-  }
-  json spec = Base("Evaluation time per generation", 420, 260);
-  spec["data"] = {{"values", rows}};
-  spec["mark"] = {{"type", "bar"}, {"color", "#4e79a7"}, {"tooltip", true}};
-  spec["encoding"] = {
-      {"x",
-       {{"field", "step"},
-        {"type", "nominal"},
-        {"sort", nullptr},
-        {"title", "generation"},
-        {"axis", {{"labelAngle", 0}}}}},
-      {"y", {{"field", "seconds"}, {"type", "quantitative"}, {"title", "job seconds (sum)"}}}};
-  return {"generation-time", "search", "Time per generation",
-          "Wall-clock seconds of the generation's evaluation jobs, summed over jobs (workers run "
-          "them side by side, so the generation took less).",
-          spec};
-}
-
 ChartSpec SweepChart(const ReportData& data, const SweepInfo& sweep) {
   json rows = json::array();
   for (const AlgorithmData& a : data.algorithms) {
@@ -300,7 +154,7 @@ ChartSpec SweepChart(const ReportData& data, const SweepInfo& sweep) {
   const std::string title = sweep.name == sweep.param
                                 ? "Return against " + sweep.param
                                 : "Return against " + sweep.param + " (" + sweep.name + ")";
-  json spec = Base(title);
+  json spec = ChartBase(title);
   const json x = {{"field", "value"},
                   {"type", "quantitative"},
                   {"title", sweep.param + (log ? " (log scale)" : "")},
@@ -368,7 +222,7 @@ ChartSpec TrainingChart(const ReportData& data, const Metric& metric) {
                       {"value", sum / n}});
     }
   }
-  json spec = Base(metric.title);
+  json spec = ChartBase(metric.title);
   json seed_color = AlgorithmColor(data);
   seed_color["legend"] = nullptr;  // the legend shows the thick mean lines
   spec["data"] = {{"values", rows}};
@@ -412,12 +266,7 @@ std::string AlgorithmColor(size_t index) { return kPalette[std::min(index, kPale
 std::vector<ChartSpec> BuildCharts(const ReportData& data) {
   std::vector<ChartSpec> charts;
   if (data.validated) charts.push_back(ParetoChart(data));
-  if (!data.generations.empty()) {
-    charts.push_back(GenerationFrontChart(data));
-    charts.push_back(HypervolumeChart(data));
-    charts.push_back(CountsChart(data));
-    charts.push_back(TimeChart(data));
-  }
+  for (ChartSpec& c : BuildSearchCharts(data)) charts.push_back(std::move(c));
   for (const SweepInfo& sweep : data.sweeps) {
     if (AnySweepReturn(data, sweep)) charts.push_back(SweepChart(data, sweep));
   }
