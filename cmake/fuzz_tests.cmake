@@ -21,7 +21,7 @@ set(fuzz_cache_args
     -DMETAPG_BUILD_TESTS:BOOL=OFF
     -DMETAPG_BUILD_BENCH:BOOL=OFF
     # what the harnesses reach: no search, no moo (pagmo), no apps
-    "-DMETAPG_MODULES:STRING=core;graph;tensor;nn;loss;env;rl;fitness;store;config")
+    "-DMETAPG_ONLY_MODULES:STRING=core;graph;tensor;nn;loss;env;rl;fitness;store;config")
 if(CMAKE_CXX_COMPILER_LAUNCHER)
   list(APPEND fuzz_cache_args -DCMAKE_CXX_COMPILER_LAUNCHER:STRING=${CMAKE_CXX_COMPILER_LAUNCHER})
 endif()
