@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "metapg/export/pytorch_export.h"
 #include "metapg/fitness/training_settings.h"
 #include "metapg/graph/dot_printer.h"
 #include "metapg/graph/equation_printer.h"
@@ -116,7 +117,9 @@ std::vector<Download> CardDownloads(const AlgorithmData& a) {
       a.warm_start ? "warm_start_" + ShortHash(a.hash) : "algorithm_" + ShortHash(a.hash);
   return {{GraphFileName(a), "graph file (JSON)", "application/json", GraphToJson(a.graph)},
           {stem + ".dot", "drawing (Graphviz DOT)", "text/vnd.graphviz", PrintDot(a.graph)},
-          {stem + ".txt", "equations", "text/plain", PrintEquations(a.graph)}};
+          {stem + ".txt", "equations", "text/plain", PrintEquations(a.graph)},
+          {stem + ".py", "PyTorch losses (docs/EXPORT.md)", "text/x-python",
+           ExportPytorch(a.graph, {.source = GraphFileName(a)})}};
 }
 
 std::string RetrainCommand(const ReportData& data, const std::string& graph_file) {

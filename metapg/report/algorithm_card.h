@@ -20,8 +20,8 @@ struct Download {
   std::string text;
 };
 
-// What an algorithm's card offers: its graph file, its DOT drawing and its equations. The
-// place to add more per-algorithm artifacts (exported code, say).
+// What an algorithm's card offers: its graph file (first), its DOT drawing, its equations and
+// its losses as PyTorch code (metapg/export/pytorch_export.h).
 std::vector<Download> CardDownloads(const AlgorithmData& algorithm);
 
 // The command line that retrains the algorithm as the run evaluated it (its graph file saved

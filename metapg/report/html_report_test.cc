@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "metapg/core/error.h"
+#include "metapg/export/pytorch_export.h"
+#include "metapg/report/algorithm_card.h"
 #include "metapg/report/tiny_run_for_test.h"
 
 namespace metapg {
@@ -43,7 +45,8 @@ TEST(HtmlReportTest, HasEveryChartAndACardPerAlgorithmAndNothingFromTheNetwork) 
   // every card draws its graph, offers its downloads and says how to retrain it
   EXPECT_EQ(Count(html, "<div class=\"card-graph\"><svg"),
             static_cast<int>(data.algorithms.size()));
-  EXPECT_EQ(Count(html, "<a download="), 3 * static_cast<int>(data.algorithms.size()));
+  EXPECT_EQ(Count(html, "<a download="), 4 * static_cast<int>(data.algorithms.size()));
+  EXPECT_EQ(Count(html, "text/x-python"), static_cast<int>(data.algorithms.size()));
   EXPECT_EQ(Count(html, "metapg train --graph"), static_cast<int>(data.algorithms.size()));
   // self-contained: no script or style is fetched
   EXPECT_EQ(html.find("<script src"), std::string::npos);
@@ -53,6 +56,24 @@ TEST(HtmlReportTest, HasEveryChartAndACardPerAlgorithmAndNothingFromTheNetwork) 
   EXPECT_EQ(Count(html, "</script>"), 6);
   EXPECT_NE(html.find("<\\/script> inside"), std::string::npos);
   EXPECT_NE(html.find("pendulum_v1"), std::string::npos);
+}
+
+TEST(HtmlReportTest, EachCardOffersItsLossesAsPytorchCode) {
+  TinyRunForTest run;
+  const ReportData data = ReadReportData(run.store());
+  ASSERT_FALSE(data.algorithms.empty());
+  for (const AlgorithmData& a : data.algorithms) {
+    const std::vector<Download> downloads = CardDownloads(a);
+    int python = 0;
+    for (const Download& d : downloads) {
+      if (d.mime != "text/x-python") continue;
+      ++python;
+      EXPECT_EQ(d.file_name.substr(d.file_name.size() - 3), ".py") << d.file_name;
+      // the module names the graph file the card offers beside it
+      EXPECT_EQ(d.text, ExportPytorch(a.graph, {.source = downloads.front().file_name}));
+    }
+    EXPECT_EQ(python, 1) << a.hash;
+  }
 }
 
 TEST(HtmlReportTest, TheRetrainCommandRepeatsTheRunsSettings) {
