@@ -71,6 +71,27 @@ std::vector<long long> ParseIntList(std::string_view key, std::string_view value
   return out;
 }
 
+// Seeds are whole uint64 values: an evolution trains seeds derived from its listed ones
+// (DeriveSeed), and `metapg train --seeds` must accept those to retrain a candidate exactly.
+std::vector<uint64_t> ParseSeedList(std::string_view key, std::string_view value) {
+  std::vector<uint64_t> out;
+  size_t start = 0;
+  while (start <= value.size()) {
+    const size_t comma = value.find(',', start);
+    const std::string_view item = value.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    uint64_t seed = 0;
+    auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), seed);
+    if (item.empty() || ec != std::errc() || end != item.data() + item.size()) {
+      Bad(key, value, "a comma-separated list of integers in [0, 2^64)");
+    }
+    out.push_back(seed);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
 template <typename T>
 std::string Join(const std::vector<T>& v) {
   std::string s;
@@ -156,12 +177,7 @@ std::vector<Setting> BuildSettings() {
       [](auto& o) { return std::string(o.train.evaluation.sweeps ? "true" : "false"); });
   add(
       "seeds", "training seeds, e.g. 0,1,2 (S_train: 0..9)",
-      [](auto& o, auto v) {
-        o.seeds.clear();
-        for (long long x : ParseIntList("seeds", v, 0, std::numeric_limits<long long>::max())) {
-          o.seeds.push_back(static_cast<uint64_t>(x));
-        }
-      },
+      [](auto& o, auto v) { o.seeds = ParseSeedList("seeds", v); },
       [](auto& o) { return Join(o.seeds); });
   add(
       "threads", "seeds trained side by side; 0 is one per core",

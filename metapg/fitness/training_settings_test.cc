@@ -52,6 +52,17 @@ TEST(TrainingSettingsTest, BadValuesNameTheKeyAndWhatWasExpected) {
   EXPECT_NE(ErrorOf("learner.discount", "1.5").find("in [0, 1]"), std::string::npos);
   EXPECT_NE(ErrorOf("eval.sweeps", "maybe").find("true or false"), std::string::npos);
   EXPECT_NE(ErrorOf("agent.hidden", "64,,64").find("comma-separated"), std::string::npos);
+  EXPECT_NE(ErrorOf("seeds", "1,-2").find("in [0, 2^64)"), std::string::npos);
+  EXPECT_NE(ErrorOf("seeds", "18446744073709551616").find("in [0, 2^64)"), std::string::npos);
+}
+
+// An evolution trains seeds derived from its listed ones (DeriveSeed): whole uint64 values,
+// which `metapg train --seeds` must take back to retrain a candidate exactly.
+TEST(TrainingSettingsTest, SeedsAreWholeUint64Values) {
+  CandidateOptions o;
+  ApplySetting(o, "seeds", "10934908877902151133,0,18446744073709551615");
+  EXPECT_EQ(o.seeds, (std::vector<uint64_t>{10934908877902151133ull, 0, 18446744073709551615ull}));
+  EXPECT_EQ(GetSetting(o, "seeds"), "10934908877902151133,0,18446744073709551615");
 }
 
 TEST(TrainingSettingsTest, PresetsFollowThePaperAndScaleItDown) {

@@ -10,6 +10,7 @@
 #include "metapg/report/graph_svg.h"
 #include "metapg/report/html_text.h"
 #include "metapg/report/report_charts.h"
+#include "metapg/search/evaluate_job.h"
 
 namespace metapg {
 namespace {
@@ -97,10 +98,9 @@ void Card(std::ostringstream& out, const ReportData& data, size_t index, const G
   }
   out << "<h4>Retrain it</h4><pre class=\"command\">"
       << HtmlEscape(RetrainCommand(data, GraphFileName(a)))
-      << "</pre>\n<p class=\"note\">The run's training settings on its listed seeds; "
-         "<code>metapg evolve</code> trains each listed seed as one derived from it and the "
-         "experiment seed (the per-seed table shows those), so per-seed numbers differ from "
-         "this card's while the distribution they sample is the same.</p>\n<h4>Download</h4><ul "
+      << "</pre>\n<p class=\"note\">The run's training settings on the seeds it trained "
+         "(derived from the listed ones and the experiment seed, as in the per-seed table): "
+         "it repeats the card's scores.</p>\n<h4>Download</h4><ul "
       << "class=\"downloads\">\n";
   for (const Download& d : CardDownloads(a)) {
     out << "<li><a download=\"" << HtmlEscape(d.file_name) << "\" href=\"data:" << d.mime
@@ -127,11 +127,10 @@ std::string RetrainCommand(const ReportData& data, const std::string& graph_file
   const CandidateOptions preset = PresetOptions(data.config.preset, options.train.env);
   std::string out = "metapg train --graph " + ShellWord(graph_file) + " --env " +
                     ShellWord(options.train.env) + " --preset " + ShellWord(data.config.preset);
-  std::string seeds;
-  const std::vector<uint64_t>& list =
-      data.validated ? data.config.evolution.validation_seeds : options.seeds;
-  for (size_t i = 0; i < list.size(); ++i) seeds += (i ? "," : "") + std::to_string(list[i]);
-  out += " --seeds " + seeds;
+  // the seeds the evaluation trained, not the listed ones they are derived from
+  const CandidateOptions trained = PhaseOptions(
+      data.config, data.validated ? EvaluationPhase::kValidate : EvaluationPhase::kTrain);
+  out += " --seeds " + GetSetting(trained, "seeds");
   for (const SettingInfo& s : TrainingSettings()) {
     if (s.key == "seeds" || s.key == "threads") continue;
     const std::string value = GetSetting(options, s.key);

@@ -8,8 +8,11 @@
 
 #include "metapg/core/error.h"
 #include "metapg/export/pytorch_export.h"
+#include "metapg/fitness/candidate.h"
+#include "metapg/fitness/training_settings.h"
 #include "metapg/report/algorithm_card.h"
 #include "metapg/report/tiny_run_for_test.h"
+#include "metapg/search/evaluate_job.h"
 
 namespace metapg {
 namespace {
@@ -83,10 +86,46 @@ TEST(HtmlReportTest, TheRetrainCommandRepeatsTheRunsSettings) {
   EXPECT_EQ(command.rfind("metapg train --graph graph.json --env pendulum_v1 --preset quick", 0),
             0u)
       << command;
-  EXPECT_NE(command.find("--seeds 100,101"), std::string::npos) << command;  // validation seeds
+  // the seeds meta-validation trained: derived from the listed 100, 101
+  const std::string seeds =
+      GetSetting(PhaseOptions(run.config(), EvaluationPhase::kValidate), "seeds");
+  EXPECT_NE(command.find("--seeds " + seeds + " "), std::string::npos) << command;
   EXPECT_NE(command.find("--set env.episode_length=50"), std::string::npos) << command;
   EXPECT_NE(command.find("--set train.episodes=3"), std::string::npos) << command;
   EXPECT_EQ(command.find("threads"), std::string::npos) << command;
+}
+
+// What `metapg train` does with the card's command line: the preset, then --seeds and each
+// --set in order (apps/metapg/train_command.cc).
+CandidateOptions OptionsOfRetrainCommand(const std::string& command) {
+  std::istringstream words(command);
+  std::string word, preset, env;
+  std::vector<std::pair<std::string, std::string>> settings;
+  while (words >> word) {
+    std::string value;
+    if (word == "--preset") words >> preset;
+    if (word == "--env") words >> env;
+    if (word == "--seeds" && words >> value) settings.emplace_back("seeds", value);
+    if (word == "--set" && words >> value) {
+      const size_t eq = value.find('=');
+      settings.emplace_back(value.substr(0, eq), value.substr(eq + 1));
+    }
+  }
+  CandidateOptions options = PresetOptions(preset, env);
+  for (const auto& [key, value] : settings) ApplySetting(options, key, value);
+  return options;
+}
+
+TEST(HtmlReportTest, TheRetrainCommandRepeatsTheCardsScores) {
+  TinyRunForTest run;
+  const ReportData data = ReadReportData(run.store());
+  ASSERT_TRUE(data.validated);
+  const AlgorithmData& warm_start = data.algorithms.front();
+  ASSERT_TRUE(warm_start.warm_start && warm_start.validation);
+  const CandidateOptions options = OptionsOfRetrainCommand(RetrainCommand(data, "graph.json"));
+  const CandidateResult result = EvaluateCandidate(warm_start.graph, options);
+  EXPECT_EQ(result.fitness.perf, warm_start.validation->perf);
+  EXPECT_EQ(result.fitness.gen, warm_start.validation->gen);
 }
 
 TEST(HtmlReportTest, WritesTheFileWholeAndLeavesNoTemporary) {
