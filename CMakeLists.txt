@@ -34,6 +34,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(PostgreSQL REQUIRED)  # libpq: the PostgreSQL experiment store
 find_package(tomlplusplus REQUIRED)
 
 if(METAPG_BUILD_TESTS)

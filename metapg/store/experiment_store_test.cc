@@ -8,7 +8,7 @@
 
 #include "metapg/core/error.h"
 #include "metapg/store/damaged_store.h"
-#include "metapg/store/sqlite.h"
+#include "metapg/store/store_backends_for_test.h"
 #include "metapg/store/temp_dir_for_test.h"
 
 namespace metapg {
@@ -20,11 +20,12 @@ std::vector<double> Fractions(const std::vector<JobProgress>& running) {
   return out;
 }
 
-// A store on a clock the test moves by hand.
-class ExperimentStoreTest : public ::testing::Test {
+// A store on a clock the test moves by hand, on each backend of the binary.
+class ExperimentStoreTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    store_ = ExperimentStore::Open(dir_.File("run.db"), [this] { return now_; });
+    location_ = NewStoreLocation(GetParam(), dir_);
+    store_ = ExperimentStore::Open(location_, [this] { return now_; });
   }
   int64_t Graph(int i) {
     return store_->PutGraph("{\"g\":" + std::to_string(i) + "}", Hash(i), true, "");
@@ -41,11 +42,12 @@ class ExperimentStoreTest : public ::testing::Test {
   }
 
   TempDirForTest dir_;
+  std::string location_;
   double now_ = 1000;
   std::unique_ptr<ExperimentStore> store_;
 };
 
-TEST_F(ExperimentStoreTest, MetaRoundTripsAndOverwrites) {
+TEST_P(ExperimentStoreTest, MetaRoundTripsAndOverwrites) {
   EXPECT_EQ(store_->GetMeta("config"), std::nullopt);
   store_->SetMeta("config", "a = 1");
   store_->SetMeta("config", "a = 2");
@@ -55,7 +57,7 @@ TEST_F(ExperimentStoreTest, MetaRoundTripsAndOverwrites) {
   EXPECT_EQ(store_->GetMeta("schema_version"), std::to_string(ExperimentStore::kSchemaVersion));
 }
 
-TEST_F(ExperimentStoreTest, GraphsAreDeduplicatedByText) {
+TEST_P(ExperimentStoreTest, GraphsAreDeduplicatedByText) {
   const int64_t a = store_->PutGraph("{\"a\":1}", "ha", true, "");
   const int64_t b = store_->PutGraph("{\"b\":1}", "hb", false, "cycle");
   EXPECT_NE(a, b);
@@ -66,7 +68,7 @@ TEST_F(ExperimentStoreTest, GraphsAreDeduplicatedByText) {
   EXPECT_THROW(store_->GraphJson(b + 100), DamagedStoreError);  // ids come from its rows
 }
 
-TEST_F(ExperimentStoreTest, EvaluationRoundTripsAndIsOrderedById) {
+TEST_P(ExperimentStoreTest, EvaluationRoundTripsAndIsOrderedById) {
   for (int i : {3, 1, 2}) store_->EnqueueJob(Hash(i), EvaluationPhase::kTrain, Graph(i));
   EvaluationRecord full = Result(Hash(3), 0.5);
   full.status = EvaluationStatus::kEarlyStopped;
@@ -109,7 +111,7 @@ TEST_F(ExperimentStoreTest, EvaluationRoundTripsAndIsOrderedById) {
   EXPECT_TRUE(store_->AllEvaluations(EvaluationPhase::kValidate).empty());
 }
 
-TEST_F(ExperimentStoreTest, EnqueueIsIdempotentPerHashAndPhase) {
+TEST_P(ExperimentStoreTest, EnqueueIsIdempotentPerHashAndPhase) {
   const int64_t g = Graph(1);
   EXPECT_TRUE(store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, g));
   EXPECT_FALSE(store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, g));
@@ -122,7 +124,7 @@ TEST_F(ExperimentStoreTest, EnqueueIsIdempotentPerHashAndPhase) {
       << "a job of an unknown graph";
 }
 
-TEST_F(ExperimentStoreTest, ClaimTakesOldestAndSetsLease) {
+TEST_P(ExperimentStoreTest, ClaimTakesOldestAndSetsLease) {
   for (int i = 0; i < 3; ++i) store_->EnqueueJob(Hash(i), EvaluationPhase::kTrain, Graph(i));
   std::optional<Job> first = store_->ClaimJob("w1", 30);
   std::optional<Job> second = store_->ClaimJob("w2", 30);
@@ -144,7 +146,7 @@ TEST_F(ExperimentStoreTest, ClaimTakesOldestAndSetsLease) {
   EXPECT_EQ(store_->ClaimJob("w4", 30), std::nullopt);
 }
 
-TEST_F(ExperimentStoreTest, HeartbeatsRecordProgressAndAClaimStartsItAtZero) {
+TEST_P(ExperimentStoreTest, HeartbeatsRecordProgressAndAClaimStartsItAtZero) {
   store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, Graph(1));
   store_->EnqueueJob(Hash(2), EvaluationPhase::kTrain, Graph(2));
   std::optional<Job> a = store_->ClaimJob("w1", 10);
@@ -163,7 +165,7 @@ TEST_F(ExperimentStoreTest, HeartbeatsRecordProgressAndAClaimStartsItAtZero) {
   EXPECT_EQ(Fractions(store_->RunningJobProgress()), (std::vector<double>{0.0, 1.0}));
 }
 
-TEST_F(ExperimentStoreTest, CompleteNeedsTheCurrentLease) {
+TEST_P(ExperimentStoreTest, CompleteNeedsTheCurrentLease) {
   store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, Graph(1));
   std::optional<Job> job = store_->ClaimJob("w1", 10);
   EXPECT_FALSE(store_->CompleteJob(job->id, "w2", Result(Hash(1), 1))) << "not the owner";
@@ -196,7 +198,7 @@ TEST_F(ExperimentStoreTest, CompleteNeedsTheCurrentLease) {
   EXPECT_EQ(store_->CountJobs().done, 1);
 }
 
-TEST_F(ExperimentStoreTest, ExpiredLeasesRequeueThenFail) {
+TEST_P(ExperimentStoreTest, ExpiredLeasesRequeueThenFail) {
   store_->EnqueueJob(Hash(1), EvaluationPhase::kValidate, Graph(1));
   for (int attempt = 1; attempt <= 3; ++attempt) {
     std::optional<Job> job = store_->ClaimJob("w" + std::to_string(attempt), 5);
@@ -223,7 +225,7 @@ TEST_F(ExperimentStoreTest, ExpiredLeasesRequeueThenFail) {
   EXPECT_EQ(store_->ExpireLeases(3), 0);
 }
 
-TEST_F(ExperimentStoreTest, FailJobRequeuesThenRecordsFailure) {
+TEST_P(ExperimentStoreTest, FailJobRequeuesThenRecordsFailure) {
   store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, Graph(1));
   std::optional<Job> job = store_->ClaimJob("w1", 60);
   EXPECT_FALSE(store_->FailJob(job->id, "w2", "not mine", 2));
@@ -245,7 +247,7 @@ TEST_F(ExperimentStoreTest, FailJobRequeuesThenRecordsFailure) {
   EXPECT_FALSE(store_->FailJob(job->id, "w2", "again", 2)) << "a failed job stays failed";
 }
 
-TEST_F(ExperimentStoreTest, RequeueRunningJobsCountsNoAttempt) {
+TEST_P(ExperimentStoreTest, RequeueRunningJobsCountsNoAttempt) {
   store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, Graph(1));
   store_->EnqueueJob(Hash(2), EvaluationPhase::kTrain, Graph(2));
   std::optional<Job> job = store_->ClaimJob("dead-coordinators-worker", 60);
@@ -259,7 +261,21 @@ TEST_F(ExperimentStoreTest, RequeueRunningJobsCountsNoAttempt) {
   EXPECT_EQ(store_->RequeueRunningJobs(), 0);
 }
 
-TEST_F(ExperimentStoreTest, GenerationsRoundTripAndNeverOverwrite) {
+TEST_P(ExperimentStoreTest, ReleaseGivesTheJobBackWithoutAnAttempt) {
+  store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, Graph(1));
+  std::optional<Job> job = store_->ClaimJob("w1", 60);
+  EXPECT_FALSE(store_->ReleaseClaim(job->id, "w2", job->claim)) << "not the owner";
+  EXPECT_TRUE(store_->ReleaseClaim(job->id, "w1", job->claim));
+  EXPECT_FALSE(store_->ReleaseClaim(job->id, "w1", job->claim)) << "already back";
+  EXPECT_EQ(store_->CountJobs().queued, 1);
+  EXPECT_FALSE(store_->CompleteJob(job->id, "w1", Result(Hash(1), 1)));
+  std::optional<Job> again = store_->ClaimJob("w2", 60);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->id, job->id);
+  EXPECT_EQ(again->attempts, 0);
+}
+
+TEST_P(ExperimentStoreTest, GenerationsRoundTripAndNeverOverwrite) {
   EXPECT_EQ(store_->LastGeneration(0), std::nullopt);
   const std::vector<int64_t> population = {Graph(2), Graph(0), Graph(1), Graph(0)};
   store_->SaveGeneration(0, 0, population, "{\"rng\":1}");
@@ -283,96 +299,21 @@ TEST_F(ExperimentStoreTest, GenerationsRoundTripAndNeverOverwrite) {
   EXPECT_EQ(store_->LastGeneration(0), 1) << "the failed save left nothing behind";
 }
 
-TEST_F(ExperimentStoreTest, ReopenedStoreKeepsEverything) {
+TEST_P(ExperimentStoreTest, ReopenedStoreKeepsEverything) {
   const int64_t g = Graph(1);
   store_->SetMeta("k", "v");
   store_->EnqueueJob(Hash(1), EvaluationPhase::kTrain, g);
   store_->SaveGeneration(0, 0, {g}, "{}");
   store_.reset();
-  store_ = ExperimentStore::Open(dir_.File("run.db"));
+  store_ = ExperimentStore::Open(location_);
   EXPECT_EQ(store_->GetMeta("k"), "v");
   EXPECT_EQ(store_->GraphJson(g), "{\"g\":1}");
   EXPECT_EQ(store_->CountJobs().queued, 1);
   EXPECT_EQ(store_->LastGeneration(0), 0);
 }
 
-TEST(ExperimentStoreOpenTest, OtherSchemaVersionIsInputErrorNamingFileAndVersions) {
-  TempDirForTest dir;
-  const std::string path = dir.File("old.db");
-  ExperimentStore::Open(path);
-  {
-    sqlite::Database db = sqlite::Database::Open(path);
-    db.Exec("UPDATE meta SET value = '999' WHERE key = 'schema_version'");
-  }
-  try {
-    ExperimentStore::Open(path);
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find(path), std::string::npos) << message;
-    EXPECT_NE(message.find("999"), std::string::npos) << message;
-    EXPECT_NE(message.find(std::to_string(ExperimentStore::kSchemaVersion)), std::string::npos)
-        << message;
-  }
-}
-
-TEST(ExperimentStoreOpenTest, AVersionOneStoreIsUpgradedKeepingItsJobs) {
-  TempDirForTest dir;
-  const std::string path = dir.File("v1.db");
-  {
-    std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
-    const int64_t graph = store->PutGraph("{}", "00000000000000aa", true, "");
-    store->EnqueueJob("00000000000000aa", EvaluationPhase::kTrain, graph);
-  }
-  {
-    // what a version-1 store looks like: no progress column.
-    sqlite::Database db = sqlite::Database::Open(path);
-    db.Exec("ALTER TABLE jobs DROP COLUMN progress");
-    db.Exec("UPDATE meta SET value = '1' WHERE key = 'schema_version'");
-  }
-  std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
-  EXPECT_EQ(store->GetMeta("schema_version"), std::to_string(ExperimentStore::kSchemaVersion));
-  EXPECT_EQ(store->CountJobs().queued, 1);
-  std::optional<Job> job = store->ClaimJob("w1", 10);
-  ASSERT_TRUE(job.has_value());
-  EXPECT_TRUE(store->RenewLease(job->id, "w1", 10, 0.5));
-  EXPECT_EQ(Fractions(store->RunningJobProgress()), (std::vector<double>{0.5}));
-}
-
-TEST(ExperimentStoreOpenTest, NonDatabaseFileIsInputErrorNamingIt) {
-  TempDirForTest dir;
-  const std::string path = dir.File("config.toml");
-  {
-    std::ofstream file(path);
-    for (int i = 0; i < 50; ++i) file << "[evolution]\npopulation = 8  # not a database\n";
-  }
-  try {
-    ExperimentStore::Open(path);
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-  }
-}
-
-TEST(ExperimentStoreOpenTest, ForeignDatabaseIsInputError) {
-  TempDirForTest dir;
-  const std::string path = dir.File("other.db");
-  {
-    sqlite::Database db = sqlite::Database::Open(path);
-    db.Exec("CREATE TABLE people(name TEXT)");
-  }
-  EXPECT_THROW(ExperimentStore::Open(path), InputError);
-}
-
-TEST(ExperimentStoreOpenTest, UsesWalMode) {
-  TempDirForTest dir;
-  const std::string path = dir.File("run.db");
-  auto store = ExperimentStore::Open(path);
-  sqlite::Database db = sqlite::Database::Open(path);
-  sqlite::Statement stmt = db.Prepare("PRAGMA journal_mode");
-  ASSERT_TRUE(stmt.Step());
-  EXPECT_EQ(stmt.ColumnText(0), "wal");
-}
+INSTANTIATE_TEST_SUITE_P(Backends, ExperimentStoreTest, ::testing::ValuesIn(StoreBackendsForTest()),
+                         [](const auto& info) { return info.param; });
 
 }  // namespace
 }  // namespace metapg

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "metapg/store/experiment_store.h"
+#include "metapg/store/store_backends_for_test.h"
 #include "metapg/store/temp_dir_for_test.h"
 
 namespace metapg {
@@ -81,27 +82,30 @@ void ExpectThreadsClaimEachJobOnce(const std::string& path, int n,
   ExpectEachJobOnce(path, all);
 }
 
-TEST(StoreConcurrencyTest, ThreadsNeverClaimTheSameJob) {
+// Parameterized by the store backend (store_backends_for_test.h).
+class StoreConcurrencyTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(StoreConcurrencyTest, ThreadsNeverClaimTheSameJob) {
   TempDirForTest dir;
-  const std::string path = dir.File("run.db");
+  const std::string path = NewStoreLocation(GetParam(), dir);
   FillQueue(path);
   ExpectThreadsClaimEachJobOnce(path, 4, [&](int t) {
     return Work(path, "thread" + std::to_string(t));  // a connection per thread
   });
 }
 
-TEST(StoreConcurrencyTest, SharedStoreObjectIsThreadSafe) {
+TEST_P(StoreConcurrencyTest, SharedStoreObjectIsThreadSafe) {
   TempDirForTest dir;
-  const std::string path = dir.File("run.db");
+  const std::string path = NewStoreLocation(GetParam(), dir);
   FillQueue(path);
   auto store = ExperimentStore::Open(path);
   ExpectThreadsClaimEachJobOnce(path, 3,
                                 [&](int t) { return Work(*store, "t" + std::to_string(t)); });
 }
 
-TEST(StoreConcurrencyTest, ProcessesNeverClaimTheSameJob) {
+TEST_P(StoreConcurrencyTest, ProcessesNeverClaimTheSameJob) {
   TempDirForTest dir;
-  const std::string path = dir.File("run.db");
+  const std::string path = NewStoreLocation(GetParam(), dir);
   FillQueue(path);  // the parent's connection is closed before fork
   constexpr int kProcesses = 4;
   std::vector<pid_t> children;
@@ -144,6 +148,10 @@ TEST(StoreConcurrencyTest, ProcessesNeverClaimTheSameJob) {
   ExpectEachJobOnce(path, all);
   RecordProperty("workers_with_jobs", workers_with_jobs);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, StoreConcurrencyTest,
+                         ::testing::ValuesIn(StoreBackendsForTest()),
+                         [](const auto& info) { return info.param; });
 
 }  // namespace
 }  // namespace metapg

@@ -13,6 +13,7 @@
 #include "metapg/core/error.h"
 #include "metapg/store/damaged_store.h"
 #include "metapg/store/experiment_store.h"
+#include "metapg/store/sqlite.h"
 #include "metapg/store/temp_dir_for_test.h"
 
 namespace metapg {

@@ -1,0 +1,118 @@
+// The SQLite backend's own behaviour (files, versions, WAL), and the backend that
+// metapg_store_test runs the shared store suites on.
+
+#include "metapg/store/sqlite_experiment_store.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "metapg/core/error.h"
+#include "metapg/store/experiment_store.h"
+#include "metapg/store/sqlite.h"
+#include "metapg/store/store_backends_for_test.h"
+#include "metapg/store/temp_dir_for_test.h"
+
+namespace metapg {
+
+std::vector<std::string> StoreBackendsForTest() { return {"sqlite"}; }
+
+namespace {
+
+std::vector<double> Fractions(const std::vector<JobProgress>& running) {
+  std::vector<double> out;
+  for (const JobProgress& j : running) out.push_back(j.fraction);
+  return out;
+}
+
+TEST(ExperimentStoreOpenTest, AFilePathOpensTheSqliteBackend) {
+  TempDirForTest dir;
+  std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(dir.File("run.db"));
+  EXPECT_NE(dynamic_cast<SqliteExperimentStore*>(store.get()), nullptr);
+  EXPECT_EQ(store->path(), dir.File("run.db"));
+  EXPECT_TRUE(ExperimentStore::IsPostgresLocation("postgresql://host/db"));
+  EXPECT_TRUE(ExperimentStore::IsPostgresLocation("postgres:///db?host=/tmp"));
+  EXPECT_FALSE(ExperimentStore::IsPostgresLocation("postgresql.db"));
+  EXPECT_FALSE(ExperimentStore::IsPostgresLocation("out/experiment.db"));
+}
+
+TEST(ExperimentStoreOpenTest, OtherSchemaVersionIsInputErrorNamingFileAndVersions) {
+  TempDirForTest dir;
+  const std::string path = dir.File("old.db");
+  ExperimentStore::Open(path);
+  {
+    sqlite::Database db = sqlite::Database::Open(path);
+    db.Exec("UPDATE meta SET value = '999' WHERE key = 'schema_version'");
+  }
+  try {
+    ExperimentStore::Open(path);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find("999"), std::string::npos) << message;
+    EXPECT_NE(message.find(std::to_string(ExperimentStore::kSchemaVersion)), std::string::npos)
+        << message;
+  }
+}
+
+TEST(ExperimentStoreOpenTest, AVersionOneStoreIsUpgradedKeepingItsJobs) {
+  TempDirForTest dir;
+  const std::string path = dir.File("v1.db");
+  {
+    std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
+    const int64_t graph = store->PutGraph("{}", "00000000000000aa", true, "");
+    store->EnqueueJob("00000000000000aa", EvaluationPhase::kTrain, graph);
+  }
+  {
+    // what a version-1 store looks like: no progress column.
+    sqlite::Database db = sqlite::Database::Open(path);
+    db.Exec("ALTER TABLE jobs DROP COLUMN progress");
+    db.Exec("UPDATE meta SET value = '1' WHERE key = 'schema_version'");
+  }
+  std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
+  EXPECT_EQ(store->GetMeta("schema_version"), std::to_string(ExperimentStore::kSchemaVersion));
+  EXPECT_EQ(store->CountJobs().queued, 1);
+  std::optional<Job> job = store->ClaimJob("w1", 10);
+  ASSERT_TRUE(job.has_value());
+  EXPECT_TRUE(store->RenewLease(job->id, "w1", 10, 0.5));
+  EXPECT_EQ(Fractions(store->RunningJobProgress()), (std::vector<double>{0.5}));
+}
+
+TEST(ExperimentStoreOpenTest, NonDatabaseFileIsInputErrorNamingIt) {
+  TempDirForTest dir;
+  const std::string path = dir.File("config.toml");
+  {
+    std::ofstream file(path);
+    for (int i = 0; i < 50; ++i) file << "[evolution]\npopulation = 8  # not a database\n";
+  }
+  try {
+    ExperimentStore::Open(path);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExperimentStoreOpenTest, ForeignDatabaseIsInputError) {
+  TempDirForTest dir;
+  const std::string path = dir.File("other.db");
+  {
+    sqlite::Database db = sqlite::Database::Open(path);
+    db.Exec("CREATE TABLE people(name TEXT)");
+  }
+  EXPECT_THROW(ExperimentStore::Open(path), InputError);
+}
+
+TEST(ExperimentStoreOpenTest, UsesWalMode) {
+  TempDirForTest dir;
+  const std::string path = dir.File("run.db");
+  auto store = ExperimentStore::Open(path);
+  sqlite::Database db = sqlite::Database::Open(path);
+  sqlite::Statement stmt = db.Prepare("PRAGMA journal_mode");
+  ASSERT_TRUE(stmt.Step());
+  EXPECT_EQ(stmt.ColumnText(0), "wal");
+}
+
+}  // namespace
+}  // namespace metapg
