@@ -12,5 +12,6 @@ void AddGraphCommand(CLI::App& app);
 void AddEnvCommand(CLI::App& app);
 void AddTrainCommand(CLI::App& app);
 void AddEvolveCommands(CLI::App& app);  // evolve, show, worker
+void AddStoreCommand(CLI::App& app);    // store copy
 
 }  // namespace metapg::cli

@@ -1,5 +1,6 @@
 // metapg evolve: Algorithm 1 end to end, on a crash-safe store with worker processes.
-// metapg worker: one worker process (started by evolve, not by hand).
+// metapg worker: one worker process (started by evolve, or by hand or a cluster's scheduler on
+// any machine that reaches a shared store).
 // metapg show: the Pareto table of a finished or running experiment.
 
 #include <unistd.h>
@@ -14,6 +15,7 @@
 #include "apps/metapg/commands.h"
 #include "metapg/config/experiment_config.h"
 #include "metapg/core/error.h"
+#include "metapg/search/engine_fingerprint.h"
 #include "metapg/search/evolution.h"
 #include "metapg/search/interrupt.h"
 #include "metapg/search/results_output.h"
@@ -33,6 +35,7 @@ constexpr const char* kStoreFile = "experiment.db";
 struct EvolveArgs {
   std::string config_path;
   std::string out;
+  std::string store;  // a shared store (path or postgresql:// URI); empty: OUT/experiment.db
   int workers = -1;
   bool resume = false;
 };
@@ -108,8 +111,12 @@ void Evolve(const EvolveArgs& args) {
       throw InputError("evolve --resume: give the experiment's --out DIR");
     out = "runs/" + fs::path(args.config_path).stem().string();
   }
-  const fs::path store_path = fs::path(out) / kStoreFile;
-  const bool exists = fs::exists(store_path);
+  // with --store, workers elsewhere share the store (docs/CLUSTER.md)
+  const bool shared = !args.store.empty();
+  const fs::path store_path = shared ? fs::path(args.store) : fs::path(out) / kStoreFile;
+  const bool exists = ExperimentStore::IsPostgresLocation(args.store)
+                          ? ExperimentStore::Open(args.store)->GetMeta("config").has_value()
+                          : fs::exists(store_path);
   if (exists && !args.resume) {
     throw InputError(out +
                      ": already holds an experiment; pass --resume to continue it, or "
@@ -156,16 +163,20 @@ void Evolve(const EvolveArgs& args) {
   // the workers read the config from the store: keep their settings current there
   store->SetMeta("config", ResolvedConfigToml(config));
 
+  RecordEngine(*store);  // what a worker from another machine must match
+  store->SetMeta("state", "running");
   // only one coordinator runs on a store: jobs still marked running belong to workers of a
-  // coordinator that died (they died with it), so they go back to the queue at once
-  if (const int requeued = store->RequeueRunningJobs(); requeued > 0) {
+  // coordinator that died (they died with it), so they go back to the queue at once. On a
+  // shared store they may be live workers' elsewhere: their leases decide.
+  if (const int requeued = shared ? 0 : store->RequeueRunningJobs(); requeued > 0) {
     std::printf("requeued %d evaluation(s) left running by the previous coordinator\n", requeued);
   }
   std::printf("%s %s -> %s (store %s)\n", args.resume ? "resuming" : "starting",
               config.source.c_str(), out.c_str(), store_path.string().c_str());
   const InterruptHandler interrupts;
-  WorkerPool pool(config, CurrentExecutable(), store_path.string(),
-                  [] { return InterruptHandler::Requested(); });
+  WorkerPool pool(
+      config, CurrentExecutable(), store_path.string(),
+      [] { return InterruptHandler::Requested(); }, shared);
   std::printf("%d worker processes, population %d, offspring %d, %d generations, %d repeat(s)\n",
               pool.size(), config.evolution.population, config.evolution.offspring,
               config.evolution.generations, config.evolution.repeats);
@@ -179,6 +190,7 @@ void Evolve(const EvolveArgs& args) {
                           "; resume with: metapg evolve --resume --out " + out,
                       e.requeued());
   }
+  store->SetMeta("state", "finished");  // workers of their own exit
   const std::vector<ParetoEntry> results = evolution.Results();
   WriteResults(out, results, *store);
   std::printf("\n%s", FormatParetoTable(results, {.all = false, .dir = out}).c_str());
@@ -188,8 +200,11 @@ void Evolve(const EvolveArgs& args) {
 }
 
 void Show(const std::string& dir, bool all) {
-  const fs::path store_path = fs::path(dir) / kStoreFile;
-  if (!fs::exists(store_path)) throw InputError(store_path.string() + ": no experiment here");
+  const bool url = ExperimentStore::IsPostgresLocation(dir);
+  const fs::path store_path = url ? fs::path(dir) : fs::path(dir) / kStoreFile;
+  if (!url && !fs::exists(store_path)) {
+    throw InputError(store_path.string() + ": no experiment here");
+  }
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
   const ExperimentConfig config = LoadStoredConfig(*store);
   const JobCounts jobs = store->CountJobs();
@@ -214,25 +229,40 @@ void AddEvolveCommands(CLI::App& app) {
   evolve->add_option("config", args->config_path,
                      "experiment file (TOML), e.g. configs/quick/pendulum.toml");
   evolve->add_option("--out", args->out, "output directory (default runs/<config name>)");
-  evolve->add_option("--workers", args->workers, "worker processes (0: one per core)")
+  evolve->add_option("--store", args->store,
+                     "a store that workers elsewhere share: a postgresql:// URI or a path "
+                     "(default: OUT/experiment.db, local workers only; docs/CLUSTER.md)");
+  evolve
+      ->add_option("--workers", args->workers,
+                   "local worker processes (0: one per core; with --store, 0: none)")
       ->check(CLI::NonNegativeNumber);
   evolve->add_flag("--resume", args->resume, "continue the experiment stored in --out");
   evolve->callback([args] { Evolve(*args); });
 
   auto show_args = std::make_shared<std::pair<std::string, bool>>("", false);
   CLI::App* show = app.add_subcommand("show", "print the Pareto table of an experiment");
-  show->add_option("dir", show_args->first, "the experiment's output directory")->required();
+  show->add_option("dir", show_args->first,
+                   "the experiment's output directory, or its store's postgresql:// URI")
+      ->required();
   show->add_flag("--all", show_args->second,
                  "every meta-validated algorithm, not only the front, the warm start and the "
                  "next few");
   show->callback([show_args] { Show(show_args->first, show_args->second); });
 
-  auto worker_args = std::make_shared<std::pair<std::string, std::string>>();
-  CLI::App* worker = app.add_subcommand("worker", "a worker process (started by evolve)");
-  worker->add_option("--store", worker_args->first, "the experiment store")->required();
-  worker->add_option("--name", worker_args->second, "this worker's lease name")->required();
-  worker->group("");  // internal: hidden from --help
-  worker->callback([worker_args] { RunWorker(worker_args->first, worker_args->second); });
+  auto worker_args = std::make_shared<WorkerOptions>();
+  CLI::App* worker = app.add_subcommand(
+      "worker",
+      "claim and evaluate the jobs of a store until the experiment is finished (evolve starts "
+      "its own; start more on any machine that reaches a shared store)");
+  worker->add_option("--store", worker_args->store, "the experiment store (path or URI)")
+      ->required();
+  worker->add_option("--name", worker_args->name, "this worker's lease name (default host:pid)");
+  worker
+      ->add_option("--threads", worker_args->threads,
+                   "threads per evaluation (default 1, more when nothing else is queued)")
+      ->check(CLI::PositiveNumber);
+  worker->add_flag("--pool", worker_args->pool, "started by evolve's pool")->group("");
+  worker->callback([worker_args] { RunWorker(*worker_args); });
 }
 
 }  // namespace metapg::cli

@@ -1,6 +1,6 @@
 metapg_library(metapg_search
   SOURCES mutation.cc evaluate_job.cc job_runner.cc evolution.cc worker_pool.cc worker.cc
-          results_output.cc stored_data.cc evolution_eta.cc interrupt.cc
+          results_output.cc stored_data.cc evolution_eta.cc interrupt.cc engine_fingerprint.cc
   DEPS metapg_graph metapg_moo metapg_loss metapg_fitness metapg_store metapg_config)
 metapg_test(metapg_search_test SOURCES mutation_test.cc evolution_test.cc results_output_test.cc
   evolution_eta_test.cc random_graph_check_test.cc

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <thread>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "metapg/core/cores.h"
 #include "metapg/core/error.h"
 #include "metapg/env/quiet_mujoco_warnings.h"
+#include "metapg/search/engine_fingerprint.h"
 #include "metapg/search/evaluate_job.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/store/experiment_store.h"
@@ -39,16 +41,52 @@ void MaybeInjectFault(const Job& job) {
   }
 }
 
+std::atomic<bool> stop_signalled{false};
+void OnStopSignal(int) { stop_signalled = true; }
+
+std::string DefaultWorkerName() {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return std::string(host) + ":" + std::to_string(getpid());
+}
+
+// A worker started before its coordinator waits for the experiment's config.
+void WaitForConfig(ExperimentStore& store, const std::string& name) {
+  bool said = false;
+  while (!store.GetMeta("config")) {
+    if (stop_signalled) std::_Exit(0);
+    if (!said)
+      std::printf("worker %s: waiting for the coordinator to start the experiment\n", name.c_str());
+    said = true;
+    std::fflush(stdout);
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+}
+
+bool Finished(ExperimentStore& store) { return store.GetMeta("state") == "finished"; }
+
 }  // namespace
 
-void RunWorker(const std::string& store_path, const std::string& name) {
-  prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the coordinator
-  // Ctrl-C in a terminal reaches the whole process group: the coordinator decides (it stops
-  // the workers and gives their jobs back without counting an attempt)
-  signal(SIGINT, SIG_IGN);
+void RunWorker(const WorkerOptions& options) {
+  const std::string name = options.name.empty() ? DefaultWorkerName() : options.name;
+  const std::string& store_path = options.store;
+  if (options.pool) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the coordinator
+    // Ctrl-C in a terminal reaches the whole process group: the coordinator decides (it stops
+    // the workers and gives their jobs back without counting an attempt)
+    signal(SIGINT, SIG_IGN);
+  } else {
+    // Slurm's preemption and time limit send SIGTERM: give the job back and go
+    struct sigaction stop = {};
+    stop.sa_handler = OnStopSignal;
+    sigaction(SIGTERM, &stop, nullptr);
+    sigaction(SIGINT, &stop, nullptr);
+  }
   // faults reach the store as diverged seeds; MuJoCo's own log file would only pile up
   const QuietMujocoWarnings quiet;
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path);
+  if (!options.pool) WaitForConfig(*store, name);
+  RequireSameEngine(*store);
   const ExperimentConfig config = LoadStoredConfig(*store);
   // a machine that cannot run the experiment's precision takes no job (on a cluster, the
   // others do), rather than failing them or changing their numbers
@@ -62,42 +100,74 @@ void RunWorker(const std::string& store_path, const std::string& name) {
   // the heartbeat renews the lease of whatever job the loop holds
   // and records how far its training is, for the coordinator's status line.
   std::atomic<int64_t> current{0};
+  std::atomic<int64_t> current_claim{0};
   std::atomic<double> progress{-1.0};
   std::thread heartbeat([&] {
     std::unique_ptr<ExperimentStore> own = ExperimentStore::Open(store_path);
+    const auto period = std::chrono::duration<double>(config.workers.lease_seconds / 4);
+    auto next = std::chrono::steady_clock::now() + period;
     for (;;) {
-      std::this_thread::sleep_for(std::chrono::duration<double>(config.workers.lease_seconds / 4));
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (stop_signalled) {
+        // the job goes back at once, uncharged; the evaluation in flight dies with us
+        const int64_t job = current.load();
+        const bool released = job != 0 && own->ReleaseClaim(job, name, current_claim.load());
+        std::printf("worker %s: stopped by a signal%s\n", name.c_str(),
+                    released ? (", gave job " + std::to_string(job) + " back").c_str() : "");
+        std::fflush(stdout);
+        std::_Exit(0);
+      }
+      if (std::chrono::steady_clock::now() < next) continue;
+      next += period;
       const int64_t job = current.load();
-      if (job != 0) own->RenewLease(job, name, config.workers.lease_seconds, progress.load());
+      if (job != 0) {
+        own->RenewClaim(job, name, current_claim.load(), config.workers.lease_seconds,
+                        progress.load());
+      }
     }
   });
   heartbeat.detach();
+  int idle_polls = 0;
   for (;;) {
+    if (stop_signalled) {
+      std::this_thread::sleep_for(std::chrono::seconds(10));  // the heartbeat exits
+      continue;
+    }
     std::optional<Job> job = store->ClaimJob(name, config.workers.lease_seconds);
     if (!job) {
+      // a worker of its own exits once the coordinator has written the last result
+      if (!options.pool && ++idle_polls % 10 == 0 && Finished(*store)) {
+        std::printf("worker %s: the experiment is finished\n", name.c_str());
+        std::fflush(stdout);
+        std::_Exit(0);
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       continue;
     }
     progress = -1.0;
+    current_claim = job->claim;
     current = job->id;
     try {
       MaybeInjectFault(*job);
       // with nothing else queued, the cores of idle workers train this job's seeds too (the
       // warm start alone in generation 0, the tail of a generation); results do not change
       const JobCounts counts = store->CountJobs();
-      const int threads = counts.queued == 0 ? 1 + std::max(0, workers - counts.running) : 1;
+      const int threads = options.threads > 0  ? options.threads
+                          : counts.queued == 0 ? 1 + std::max(0, workers - counts.running)
+                                               : 1;
       const EvaluationRecord record =
           EvaluateJob(config, *job, store->GraphJson(job->graph_id), threads,
                       [&](double fraction) { progress = fraction; });
-      store->CompleteJob(job->id, name, record);
+      // fenced by the claim: a worker frozen past its lease writes nothing
+      store->CompleteClaim(job->id, name, job->claim, record);
     } catch (const std::bad_alloc&) {
-      store->FailJob(
-          job->id, name,
+      store->FailClaim(
+          job->id, name, job->claim,
           "out of memory (limit " + std::to_string(config.workers.memory_limit_mb) + " MB)",
           config.workers.max_attempts);
     } catch (const std::exception& e) {
-      store->FailJob(job->id, name, std::string("evaluation failed: ") + e.what(),
-                     config.workers.max_attempts);
+      store->FailClaim(job->id, name, job->claim, std::string("evaluation failed: ") + e.what(),
+                       config.workers.max_attempts);
     }
     current = 0;
   }

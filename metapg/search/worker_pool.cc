@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <thread>
@@ -37,12 +38,15 @@ std::string CurrentExecutable() {
 }
 
 WorkerPool::WorkerPool(const ExperimentConfig& config, std::string executable,
-                       std::string store_path, std::function<bool()> stop_requested)
+                       std::string store_path, std::function<bool()> stop_requested,
+                       bool shared_store)
     : config_(config),
       executable_(std::move(executable)),
       store_path_(std::move(store_path)),
-      stop_requested_(std::move(stop_requested)) {
-  workers_.resize(CountOrCores(config.workers.count));
+      stop_requested_(std::move(stop_requested)),
+      shared_store_(shared_store) {
+  workers_.resize(shared_store ? std::max(0, config.workers.count)
+                               : CountOrCores(config.workers.count));
 }
 
 WorkerPool::~WorkerPool() { KillAll(); }
@@ -65,7 +69,7 @@ void WorkerPool::Spawn(Worker& worker) {
   if (pid < 0) throw InternalError(std::string("fork failed: ") + strerror(errno));
   if (pid == 0) {
     execl(executable_.c_str(), executable_.c_str(), "worker", "--store", store_path_.c_str(),
-          "--name", worker.name.c_str(), static_cast<char*>(nullptr));
+          "--name", worker.name.c_str(), "--pool", static_cast<char*>(nullptr));
     _exit(127);
   }
   worker.pid = pid;
@@ -106,15 +110,26 @@ void WorkerPool::EnforceTimeLimit(ExperimentStore& store) {
   }
 }
 
+int WorkerPool::StopAndRequeue(ExperimentStore& store) {
+  KillAll();
+  // without other workers, every running job is this pool's (one coordinator per store)
+  if (!shared_store_) return store.RequeueRunningJobs();
+  int requeued = 0;
+  for (const Worker& w : workers_) {
+    for (const Job& job : store.JobsLeasedBy(w.name)) {
+      requeued += store.ReleaseClaim(job.id, w.name, job.claim) ? 1 : 0;
+    }
+  }
+  return requeued;
+}
+
 void WorkerPool::Drain(ExperimentStore& store, const std::function<void()>& tick) {
   double last_tick = 0.0;
   for (;;) {
     if (stop_requested_ && stop_requested_()) {
-      // the workers' deaths are not the jobs' fault: no attempt is counted. Every running
-      // job is this pool's (one coordinator per store), so all of them go back.
+      // the workers' deaths are not the jobs' fault: no attempt is counted (StopAndRequeue).
       const int workers = size();
-      KillAll();
-      const int requeued = store.RequeueRunningJobs();
+      const int requeued = StopAndRequeue(store);
       throw Interrupted("stopped " + std::to_string(workers) + " worker(s) and put " +
                             std::to_string(requeued) +
                             " running evaluation(s) back in the queue (no attempt counted)",

@@ -22,9 +22,12 @@ class WorkerPool : public JobRunner {
   // `executable` is the metapg binary; `store_path` the store the workers open. When
   // `stop_requested` returns true (it is polled every 100 ms), Drain kills the workers,
   // puts the jobs they held back in the queue with their attempts unchanged, and throws
-  // Interrupted (interrupt.h).
+  // Interrupted (interrupt.h). With `shared_store`, workers started elsewhere (`metapg
+  // worker --store URL` on other machines) share the store: the pool starts exactly
+  // config.workers.count local workers (0: none, a coordinator only), and a stop gives back
+  // only the jobs of its own workers; the others' are theirs until their leases expire.
   WorkerPool(const ExperimentConfig& config, std::string executable, std::string store_path,
-             std::function<bool()> stop_requested = nullptr);
+             std::function<bool()> stop_requested = nullptr, bool shared_store = false);
   ~WorkerPool() override;  // kills and reaps every worker
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
@@ -42,6 +45,9 @@ class WorkerPool : public JobRunner {
   };
   void Spawn(Worker& worker);
   void KillAll();
+  // Kills the local workers and puts the jobs they held back in the queue without counting
+  // an attempt; returns how many.
+  int StopAndRequeue(ExperimentStore& store);
   void Reap(ExperimentStore& store);
   void EnforceTimeLimit(ExperimentStore& store);
 
@@ -49,6 +55,7 @@ class WorkerPool : public JobRunner {
   std::string executable_;
   std::string store_path_;
   std::function<bool()> stop_requested_;
+  bool shared_store_;
   std::vector<Worker> workers_;
   int spawned_ = 0;
 };

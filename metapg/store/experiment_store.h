@@ -22,6 +22,8 @@
 
 namespace metapg {
 
+struct StoreRows;
+
 // Meta-training on S_train or meta-validation on S_valid (Algorithm 1, App. E).
 enum class EvaluationPhase { kTrain, kValidate };
 enum class EvaluationStatus { kOk, kDiverged, kEarlyStopped, kFailed };
@@ -188,6 +190,12 @@ class ExperimentStore {
   virtual std::optional<Generation> LoadGeneration(int repeat, int generation) = 0;
   // highest saved generation of the repeat
   virtual std::optional<int> LastGeneration(int repeat) = 0;
+
+  // Every row, in one read transaction (store_rows.h).
+  virtual StoreRows ReadAllRows() = 0;
+  // Writes `rows` into this store, keeping their ids, in one transaction; the store must
+  // hold no graph, job, evaluation or generation yet (else an InputError naming it).
+  virtual void WriteAllRows(const StoreRows& rows) = 0;
 };
 
 }  // namespace metapg

@@ -9,6 +9,7 @@
 #include "metapg/core/check.h"
 #include "metapg/core/error.h"
 #include "metapg/store/damaged_store.h"
+#include "metapg/store/store_rows.h"
 
 namespace metapg {
 namespace {
@@ -165,37 +166,6 @@ PostgresExperimentStore::PostgresExperimentStore(pg::Location location, pg::Conn
     : location_(std::move(location)), conn_(std::move(conn)), clock_(std::move(clock)) {}
 
 PostgresExperimentStore::~PostgresExperimentStore() = default;
-
-template <typename Work>
-auto PostgresExperimentStore::Retrying(Work&& work)
-    -> decltype(work(std::declval<pg::Connection&>())) {
-  using Clock = std::chrono::steady_clock;
-  const auto give_up = Clock::now() + std::chrono::duration<double>(kReconnectSeconds);
-  double backoff = 0.1;
-  for (;;) {
-    try {
-      if (!conn_.Ok()) {
-        throw pg::PgError("PostgreSQL: the connection to " + location_.display + " is down", "",
-                          true);
-      }
-      return work(conn_);
-    } catch (const pg::PgError& e) {
-      if (!e.retryable() || Clock::now() > give_up) throw;
-      // a deadlock or serialization failure: the server rolled back; run it again at once
-      if (!e.connection_lost()) continue;
-      for (;;) {
-        std::this_thread::sleep_for(std::chrono::duration<double>(backoff));
-        backoff = std::min(backoff * 2, 5.0);
-        if (conn_.Reset()) break;
-        if (Clock::now() > give_up) {
-          throw InputError("store " + location_.display + ": lost the PostgreSQL server and " +
-                           "could not reconnect within " +
-                           std::to_string(static_cast<int>(kReconnectSeconds)) + " s: " + e.what());
-        }
-      }
-    }
-  }
-}
 
 pg::Param PostgresExperimentStore::Now() const {
   if (!clock_) return std::nullopt;

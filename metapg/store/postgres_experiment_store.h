@@ -15,6 +15,8 @@
 //     commit together).
 // One connection per ExperimentStore; calls are serialized by a mutex.
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -22,8 +24,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
+#include <utility>
 #include <vector>
 
+#include "metapg/core/error.h"
 #include "metapg/store/experiment_store.h"
 #include "metapg/store/postgres.h"
 
@@ -78,6 +83,8 @@ class PostgresExperimentStore final : public ExperimentStore {
                       std::string_view extra_json) override;
   std::optional<Generation> LoadGeneration(int repeat, int generation) override;
   std::optional<int> LastGeneration(int repeat) override;
+  StoreRows ReadAllRows() override;  // postgres_store_rows.cc
+  void WriteAllRows(const StoreRows& rows) override;
 
  private:
   PostgresExperimentStore(pg::Location location, pg::Connection conn, Clock clock);
@@ -98,5 +105,36 @@ class PostgresExperimentStore final : public ExperimentStore {
   pg::Connection conn_;
   Clock clock_;
 };
+
+template <typename Work>
+inline auto PostgresExperimentStore::Retrying(Work&& work)
+    -> decltype(work(std::declval<pg::Connection&>())) {
+  using Clock = std::chrono::steady_clock;
+  const auto give_up = Clock::now() + std::chrono::duration<double>(kReconnectSeconds);
+  double backoff = 0.1;
+  for (;;) {
+    try {
+      if (!conn_.Ok()) {
+        throw pg::PgError("PostgreSQL: the connection to " + location_.display + " is down", "",
+                          true);
+      }
+      return work(conn_);
+    } catch (const pg::PgError& e) {
+      if (!e.retryable() || Clock::now() > give_up) throw;
+      // a deadlock or serialization failure: the server rolled back; run it again at once
+      if (!e.connection_lost()) continue;
+      for (;;) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(backoff));
+        backoff = std::min(backoff * 2, 5.0);
+        if (conn_.Reset()) break;
+        if (Clock::now() > give_up) {
+          throw InputError("store " + location_.display + ": lost the PostgreSQL server and " +
+                           "could not reconnect within " +
+                           std::to_string(static_cast<int>(kReconnectSeconds)) + " s: " + e.what());
+        }
+      }
+    }
+  }
+}
 
 }  // namespace metapg

@@ -13,6 +13,7 @@
 #include "metapg/core/check.h"
 #include "metapg/core/error.h"
 #include "metapg/store/damaged_store.h"
+#include "metapg/store/store_rows.h"
 
 namespace metapg {
 namespace {

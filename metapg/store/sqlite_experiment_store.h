@@ -61,6 +61,8 @@ class SqliteExperimentStore final : public ExperimentStore {
                       std::string_view extra_json) override;
   std::optional<Generation> LoadGeneration(int repeat, int generation) override;
   std::optional<int> LastGeneration(int repeat) override;
+  StoreRows ReadAllRows() override;  // sqlite_store_rows.cc
+  void WriteAllRows(const StoreRows& rows) override;
 
  private:
   SqliteExperimentStore(sqlite::Database db, Clock clock);
