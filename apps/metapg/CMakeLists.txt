@@ -19,3 +19,9 @@ if(METAPG_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/damaged_store_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_damaged_store_test PROPERTIES TIMEOUT 300)
 endif()
+if(METAPG_BUILD_TESTS)
+  # a PostgreSQL store with workers of their own, against a server the test starts
+  add_test(NAME metapg_cluster_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_cluster_test PROPERTIES LABELS postgres TIMEOUT 600)
+endif()

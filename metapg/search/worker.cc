@@ -33,6 +33,8 @@ void MaybeInjectFault(const Job& job) {
   const std::string kind = fault;
   if (kind == "segfault") {
     raise(SIGSEGV);
+  } else if (kind == "slow") {
+    std::this_thread::sleep_for(std::chrono::seconds(2));  // then evaluates as usual
   } else if (kind == "hang") {
     for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
   } else if (kind == "alloc") {

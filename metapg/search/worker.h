@@ -12,8 +12,9 @@
 namespace metapg {
 
 // Test-only fault injection, from the environment: METAPG_TEST_FAULT = segfault | hang |
-// alloc makes the worker crash, hang or allocate without bound on any job whose functional
-// hash starts with METAPG_TEST_FAULT_HASH. Never set in normal runs.
+// alloc | slow makes the worker crash, hang, allocate without bound or wait 2 s before
+// evaluating, on any job whose functional hash starts with METAPG_TEST_FAULT_HASH (empty:
+// every job). Never set in normal runs.
 struct WorkerOptions {
   std::string store;  // a path or a postgresql:// URI
   std::string name;   // the lease name; empty: host:pid
