@@ -25,3 +25,6 @@ metapg_bench(loss_bench DEPS metapg_loss TORCH)
 metapg_bench(update_bench DEPS metapg_rl TORCH)
 # NSGA-II: non-dominated sort, crowding, survival and hypervolume at MetaPG's population sizes.
 metapg_bench(moo_bench DEPS metapg_moo)
+# the PostgreSQL store under 64 worker processes: claims/s, peak connections, jobs table size.
+metapg_bench(store_load_bench DEPS metapg_store)
+target_compile_definitions(store_load_bench PRIVATE METAPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

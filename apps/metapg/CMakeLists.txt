@@ -24,4 +24,10 @@ if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_cluster_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_cluster_test PROPERTIES LABELS postgres TIMEOUT 600)
+  # a real single-node Slurm runs scripts/slurm/metapg-workers.sbatch; exit 77 (skipped, with
+  # the reason) where slurmctld or slurmd cannot start
+  add_test(NAME metapg_slurm_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_slurm_test PROPERTIES LABELS "postgres;slurm" TIMEOUT 600
+                       SKIP_RETURN_CODE 77)
 endif()

@@ -104,6 +104,9 @@ wait "$pid_b3"; rc=$?
 [ $rc -eq 0 ] || fail "worker b3 exited $rc on SIGTERM"
 given_back=$(sed -n 's/.*gave job \([0-9]*\) back.*/\1/p' "$tmp/b3.log")
 [ -n "$given_back" ] || fail "worker b3 gave no job back on SIGTERM: $(cat "$tmp/b3.log")"
+# (checked now: the job may meet a later fault of this test)
+back=$(sql "select attempts, coalesce(lease_owner, '') <> 'b3' from chaos.jobs where id = ${given_back:-0}")
+[ "$back" = "0|t" ] || fail "the job given back on SIGTERM was charged an attempt or kept its lease: $back"
 start_worker chaos b5
 
 wait_until 120 holds_a_job chaos b2 || fail "worker b2 never held a job"
@@ -129,11 +132,11 @@ cmp -s "$tmp/chaos/pareto.csv" "$tmp/ref/pareto.csv" || fail "the run through fa
 [ "$(dump "$tmp/chaos.db")" = "$ref" ] || fail "the run through faults stored other evaluations (one lost or repeated)"
 [ "$(sql "select count(*) from chaos.evaluations")" = "$(sql "select count(*) from three.evaluations")" ] \
   || fail "the run through faults holds another number of evaluations"
-[ "$(sql "select attempts from chaos.jobs where id = $given_back")" = 0 ] \
-  || fail "the job given back on SIGTERM was charged an attempt"
 [ -n "$frozen" ] && [ "$(sql "select last_error from chaos.jobs where id = $frozen")" = "lease expired (worker b2)" ] \
   || fail "the frozen worker's job $frozen was not requeued by its lease: $(sql "select state, attempts, last_error from chaos.jobs where id = '$frozen'")"
 [ "$(sql "select count(*) from chaos.jobs where state <> 'done'")" = 0 ] || fail "jobs left undone"
+[ "$(sql "select count(*) from chaos.evaluations where host = '' or isa = ''")" = 0 ] \
+  || fail "evaluations without their host and ISA"
 echo "faults (kill -9 of a worker and of the coordinator, SIGTERM, SIGSTOP past the lease, a server restart): same Pareto set and evaluations"
 
 if [ $failures -eq 0 ]; then echo "cluster_test: all checks passed"; fi

@@ -22,6 +22,9 @@ struct CandidateOptions {
   int threads = 0;                                               // 0: one per core
   EarlyStopOptions early_stop;
   double kappa = 1.0;  // Eq. 3
+  // engine.isa: the highest CPU ISA oneDNN may use (ONEDNN_MAX_CPU_ISA's names, "all" for no
+  // cap), set once per worker process before its first product (tensor/cpu_isa.h)
+  std::string isa = "all";
 };
 
 enum class CandidateStatus { kOk, kEarlyStopped };

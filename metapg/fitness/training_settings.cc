@@ -7,6 +7,7 @@
 
 #include "metapg/core/error.h"
 #include "metapg/env/registry.h"
+#include "metapg/tensor/cpu_isa.h"
 #include "metapg/tensor/precision.h"  // ParsePrecision; support is checked where training starts
 
 namespace metapg {
@@ -194,6 +195,21 @@ std::vector<Setting> BuildSettings() {
         o.train.learner.precision = p;
       },
       [](auto& o) { return ToString(o.train.learner.precision); });
+  add(
+      "engine.isa",
+      "highest CPU ISA of the products (ONEDNN_MAX_CPU_ISA: avx2, avx512_core, ...; all: none), "
+      "the same on every machine of a cluster for bit-identical results",
+      [](auto& o, auto v) {
+        try {
+          CheckCpuIsaName(v);
+        } catch (const InputError&) {
+          Bad("engine.isa", v,
+              "all, sse41, avx, avx2, avx2_vnni, avx512_core, avx512_core_vnni, "
+              "avx512_core_bf16 or avx512_core_amx");
+        }
+        o.isa = std::string(v);
+      },
+      [](auto& o) { return o.isa; });
   add(
       "kappa", "κ of the stability adjustment mean − κ·std (Eq. 3: 1)",
       [](auto& o, auto v) { o.kappa = ParseDouble("kappa", v, 0, 100); },

@@ -21,6 +21,7 @@
 #include "metapg/search/evaluate_job.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/store/experiment_store.h"
+#include "metapg/tensor/cpu_isa.h"
 #include "metapg/tensor/precision.h"
 
 namespace metapg {
@@ -46,11 +47,13 @@ void MaybeInjectFault(const Job& job) {
 std::atomic<bool> stop_signalled{false};
 void OnStopSignal(int) { stop_signalled = true; }
 
-std::string DefaultWorkerName() {
+std::string Hostname() {
   char host[256] = {};
   gethostname(host, sizeof host - 1);
-  return std::string(host) + ":" + std::to_string(getpid());
+  return host;
 }
+
+std::string DefaultWorkerName() { return Hostname() + ":" + std::to_string(getpid()); }
 
 // A worker started before its coordinator waits for the experiment's config.
 void WaitForConfig(ExperimentStore& store, const std::string& name) {
@@ -92,7 +95,11 @@ void RunWorker(const WorkerOptions& options) {
   const ExperimentConfig config = LoadStoredConfig(*store);
   // a machine that cannot run the experiment's precision takes no job (on a cluster, the
   // others do), rather than failing them or changing their numbers
+  // before the first product: a heterogeneous cluster computes with one ISA's kernels
+  PinMaxCpuIsa(config.training.isa);
   RequirePrecisionSupported(config.training.train.learner.precision);
+  const std::string host = Hostname();
+  const std::string isa = EffectiveCpuIsa();
   if (config.workers.memory_limit_mb > 0) {
     const rlim_t bytes = static_cast<rlim_t>(config.workers.memory_limit_mb) << 20;
     const rlimit limit{bytes, bytes};
@@ -157,9 +164,10 @@ void RunWorker(const WorkerOptions& options) {
       const int threads = options.threads > 0  ? options.threads
                           : counts.queued == 0 ? 1 + std::max(0, workers - counts.running)
                                                : 1;
-      const EvaluationRecord record =
-          EvaluateJob(config, *job, store->GraphJson(job->graph_id), threads,
-                      [&](double fraction) { progress = fraction; });
+      EvaluationRecord record = EvaluateJob(config, *job, store->GraphJson(job->graph_id), threads,
+                                            [&](double fraction) { progress = fraction; });
+      record.host = host;
+      record.isa = isa;
       // fenced by the claim: a worker frozen past its lease writes nothing
       store->CompleteClaim(job->id, name, job->claim, record);
     } catch (const std::bad_alloc&) {

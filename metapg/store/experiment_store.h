@@ -42,6 +42,8 @@ struct EvaluationRecord {
   int seeds = 0;
   double seconds = 0;
   std::string result_json;  // per-seed scores, per-config returns, diagnostics
+  std::string host;         // the machine that computed it ("" for the store's own records)
+  std::string isa;          // the CPU ISA oneDNN used there (tensor/cpu_isa.h), e.g. "avx2"
   int64_t id = 0;           // assigned by the store; results are ordered by id
 };
 
@@ -78,8 +80,9 @@ class ExperimentStore {
  public:
   // Seconds; must be comparable across the processes sharing a store.
   using Clock = std::function<double()>;
-  // 2: jobs.progress. Opening a version-1 store upgrades it in place.
-  static constexpr int kSchemaVersion = 2;
+  // 2: jobs.progress; 3: evaluations.host and .isa. Opening a SQLite store of version 1
+  // or 2 upgrades it in place.
+  static constexpr int kSchemaVersion = 3;
 
   // Opens or creates the store at `location`: a postgresql:// or postgres:// URI is a
   // PostgreSQL store (PostgresExperimentStore::Open), anything else a SQLite file

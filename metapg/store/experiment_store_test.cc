@@ -78,6 +78,8 @@ TEST_P(ExperimentStoreTest, EvaluationRoundTripsAndIsOrderedById) {
   full.gen_mean = std::numeric_limits<double>::quiet_NaN();  // stored as NULL
   full.gen_std = std::numeric_limits<double>::infinity();
   full.seconds = 12.5;
+  full.host = "node7";
+  full.isa = "avx512_core";
   for (int expected : {3, 1, 2}) {
     std::optional<Job> job = store_->ClaimJob("w", 60);
     ASSERT_TRUE(job.has_value());
@@ -99,6 +101,8 @@ TEST_P(ExperimentStoreTest, EvaluationRoundTripsAndIsOrderedById) {
   EXPECT_EQ(found->seeds, 3);
   EXPECT_EQ(found->seconds, 12.5);
   EXPECT_EQ(found->result_json, full.result_json);
+  EXPECT_EQ(found->host, "node7");
+  EXPECT_EQ(found->isa, "avx512_core");
   EXPECT_EQ(store_->FindEvaluation(Hash(3), EvaluationPhase::kValidate), std::nullopt);
 
   std::vector<EvaluationRecord> all = store_->AllEvaluations(EvaluationPhase::kTrain);

@@ -38,6 +38,8 @@ CREATE TABLE evaluations(
   seconds REAL,
   result_json TEXT NOT NULL,
   created REAL NOT NULL,
+  host TEXT NOT NULL DEFAULT '',
+  isa TEXT NOT NULL DEFAULT '',
   UNIQUE (functional_hash, phase));
 CREATE TABLE jobs(
   id INTEGER PRIMARY KEY,
@@ -99,7 +101,7 @@ double ColumnReal(const sqlite::Statement& stmt, int column) {
 
 constexpr std::string_view kEvaluationColumns =
     "id, functional_hash, phase, status, reason, perf, gen, perf_mean, perf_std, gen_mean, "
-    "gen_std, seeds, seconds, result_json";
+    "gen_std, seeds, seconds, result_json, host, isa";
 
 EvaluationRecord ReadEvaluation(const sqlite::Statement& stmt, const std::string& path) {
   EvaluationRecord record;
@@ -117,6 +119,8 @@ EvaluationRecord ReadEvaluation(const sqlite::Statement& stmt, const std::string
   record.seeds = static_cast<int>(stmt.ColumnInt(11));
   record.seconds = ColumnReal(stmt, 12);
   record.result_json = stmt.ColumnText(13);
+  record.host = stmt.ColumnText(14);
+  record.isa = stmt.ColumnText(15);
   return record;
 }
 
@@ -288,11 +292,16 @@ void SqliteExperimentStore::CheckTableShapes(sqlite::Database& db) {
     if (stmt.Step()) version = stmt.ColumnText(0);
   }
   // another version is refused by name later; only the shapes this metapg writes are known
-  if (version != "1" && version != std::to_string(kSchemaVersion)) return;
+  if (version != "1" && version != "2" && version != std::to_string(kSchemaVersion)) return;
   sqlite::Database expected = sqlite::Database::Open(":memory:");
   expected.Exec("CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)");
   expected.Exec(kSchema);
-  // version 1 is version 2 without jobs.progress (the upgrade adds it at the end)
+  // version 2 is version 3 without evaluations.host and .isa, version 1 is version 2
+  // without jobs.progress (the upgrades add them at the end)
+  if (version == "1" || version == "2") {
+    expected.Exec("ALTER TABLE evaluations DROP COLUMN isa");
+    expected.Exec("ALTER TABLE evaluations DROP COLUMN host");
+  }
   if (version == "1") expected.Exec("ALTER TABLE jobs DROP COLUMN progress");
   const std::map<std::string, std::string> want = TableShapes(expected);
   const std::map<std::string, std::string> got = TableShapes(db);
@@ -347,6 +356,13 @@ void SqliteExperimentStore::CreateOrCheckSchema() {
     db_.Exec("ALTER TABLE jobs ADD COLUMN progress REAL NOT NULL DEFAULT 0");
     db_.Exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
     found = "2";
+  }
+  if (found == "2") {
+    // version 3 added where each evaluation ran; older ones ran somewhere unrecorded
+    db_.Exec("ALTER TABLE evaluations ADD COLUMN host TEXT NOT NULL DEFAULT ''");
+    db_.Exec("ALTER TABLE evaluations ADD COLUMN isa TEXT NOT NULL DEFAULT ''");
+    db_.Exec("UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+    found = "3";
   }
   if (found != std::to_string(kSchemaVersion)) {
     throw InputError("store " + db_.path() + " has schema version " + found +
@@ -491,8 +507,8 @@ EvaluationCounts SqliteExperimentStore::CountEvaluations(EvaluationPhase phase) 
 void SqliteExperimentStore::InsertEvaluation(const EvaluationRecord& record) {
   db_.Prepare(
          "INSERT INTO evaluations(functional_hash, phase, status, reason, perf, gen, perf_mean, "
-         "perf_std, gen_mean, gen_std, seeds, seconds, result_json, created) "
-         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+         "perf_std, gen_mean, gen_std, seeds, seconds, result_json, created, host, isa) "
+         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
       .Bind(1, record.functional_hash)
       .Bind(2, PhaseName(record.phase))
       .Bind(3, StatusName(record.status))
@@ -507,6 +523,8 @@ void SqliteExperimentStore::InsertEvaluation(const EvaluationRecord& record) {
       .Bind(12, record.seconds)
       .Bind(13, record.result_json)
       .Bind(14, clock_())
+      .Bind(15, record.host)
+      .Bind(16, record.isa)
       .Run();
 }
 

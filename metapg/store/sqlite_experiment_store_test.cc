@@ -65,9 +65,11 @@ TEST(ExperimentStoreOpenTest, AVersionOneStoreIsUpgradedKeepingItsJobs) {
     store->EnqueueJob("00000000000000aa", EvaluationPhase::kTrain, graph);
   }
   {
-    // what a version-1 store looks like: no progress column.
+    // what a version-1 store looks like: no progress column, nor host and isa.
     sqlite::Database db = sqlite::Database::Open(path);
     db.Exec("ALTER TABLE jobs DROP COLUMN progress");
+    db.Exec("ALTER TABLE evaluations DROP COLUMN isa");
+    db.Exec("ALTER TABLE evaluations DROP COLUMN host");
     db.Exec("UPDATE meta SET value = '1' WHERE key = 'schema_version'");
   }
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
@@ -77,6 +79,46 @@ TEST(ExperimentStoreOpenTest, AVersionOneStoreIsUpgradedKeepingItsJobs) {
   ASSERT_TRUE(job.has_value());
   EXPECT_TRUE(store->RenewLease(job->id, "w1", 10, 0.5));
   EXPECT_EQ(Fractions(store->RunningJobProgress()), (std::vector<double>{0.5}));
+}
+
+TEST(ExperimentStoreOpenTest, AVersionTwoStoreIsUpgradedKeepingItsEvaluations) {
+  TempDirForTest dir;
+  const std::string path = dir.File("v2.db");
+  {
+    std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
+    const int64_t graph = store->PutGraph("{}", "00000000000000aa", true, "");
+    store->EnqueueJob("00000000000000aa", EvaluationPhase::kTrain, graph);
+    store->EnqueueJob("00000000000000aa", EvaluationPhase::kValidate, graph);
+    std::optional<Job> job = store->ClaimJob("w1", 10);
+    EvaluationRecord record;
+    record.functional_hash = job->functional_hash;
+    record.perf = 0.5;
+    record.result_json = "{}";
+    ASSERT_TRUE(store->CompleteJob(job->id, "w1", record));
+  }
+  {
+    // what a version-2 store looks like: evaluations without host and isa.
+    sqlite::Database db = sqlite::Database::Open(path);
+    db.Exec("ALTER TABLE evaluations DROP COLUMN isa");
+    db.Exec("ALTER TABLE evaluations DROP COLUMN host");
+    db.Exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  }
+  std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
+  EXPECT_EQ(store->GetMeta("schema_version"), std::to_string(ExperimentStore::kSchemaVersion));
+  std::optional<EvaluationRecord> old =
+      store->FindEvaluation("00000000000000aa", EvaluationPhase::kTrain);
+  ASSERT_TRUE(old.has_value());
+  EXPECT_EQ(old->perf, 0.5);
+  EXPECT_EQ(old->host, "");
+  std::optional<Job> job = store->ClaimJob("w1", 10);
+  EvaluationRecord record;
+  record.functional_hash = job->functional_hash;
+  record.phase = EvaluationPhase::kValidate;
+  record.host = "node1";
+  record.isa = "avx2";
+  record.result_json = "{}";
+  ASSERT_TRUE(store->CompleteJob(job->id, "w1", record));
+  EXPECT_EQ(store->FindEvaluation("00000000000000aa", EvaluationPhase::kValidate)->host, "node1");
 }
 
 TEST(ExperimentStoreOpenTest, NonDatabaseFileIsInputErrorNamingIt) {

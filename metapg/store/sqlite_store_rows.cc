@@ -59,7 +59,8 @@ StoreRows SqliteExperimentStore::ReadAllRows() {
   {
     sqlite::Statement stmt = db_.Prepare(
         "SELECT id, functional_hash, phase, status, reason, perf, gen, perf_mean, perf_std, "
-        "gen_mean, gen_std, seeds, seconds, result_json, created FROM evaluations ORDER BY id");
+        "gen_mean, gen_std, seeds, seconds, result_json, created, host, isa FROM evaluations "
+        "ORDER BY id");
     while (stmt.Step()) {
       StoreRows::Evaluation e;
       EvaluationRecord& r = e.record;
@@ -78,6 +79,8 @@ StoreRows SqliteExperimentStore::ReadAllRows() {
       r.seconds = Real(stmt, 12);
       r.result_json = stmt.ColumnText(13);
       e.created = stmt.ColumnDouble(14);
+      r.host = stmt.ColumnText(15);
+      r.isa = stmt.ColumnText(16);
       rows.evaluations.push_back(std::move(e));
     }
   }
@@ -159,8 +162,9 @@ void SqliteExperimentStore::WriteAllRows(const StoreRows& rows) {
     const EvaluationRecord& r = e.record;
     db_.Prepare(
            "INSERT INTO evaluations(id, functional_hash, phase, status, reason, perf, gen, "
-           "perf_mean, perf_std, gen_mean, gen_std, seeds, seconds, result_json, created) "
-           "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+           "perf_mean, perf_std, gen_mean, gen_std, seeds, seconds, result_json, created, host, "
+           "isa) "
+           "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
         .Bind(1, r.id)
         .Bind(2, r.functional_hash)
         .Bind(3, PhaseName(r.phase))
@@ -176,6 +180,8 @@ void SqliteExperimentStore::WriteAllRows(const StoreRows& rows) {
         .Bind(13, r.seconds)
         .Bind(14, r.result_json)
         .Bind(15, e.created)
+        .Bind(16, r.host)
+        .Bind(17, r.isa)
         .Run();
   }
   for (const StoreRows::Job& j : rows.jobs) {

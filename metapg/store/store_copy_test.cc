@@ -38,6 +38,8 @@ void ExpectSameRows(const StoreRows& a, const StoreRows& b) {
     EXPECT_EQ(x.reason, y.reason) << i;
     EXPECT_EQ(x.seeds, y.seeds) << i;
     EXPECT_EQ(x.result_json, y.result_json) << i;
+    EXPECT_EQ(x.host, y.host) << i;
+    EXPECT_EQ(x.isa, y.isa) << i;
     for (auto [p, q] : {std::pair{x.perf, y.perf},
                         {x.gen, y.gen},
                         {x.perf_mean, y.perf_mean},
@@ -72,6 +74,8 @@ void Fill(ExperimentStore& store, double& now) {
     r.seeds = 3;
     r.seconds = 12.5;
     r.result_json = "{\"seeds\":[" + std::to_string(i) + "]}";
+    r.host = "node" + std::to_string(i);
+    r.isa = "avx2";
     now += 1.5;
     ASSERT_TRUE(store.CompleteJob(job->id, "w", r));
   }
