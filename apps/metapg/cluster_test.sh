@@ -87,6 +87,15 @@ cmp -s "$tmp/three/pareto.csv" "$tmp/ref/pareto.csv" || fail "3 PostgreSQL worke
 "$metapg" show "$uri&experiment=three" | grep -q "<- warm start" || fail "show on a URI printed no table"
 echo "3 workers on PostgreSQL: same Pareto set and evaluations as 1 worker on SQLite"
 
+# a worker refuses, in one line, a store written by another engine
+engine=$(sql "select value from three.meta where key = 'engine'")
+sql "update three.meta set value = 'metapg engine 0, oneDNN 0.0.0' where key = 'engine'"
+err=$("$metapg" worker --store "$uri&experiment=three" --name old 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "a worker on a store of another engine exited $rc, expected 2: $err"
+[ "$(wc -l <<<"$err")" -eq 1 ] && grep -q "written by metapg engine 0" <<<"$err" \
+  || fail "the refusal is not one line naming the store's engine: $err"
+sql "update three.meta set value = '$engine' where key = 'engine'"
+
 # the same run through faults
 slow=slow
 for w in b1 b2 b3; do start_worker chaos $w; done
@@ -98,6 +107,7 @@ kill -9 "$pid_b1"
 start_worker chaos b4
 
 wait_until 120 holds_a_job chaos b3 || fail "worker b3 never held a job"
+held=$(sql "select id || '|' || attempts from chaos.jobs where state = 'running' and lease_owner = 'b3'")
 kill -TERM "$pid_b3"
 wait_until 5 bash -c "! kill -0 $pid_b3 2>/dev/null" || fail "worker b3 did not exit at once on SIGTERM"
 wait "$pid_b3"; rc=$?
@@ -105,8 +115,14 @@ wait "$pid_b3"; rc=$?
 given_back=$(sed -n 's/.*gave job \([0-9]*\) back.*/\1/p' "$tmp/b3.log")
 [ -n "$given_back" ] || fail "worker b3 gave no job back on SIGTERM: $(cat "$tmp/b3.log")"
 # (checked now: the job may meet a later fault of this test)
-back=$(sql "select attempts, coalesce(lease_owner, '') <> 'b3' from chaos.jobs where id = ${given_back:-0}")
-[ "$back" = "0|t" ] || fail "the job given back on SIGTERM was charged an attempt or kept its lease: $back"
+# (the job may have been charged before, by the kill -9 above)
+back=$(sql "select id || '|' || attempts, coalesce(lease_owner, '') <> 'b3' from chaos.jobs where id = ${given_back:-0}")
+if [ "${held%%|*}" = "$given_back" ]; then
+  [ "$back" = "$held|t" ] || fail "the job given back on SIGTERM (id|attempts $held) was charged an attempt or kept its lease: $back"
+else  # b3 moved to its next job between the query and the signal (rare): no attempts to compare
+  echo "note: b3 held job ${held%%|*} when queried, gave back $given_back; checked its lease only"
+  [ "${back##*|}" = t ] || fail "the job given back on SIGTERM kept its lease: $back"
+fi
 start_worker chaos b5
 
 wait_until 120 holds_a_job chaos b2 || fail "worker b2 never held a job"
