@@ -29,7 +29,7 @@ sed -e 's/generations = 2/generations = 4/' -e 's/population = 4/population = 6/
     "$here/testdata/tiny_evolution.toml" >"$tmp/cluster.toml"
 config="$tmp/cluster.toml"
 
-uri=$("$here/../../scripts/pg-test-server" start "$pgdir") || { echo "FAIL: no PostgreSQL server"; exit 1; }
+uri=$("$here/../../scripts/pg-test-server" start "$pgdir" $$) || { echo "FAIL: no PostgreSQL server"; exit 1; }
 sql() { psql "$uri" -tAq -c "$1" 2>/dev/null; }
 
 # evaluations of a SQLite store, without timings: one line per (hash, phase)

@@ -85,7 +85,7 @@ done
 [ $up -eq 1 ] || skip "Slurm did not come up here: $(tail -3 "$tmp/log/slurmctld.log" "$tmp/log/slurmd.log" "$tmp/log/"*.out 2>/dev/null | tr '\n' ' ')"
 echo "Slurm is up: $(sinfo -h -o '%P %D %t %C')"
 
-uri=$("$root/scripts/pg-test-server" start "$pgdir") || fail "no PostgreSQL server"
+uri=$("$root/scripts/pg-test-server" start "$pgdir" $$) || fail "no PostgreSQL server"
 store="$uri&experiment=slurm"
 config="$here/testdata/tiny_evolution.toml"
 "$metapg" evolve "$config" --out "$tmp/ref" --workers 1 >"$tmp/ref.log" 2>&1 || fail "SQLite run failed"

@@ -7,6 +7,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
@@ -22,7 +23,8 @@ class PostgresServerForTest {
     std::string pattern = (std::filesystem::temp_directory_path() / "metapg_pg_XXXXXX");
     METAPG_CHECK(mkdtemp(pattern.data()) != nullptr) << "mkdtemp " << pattern;
     dir_ = pattern;
-    uri_ = Run("start");
+    // stopped by the script too if this process is killed before its destructor runs
+    uri_ = Run("start", " " + std::to_string(getpid()));
     METAPG_CHECK(uri_.starts_with("postgresql://")) << "pg-test-server start printed " << uri_;
   }
   PostgresServerForTest(const PostgresServerForTest&) = delete;
@@ -44,8 +46,8 @@ class PostgresServerForTest {
 
  private:
   static std::string Script() { return std::string(METAPG_SOURCE_DIR) + "/scripts/pg-test-server"; }
-  std::string Run(const std::string& command) {
-    const std::string line = Script() + " " + command + " " + dir_;
+  std::string Run(const std::string& command, const std::string& extra = "") {
+    const std::string line = Script() + " " + command + " " + dir_ + extra;
     FILE* out = popen(line.c_str(), "r");
     METAPG_CHECK(out != nullptr) << "popen " << line;
     std::string text;
