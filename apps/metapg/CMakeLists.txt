@@ -1,5 +1,5 @@
 add_executable(metapg main.cc env_command.cc graph_command.cc train_command.cc
-  evolve_command.cc report_command.cc)
+  evolve_command.cc report_command.cc store_command.cc)
 target_include_directories(metapg PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(metapg PRIVATE metapg_core metapg_graph metapg_loss metapg_env metapg_fitness metapg_search metapg_export
   metapg_report CLI11::CLI11)
@@ -21,4 +21,16 @@ if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_damaged_store_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/damaged_store_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_damaged_store_test PROPERTIES TIMEOUT 300)
+endif()
+if(METAPG_BUILD_TESTS)
+  # a PostgreSQL store with workers of their own, against a server the test starts
+  add_test(NAME metapg_cluster_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_cluster_test PROPERTIES LABELS postgres TIMEOUT 600)
+  # a real single-node Slurm runs scripts/slurm/metapg-workers.sbatch; exit 77 (skipped, with
+  # the reason) where slurmctld or slurmd cannot start
+  add_test(NAME metapg_slurm_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_slurm_test PROPERTIES LABELS "postgres;slurm" TIMEOUT 600
+                       SKIP_RETURN_CODE 77)
 endif()

@@ -14,6 +14,7 @@ void AddGraphCommand(CLI::App& app);
 void AddEnvCommand(CLI::App& app);
 void AddTrainCommand(CLI::App& app);
 void AddEvolveCommands(CLI::App& app);  // evolve, show, worker
+void AddStoreCommand(CLI::App& app);    // store copy
 void AddReportCommand(CLI::App& app);
 
 // Where `metapg report DIR` and `metapg evolve` write the report: DIR/report.html.

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   metapg::cli::AddTrainCommand(app);
   metapg::cli::AddEvolveCommands(app);
   metapg::cli::AddReportCommand(app);
+  metapg::cli::AddStoreCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
