@@ -12,5 +12,7 @@ void AddGraphCommand(CLI::App& app);
 void AddEnvCommand(CLI::App& app);
 void AddTrainCommand(CLI::App& app);
 void AddEvolveCommands(CLI::App& app);  // evolve, show, worker
+void AddTuneCommand(CLI::App& app);
+void AddTransferCommand(CLI::App& app);
 
 }  // namespace metapg::cli

@@ -17,7 +17,9 @@
 #include "metapg/search/evolution.h"
 #include "metapg/search/interrupt.h"
 #include "metapg/search/results_output.h"
+#include "metapg/search/run_tables.h"
 #include "metapg/search/stored_data.h"
+#include "metapg/search/tune_output.h"
 #include "metapg/search/worker.h"
 #include "metapg/search/worker_pool.h"
 #include "metapg/store/experiment_store.h"
@@ -187,11 +189,41 @@ void Evolve(const EvolveArgs& args) {
               out.c_str());
 }
 
-void Show(const std::string& dir, bool all) {
+struct ShowArgs {
+  std::string dir;
+  bool all = false;
+  bool tables = false;
+  std::string tune_dir;  // with --tables: a tune of SAC for the "SAC HPT" rows
+  std::string csv;       // with --tables: also write the table as CSV here
+};
+
+void Show(const ShowArgs& args) {
+  const std::string& dir = args.dir;
   const fs::path store_path = fs::path(dir) / kStoreFile;
   if (!fs::exists(store_path)) throw InputError(store_path.string() + ": no experiment here");
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
+  if (IsTuneStore(*store)) {  // a tune's directory: its whole table
+    const StoredTune tune = ReadTuneDir(dir);
+    std::printf("%s: tune of %s on %s\n%s\n%s", dir.c_str(), tune.spec.algorithm.c_str(),
+                tune.config.env.c_str(), FormatTuneTable(tune.result).c_str(),
+                FormatTuneSummary(tune.result).c_str());
+    return;
+  }
   const ExperimentConfig config = LoadStoredConfig(*store);
+  if (args.tables) {
+    InProcessRunner unused(config);
+    const std::vector<ParetoEntry> results = Evolution(config, *store, unused).Results();
+    if (results.empty()) throw InputError(dir + ": meta-validation has not run yet");
+    std::optional<StoredTune> sac;
+    if (!args.tune_dir.empty()) sac = ReadTuneDir(args.tune_dir);
+    std::printf("%s", RunComparisonMarkdown(config, results, sac).c_str());
+    if (!args.csv.empty()) {
+      std::ofstream(args.csv) << ScoreTableCsv(RunComparisonRows(results, sac));
+      std::printf("\nwrote %s\n", args.csv.c_str());
+    }
+    return;
+  }
+  const bool all = args.all;
   const JobCounts jobs = store->CountJobs();
   std::printf("%s: evaluations done %d, running %d, queued %d, failed %d\n", dir.c_str(), jobs.done,
               jobs.running, jobs.queued, jobs.failed);
@@ -219,13 +251,19 @@ void AddEvolveCommands(CLI::App& app) {
   evolve->add_flag("--resume", args->resume, "continue the experiment stored in --out");
   evolve->callback([args] { Evolve(*args); });
 
-  auto show_args = std::make_shared<std::pair<std::string, bool>>("", false);
-  CLI::App* show = app.add_subcommand("show", "print the Pareto table of an experiment");
-  show->add_option("dir", show_args->first, "the experiment's output directory")->required();
-  show->add_flag("--all", show_args->second,
+  auto show_args = std::make_shared<ShowArgs>();
+  CLI::App* show =
+      app.add_subcommand("show", "print the Pareto table of an experiment (or a tune's table)");
+  show->add_option("dir", show_args->dir, "the experiment's output directory")->required();
+  show->add_flag("--all", show_args->all,
                  "every meta-validated algorithm, not only the front, the warm start and the "
                  "next few");
-  show->callback([show_args] { Show(show_args->first, show_args->second); });
+  show->add_flag("--tables", show_args->tables,
+                 "the paper's Table 1/4-6 layout: Pareto set, warm start (and tuned SAC)");
+  show->add_option("--tune", show_args->tune_dir,
+                   "with --tables: a `metapg tune` directory of SAC for the SAC HPT rows");
+  show->add_option("--csv", show_args->csv, "with --tables: also write the table as CSV here");
+  show->callback([show_args] { Show(*show_args); });
 
   auto worker_args = std::make_shared<std::pair<std::string, std::string>>();
   CLI::App* worker = app.add_subcommand("worker", "a worker process (started by evolve)");

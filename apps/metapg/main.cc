@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   metapg::cli::AddEnvCommand(app);
   metapg::cli::AddTrainCommand(app);
   metapg::cli::AddEvolveCommands(app);
+  metapg::cli::AddTuneCommand(app);
+  metapg::cli::AddTransferCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,7 @@
 #include "metapg/core/rng.h"
 #include "metapg/fitness/result_json.h"
 #include "metapg/graph/graph_file.h"
+#include "metapg/search/tune_trial.h"
 
 namespace metapg {
 
@@ -71,6 +72,16 @@ EvaluationRecord EvaluateJob(const ExperimentConfig& config, const Job& job,
   // the record describes the experiment, not how many threads happened to run it
   options.threads = 1;
   return RecordOf(result, options, job.functional_hash, job.phase);
+}
+
+EvaluationRecord EvaluateStoredJob(ExperimentStore& store, const ExperimentConfig& config,
+                                   const Job& job, int threads,
+                                   const std::function<void(double)>& on_progress) {
+  const std::string payload = store.GraphJson(job.graph_id);
+  if (store.GetMeta(kExperimentKindKey) == std::optional<std::string>(kTuneKind)) {
+    return EvaluateTrial(config, job, payload, threads, on_progress);
+  }
+  return EvaluateJob(config, job, payload, threads, on_progress);
 }
 
 }  // namespace metapg

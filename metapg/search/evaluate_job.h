@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 
 #include "metapg/config/experiment_config.h"
 #include "metapg/fitness/candidate.h"
@@ -29,5 +30,16 @@ EvaluationRecord RecordOf(const CandidateResult& result, const CandidateOptions&
 EvaluationRecord EvaluateJob(const ExperimentConfig& config, const Job& job,
                              const std::string& graph_json, int threads = 1,
                              const std::function<void(double)>& on_progress = nullptr);
+
+// The experiment kind, in the store's meta under kExperimentKindKey: none (or "evolution") for
+// `metapg evolve`, where a job's payload is a graph; kTuneKind for `metapg tune`, where it is
+// a trial (tune_trial.h). Workers evaluate any job through EvaluateStoredJob.
+inline constexpr std::string_view kExperimentKindKey = "kind";
+inline constexpr std::string_view kTuneKind = "tune";
+
+// Reads the job's payload from the store and evaluates it as the experiment kind says.
+EvaluationRecord EvaluateStoredJob(ExperimentStore& store, const ExperimentConfig& config,
+                                   const Job& job, int threads = 1,
+                                   const std::function<void(double)>& on_progress = nullptr);
 
 }  // namespace metapg

@@ -11,7 +11,7 @@ bool RunOneJob(const ExperimentConfig& config, ExperimentStore& store, const std
   std::optional<Job> job = store.ClaimJob(worker, config.workers.lease_seconds);
   if (!job) return false;
   try {
-    const EvaluationRecord record = EvaluateJob(config, *job, store.GraphJson(job->graph_id));
+    const EvaluationRecord record = EvaluateStoredJob(store, config, *job);
     store.CompleteJob(job->id, worker, record);
   } catch (const std::exception& e) {
     store.FailJob(job->id, worker, std::string("evaluation failed: ") + e.what(),

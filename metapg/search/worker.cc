@@ -86,9 +86,8 @@ void RunWorker(const std::string& store_path, const std::string& name) {
       // warm start alone in generation 0, the tail of a generation); results do not change
       const JobCounts counts = store->CountJobs();
       const int threads = counts.queued == 0 ? 1 + std::max(0, workers - counts.running) : 1;
-      const EvaluationRecord record =
-          EvaluateJob(config, *job, store->GraphJson(job->graph_id), threads,
-                      [&](double fraction) { progress = fraction; });
+      const EvaluationRecord record = EvaluateStoredJob(
+          *store, config, *job, threads, [&](double fraction) { progress = fraction; });
       store->CompleteJob(job->id, name, record);
     } catch (const std::bad_alloc&) {
       store->FailJob(

@@ -1,0 +1,117 @@
+#include "metapg/search/comparison_table.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace metapg {
+namespace {
+
+// The store keeps the population standard deviation (Eq. 3); the s.e.m. uses the sample one.
+double Sem(double population_std, int seeds) {
+  return seeds > 1 ? population_std / std::sqrt(static_cast<double>(seeds - 1)) : 0.0;
+}
+
+std::string Cell(const std::optional<EvaluationRecord>& record, bool gen) {
+  if (!record) return "not run";
+  return FormatMeanSem(gen ? GenMeanSem(*record) : PerfMeanSem(*record));
+}
+
+std::string CsvNumber(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6f", value);
+  return buffer;
+}
+
+// mean,sem,mean,sem for perf and gen; empty fields when not run.
+std::string CsvCells(const std::optional<EvaluationRecord>& record) {
+  if (!record) return ",,,";
+  const MeanSem p = PerfMeanSem(*record), g = GenMeanSem(*record);
+  return CsvNumber(p.mean) + "," + CsvNumber(p.sem) + "," + CsvNumber(g.mean) + "," +
+         CsvNumber(g.sem);
+}
+
+std::string CsvQuoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+nlohmann::json ScoresJson(const std::optional<EvaluationRecord>& record,
+                          const std::string& settings) {
+  if (!record) return nullptr;
+  const MeanSem p = PerfMeanSem(*record), g = GenMeanSem(*record);
+  return {{"settings", settings},
+          {"f_perf", {{"mean", p.mean}, {"sem", p.sem}}},
+          {"f_gen", {{"mean", g.mean}, {"sem", g.sem}}},
+          {"seeds", record->seeds},
+          {"status", StatusName(record->status)}};
+}
+
+}  // namespace
+
+MeanSem PerfMeanSem(const EvaluationRecord& r) { return {r.perf_mean, Sem(r.perf_std, r.seeds)}; }
+MeanSem GenMeanSem(const EvaluationRecord& r) { return {r.gen_mean, Sem(r.gen_std, r.seeds)}; }
+
+std::string FormatMeanSem(const MeanSem& value) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.3f ± %.3f", value.mean, value.sem);
+  return buffer;
+}
+
+std::string ScoreTableMarkdown(const std::string& title, const std::vector<ScoreRow>& rows) {
+  std::string out = title + "\n\n| algorithm | f_perf | f_gen |\n|---|---|---|\n";
+  for (const ScoreRow& row : rows) {
+    out += "| " + row.label + " | " + Cell(row.validation, false) + " | " +
+           Cell(row.validation, true) + " |\n";
+  }
+  return out;
+}
+
+std::string ScoreTableCsv(const std::vector<ScoreRow>& rows) {
+  std::string out = "algorithm,f_perf_mean,f_perf_sem,f_gen_mean,f_gen_sem\n";
+  for (const ScoreRow& row : rows)
+    out += CsvQuoted(row.label) + "," + CsvCells(row.validation) + "\n";
+  return out;
+}
+
+std::string TransferTableMarkdown(const std::string& env, const std::vector<TransferRow>& rows) {
+  std::string out = "Evaluation and tuning environment: " + env +
+                    "\n\n| algorithm | best performance: f_perf | f_gen | best "
+                    "generalizability: f_perf | f_gen |\n|---|---|---|---|---|\n";
+  for (const TransferRow& row : rows) {
+    out += "| " + row.label + " | " + Cell(row.best_perf, false) + " | " +
+           Cell(row.best_perf, true) + " | " + Cell(row.best_gen, false) + " | " +
+           Cell(row.best_gen, true) + " |\n";
+  }
+  out += "\nConfigurations:\n\n";
+  for (const TransferRow& row : rows) {
+    out += "- " + row.label + ": best performance `" + row.best_perf_settings +
+           "`; best generalizability `" + row.best_gen_settings + "`\n";
+  }
+  return out;
+}
+
+std::string TransferTableCsv(const std::string& env, const std::vector<TransferRow>& rows) {
+  std::string out =
+      "env,algorithm,perf_config_f_perf_mean,perf_config_f_perf_sem,perf_config_f_gen_mean,"
+      "perf_config_f_gen_sem,gen_config_f_perf_mean,gen_config_f_perf_sem,gen_config_f_gen_mean,"
+      "gen_config_f_gen_sem,perf_config,gen_config\n";
+  for (const TransferRow& row : rows) {
+    out += CsvQuoted(env) + "," + CsvQuoted(row.label) + "," + CsvCells(row.best_perf) + "," +
+           CsvCells(row.best_gen) + "," + CsvQuoted(row.best_perf_settings) + "," +
+           CsvQuoted(row.best_gen_settings) + "\n";
+  }
+  return out;
+}
+
+nlohmann::json TransferTableJson(const std::string& env, const std::vector<TransferRow>& rows) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const TransferRow& row : rows) {
+    list.push_back({{"algorithm", row.label},
+                    {"best_performance", ScoresJson(row.best_perf, row.best_perf_settings)},
+                    {"best_generalizability", ScoresJson(row.best_gen, row.best_gen_settings)}});
+  }
+  return {{"env", env}, {"rows", list}};
+}
+
+}  // namespace metapg

@@ -1,0 +1,28 @@
+#pragma once
+
+// The paper's Table 1/4-6 for one evolution run (`metapg show DIR --tables`): every
+// Pareto-optimal algorithm (by validation f_perf, the best performer and best generalizer
+// named), the warm start, and, when a tune of SAC is given, its best-performance and
+// best-generalizability configurations; f_perf and f_gen as mean ± s.e.m. over the
+// validation seeds.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "metapg/search/comparison_table.h"
+#include "metapg/search/evolution.h"
+#include "metapg/search/tune_output.h"
+
+namespace metapg {
+
+std::vector<ScoreRow> RunComparisonRows(const std::vector<ParetoEntry>& entries,
+                                        const std::optional<StoredTune>& tuned_sac);
+
+// Markdown with a title naming the environment, and a note when the tune's validation seeds
+// or experiment seed differ from the run's (its numbers then do not compare like for like).
+std::string RunComparisonMarkdown(const ExperimentConfig& run_config,
+                                  const std::vector<ParetoEntry>& entries,
+                                  const std::optional<StoredTune>& tuned_sac);
+
+}  // namespace metapg

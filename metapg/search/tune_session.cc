@@ -1,0 +1,155 @@
+#include "metapg/search/tune_session.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "metapg/core/error.h"
+#include "metapg/fitness/training_settings.h"
+#include "metapg/search/evaluate_job.h"
+#include "metapg/search/interrupt.h"
+#include "metapg/search/stored_data.h"
+#include "metapg/search/tune_output.h"
+#include "metapg/search/worker_pool.h"
+#include "metapg/tensor/precision.h"
+
+namespace metapg {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A status line: live on a terminal, at most every 10 s (or on a new stage) in a log.
+class TuneStatus {
+ public:
+  explicit TuneStatus(bool enabled) : enabled_(enabled), tty_(isatty(STDOUT_FILENO)) {}
+  ~TuneStatus() {
+    if (enabled_ && tty_) std::printf("\n");
+  }
+  void operator()(const TuneProgress& p) {
+    if (!enabled_) return;
+    char line[256];
+    const std::string stage =
+        p.stage == "rung" ? "rung " + std::to_string(p.rung + 1) + "/" + std::to_string(p.rungs)
+                          : p.stage;
+    std::snprintf(line, sizeof line,
+                  "[%s] %d trials  done %d, running %d, queued %d, failed %d  elapsed %ds",
+                  stage.c_str(), p.trials, p.jobs.done, p.jobs.running, p.jobs.queued,
+                  p.jobs.failed, static_cast<int>(p.elapsed_seconds));
+    if (tty_) {
+      std::printf("\r\033[K%s", line);
+    } else if (stage != last_stage_ || p.elapsed_seconds - last_print_ >= 10) {
+      std::printf("%s\n", line);
+      last_print_ = p.elapsed_seconds;
+    }
+    last_stage_ = stage;
+    std::fflush(stdout);
+  }
+
+ private:
+  bool enabled_, tty_;
+  std::string last_stage_;
+  double last_print_ = -1e9;
+};
+
+}  // namespace
+
+ExperimentConfig TuneBaseConfig(const TuneBaseArgs& args) {
+  if (!args.config_path.empty() && !args.env.empty()) {
+    throw InputError("give --config FILE or --env NAME, not both (the file names its env)");
+  }
+  ExperimentConfig config;
+  if (!args.config_path.empty()) {
+    config = LoadExperimentConfig(args.config_path);
+  } else {
+    if (args.env.empty()) throw InputError("give --config FILE or --env NAME");
+    config = ParseExperimentConfig(
+        "[experiment]\nenv = \"" + args.env + "\"\npreset = \"" + args.preset + "\"\n",
+        "--env " + args.env + " --preset " + args.preset);
+  }
+  for (const std::string& set : args.sets) {
+    const size_t eq = set.find('=');
+    if (eq == std::string::npos) throw InputError("--set " + set + ": expected KEY=VALUE");
+    ApplySetting(config.training, set.substr(0, eq), set.substr(eq + 1));
+  }
+  if (args.config_path.empty()) {
+    config.evolution.validation_seeds.clear();
+    for (size_t i = 0; i < config.training.seeds.size(); ++i) {
+      config.evolution.validation_seeds.push_back(1000 + i);
+    }
+  }
+  if (args.workers >= 0) config.workers.count = args.workers;
+  // the checks across fields (validation seeds disjoint from the training seeds, ...)
+  const std::string source = config.source.empty() ? "the tune's settings" : config.source;
+  config = ParseExperimentConfig(ResolvedConfigToml(config), source);
+  return config;
+}
+
+std::string TuneDifferences(const TuneSpec& stored_spec, const ExperimentConfig& stored,
+                            const TuneSpec& spec, const ExperimentConfig& given) {
+  std::string out;
+  for (const std::string& d : ConfigDifferences(stored, given)) {
+    if (d.rfind("workers.", 0) != 0) out += "\n  " + d;  // workers do not change results
+  }
+  if (stored_spec.graph_hash != spec.graph_hash) {
+    out += "\n  algorithm: " + stored_spec.algorithm + " (" + stored_spec.graph_hash + ") -> " +
+           spec.algorithm + " (" + spec.graph_hash + ")";
+  }
+  if (!(stored_spec.space == spec.space)) {
+    out += "\n  search space: " + TuneSpaceToJson(stored_spec.space).dump() + " -> " +
+           TuneSpaceToJson(spec.space).dump();
+  }
+  return out;
+}
+
+TuneResult RunTuneSession(const std::string& dir, const TuneSpec& spec,
+                          const ExperimentConfig& config, const TuneSessionOptions& options) {
+  const fs::path store_path = fs::path(dir) / "experiment.db";
+  const bool exists = fs::exists(store_path);
+  if (exists && !options.resume) {
+    throw InputError(dir +
+                     ": already holds an experiment; pass --resume to continue it, or "
+                     "choose another --out");
+  }
+  RequirePrecisionSupported(config.training.train.learner.precision);
+  fs::create_directories(dir);
+  std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
+  if (exists && store->GetMeta("config")) {
+    if (!IsTuneStore(*store)) throw InputError(dir + ": holds an evolution run, not a tune");
+    const std::string differences =
+        TuneDifferences(LoadStoredTuneSpec(*store), LoadStoredConfig(*store), spec, config);
+    if (!differences.empty()) {
+      throw InputError("refusing to resume " + dir + " with a different tune:" + differences);
+    }
+  } else {
+    store->SetMeta(kTuneSpecKey, TuneSpecToJson(spec).dump());
+    store->SetMeta(kExperimentKindKey, kTuneKind);
+    store->SetMeta("config_hash", ConfigHash(config));
+  }
+  // the workers read the config (their settings included) from the store
+  store->SetMeta("config", ResolvedConfigToml(config));
+  std::ofstream(fs::path(dir) / "config.toml") << ResolvedConfigToml(config);
+  if (const int requeued = store->RequeueRunningJobs(); requeued > 0 && options.print_status) {
+    std::printf("requeued %d trial(s) left running by the previous coordinator\n", requeued);
+  }
+  const InterruptHandler interrupts;
+  WorkerPool pool(config, CurrentExecutable(), store_path.string(),
+                  [] { return InterruptHandler::Requested(); });
+  if (options.print_status) {
+    std::printf("%s %s on %s (%s): %zu configurations, %zu rung(s), %d worker processes -> %s\n",
+                exists ? "resuming tune of" : "tuning", spec.algorithm.c_str(), config.env.c_str(),
+                config.preset.c_str(), CountConfigurations(spec.space),
+                spec.space.halving.rungs.size() + 1, pool.size(), dir.c_str());
+  }
+  TuneResult result;
+  {
+    TuneStatus status(options.print_status);
+    Tune tune(spec, config, *store, &pool, [&](const TuneProgress& p) { status(p); });
+    result = tune.Run();
+  }
+  WriteTuneResults(dir, result, spec, config);
+  return result;
+}
+
+}  // namespace metapg
