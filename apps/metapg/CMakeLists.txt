@@ -19,3 +19,8 @@ if(METAPG_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/damaged_store_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_damaged_store_test PROPERTIES TIMEOUT 300)
 endif()
+if(METAPG_BUILD_TESTS)
+  add_test(NAME metapg_tune_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_tune_test PROPERTIES TIMEOUT 600)
+endif()
