@@ -1,5 +1,6 @@
 add_executable(metapg main.cc env_command.cc graph_command.cc train_command.cc
-  evolve_command.cc tune_command.cc transfer_command.cc)
+  evolve_command.cc tune_command.cc transfer_command.cc
+  halving_command.cc)
 target_include_directories(metapg PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(metapg PRIVATE metapg_core metapg_graph metapg_loss metapg_env metapg_fitness metapg_search CLI11::CLI11)
 

@@ -14,5 +14,6 @@ void AddTrainCommand(CLI::App& app);
 void AddEvolveCommands(CLI::App& app);  // evolve, show, worker
 void AddTuneCommand(CLI::App& app);
 void AddTransferCommand(CLI::App& app);
+void AddHalvingCommand(CLI::App& app);
 
 }  // namespace metapg::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   metapg::cli::AddEvolveCommands(app);
   metapg::cli::AddTuneCommand(app);
   metapg::cli::AddTransferCommand(app);
+  metapg::cli::AddHalvingCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -101,6 +101,20 @@ short=$(count "$tmp/halving" "select count(*) from graphs where json like '%\"ep
 full=$(count "$tmp/halving" "select count(*) from evaluations where phase='train'")
 [ "$full" -gt 6 ] && [ "$full" -le 12 ] || fail "$full training trials with halving"
 
+# halving schedules against the full grid: only the short rung trains, the cost is counted whole
+sed 's/keep = 0.02/keep = 0.1/' "$here/testdata/table7_halving.toml" >"$tmp/keep10.toml"
+"$metapg" halving "$tmp/two" --space "$here/testdata/table7_halving.toml" --space "$tmp/keep10.toml" \
+  --out "$tmp/study" --workers 2 >"$tmp/study.log" 2>&1 || fail "halving exited $?: $(tail -5 "$tmp/study.log")"
+[ "$(grep -c '^| 2 ep x 1 seed(s), keep ' "$tmp/study/halving.md")" = 2 ] || fail "no halving rows"
+grep -q "^Same best performer in [0-2] of 2 schedules" "$tmp/study/halving.md" || fail "no halving summary"
+[ "$(count "$tmp/study" "select count(*) from evaluations where phase='train'")" = 648 ] \
+  || fail "the study trained more than the 324 short trials"
+python3 -c "
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert all(0 < float(r['seed_episodes_fraction']) < 1 for r in rows), rows" "$tmp/study/halving.csv" \
+  || fail "halving costs are not a fraction of the grid's"
+
 # bad input: one line naming the file, line and field; nothing left behind
 printf '[grid]\n"learner.bach" = [32]\n' >"$tmp/typo.toml"
 err=$("$metapg" tune --config "$config" --space "$tmp/typo.toml" --out "$tmp/typo" 2>&1); rc=$?
