@@ -118,6 +118,9 @@ void RunHalving(const HalvingArgs& args) {
                   static_cast<long long>(r.seed_episodes), fe, fs_, *r.best_perf, sp, pr,
                   *r.best_gen, sg, gr);
     csv += line;
+    // a partial table after each schedule, so a long study shows its results as they come
+    std::ofstream(fs::path(args.out) / "halving.md") << md;
+    std::ofstream(fs::path(args.out) / "halving.csv") << csv;
   }
   char tail[512];
   std::snprintf(tail, sizeof tail,

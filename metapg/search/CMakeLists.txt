@@ -8,4 +8,5 @@ metapg_test(metapg_search_test SOURCES mutation_test.cc evolution_test.cc result
   evolution_eta_test.cc random_graph_check_test.cc
   DEPS metapg_search)
 metapg_test(metapg_tune_test SOURCES tune_space_test.cc tune_ranking_test.cc tune_test.cc
+  comparison_table_test.cc
   DEPS metapg_search)
