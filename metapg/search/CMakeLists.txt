@@ -10,3 +10,7 @@ metapg_test(metapg_search_test SOURCES mutation_test.cc evolution_test.cc result
 metapg_test(metapg_tune_test SOURCES tune_space_test.cc tune_ranking_test.cc tune_test.cc
   comparison_table_test.cc
   DEPS metapg_search)
+if(TARGET metapg_tune_test)
+  # the reproduction's config and space files are read from the source tree
+  target_compile_definitions(metapg_tune_test PRIVATE METAPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

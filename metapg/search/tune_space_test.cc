@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "metapg/config/experiment_config.h"
 #include "metapg/core/error.h"
 #include "metapg/fitness/training_settings.h"
 
@@ -107,6 +108,32 @@ TEST(TuneSpaceTest, BadFilesNameTheFileLineAndField) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/space.toml: cannot read", 0), 0u);
+  }
+}
+
+}  // namespace
+}  // namespace metapg
+
+namespace metapg {
+namespace {
+
+// The reproduction's files (docs/REPRODUCTION.md) stay valid as the code changes.
+TEST(TuneSpaceTest, TheReproductionFilesParse) {
+  const std::string root = METAPG_SOURCE_DIR;
+  const ExperimentConfig pendulum = LoadExperimentConfig(root + "/configs/repro/pendulum.toml");
+  for (const char* schedule : {"10ep_keep1-27", "10ep_keep1-9", "10ep_keep1-3", "20ep_keep1-27",
+                               "20ep_keep1-9", "20ep_keep1-3"}) {
+    const TuneSpace space =
+        LoadTuneSpace(root + "/configs/repro/halving/" + schedule + ".toml", pendulum.training);
+    EXPECT_EQ(space.axes, Table7Space().axes) << schedule;
+    EXPECT_TRUE(space.halving.enabled()) << schedule;
+  }
+  for (const char* env : {"cartpole", "walker"}) {
+    const ExperimentConfig target =
+        LoadExperimentConfig(root + "/configs/repro/" + std::string(env) + ".toml");
+    EXPECT_EQ(CountConfigurations(
+                  LoadTuneSpace(root + "/configs/repro/transfer_space.toml", target.training)),
+              6u);
   }
 }
 
