@@ -1,11 +1,14 @@
 // metapg transfer: the best performer and best generalizer of finished evolution runs, each
 // tuned on a target environment beside tuned SAC (App. G.8), in the layout of Tables 8-10.
 
+#include <toml++/toml.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
@@ -25,6 +28,7 @@ struct TransferArgs {
   std::string space_path;
   std::string out;
   bool no_sac = false;
+  std::string plan;  // a TOML file listing runs and targets, instead of the above
 };
 
 struct Entry {
@@ -33,8 +37,7 @@ struct Entry {
   Algorithm algorithm;
 };
 
-void RunTransfer(const TransferArgs& args) {
-  if (args.out.empty()) throw InputError("transfer: give --out DIR");
+void RunOneTarget(const TransferArgs& args) {
   const ExperimentConfig config = TuneBaseConfig(args.base);
   const TuneSpace space =
       args.space_path.empty() ? Table7Space() : LoadTuneSpace(args.space_path, config.training);
@@ -88,6 +91,96 @@ void RunTransfer(const TransferArgs& args) {
               args.out.c_str());
 }
 
+[[noreturn]] void PlanError(const std::string& file, const toml::source_region& at,
+                            const std::string& field, const std::string& message) {
+  std::string where = file;
+  if (at.begin.line > 0) {
+    where += ":" + std::to_string(at.begin.line) + ":" + std::to_string(at.begin.column);
+  }
+  throw InputError(where + ": " + field + ": " + message);
+}
+
+std::string PlanString(const std::string& file, const toml::table& table, const std::string& field,
+                       const std::string& key) {
+  const toml::node* node = table.get(key);
+  if (!node) return "";
+  const std::optional<std::string> value = node->value<std::string>();
+  if (!value) PlanError(file, node->source(), field + "." + key, "expected a string");
+  return *value;
+}
+
+// A plan: runs = [...], sac = true|false, then [[target]] tables with config (or env and
+// preset), optional space and name; each target is tuned in DIR/<name> (default: its env).
+void RunPlan(const TransferArgs& args) {
+  toml::table root;
+  try {
+    root = toml::parse_file(args.plan);
+  } catch (const toml::parse_error& e) {
+    PlanError(args.plan, e.source(), "plan", "TOML syntax error: " + std::string(e.description()));
+  }
+  std::vector<std::string> runs;
+  bool sac = true;
+  const toml::array* targets = nullptr;
+  for (const auto& [key, node] : root) {
+    if (key == "runs") {
+      const toml::array* list = node.as_array();
+      if (!list) PlanError(args.plan, node.source(), "runs", "expected an array of directories");
+      for (const toml::node& run : *list) {
+        const std::optional<std::string> dir = run.value<std::string>();
+        if (!dir) PlanError(args.plan, run.source(), "runs", "expected a directory (a string)");
+        runs.push_back(*dir);
+      }
+    } else if (key == "sac") {
+      const std::optional<bool> value = node.value<bool>();
+      if (!value) PlanError(args.plan, node.source(), "sac", "expected true or false");
+      sac = *value;
+    } else if (key == "target") {
+      targets = node.as_array();
+      if (!targets) PlanError(args.plan, node.source(), "target", "expected [[target]] tables");
+    } else {
+      PlanError(args.plan, key.source(), std::string(key.str()),
+                "unknown key; expected runs, sac or [[target]]");
+    }
+  }
+  if (!targets || targets->empty()) {
+    PlanError(args.plan, {}, "target", "missing; expected at least one [[target]]");
+  }
+  for (size_t i = 0; i < targets->size(); ++i) {
+    const std::string field = "target[" + std::to_string(i) + "]";
+    const toml::table* table = (*targets)[i].as_table();
+    if (!table) PlanError(args.plan, (*targets)[i].source(), field, "expected a table");
+    for (const auto& [key, node] : *table) {
+      if (key != "config" && key != "env" && key != "preset" && key != "space" && key != "name") {
+        PlanError(args.plan, key.source(), field + "." + std::string(key.str()),
+                  "unknown key; expected config, env, preset, space or name");
+      }
+    }
+    TransferArgs one = args;
+    one.runs = runs;
+    one.no_sac = args.no_sac || !sac;
+    one.base.config_path = PlanString(args.plan, *table, field, "config");
+    one.base.env = PlanString(args.plan, *table, field, "env");
+    if (const std::string preset = PlanString(args.plan, *table, field, "preset");
+        !preset.empty()) {
+      one.base.preset = preset;
+    }
+    one.space_path = PlanString(args.plan, *table, field, "space");
+    std::string name = PlanString(args.plan, *table, field, "name");
+    if (name.empty()) name = TuneBaseConfig(one.base).env;
+    one.out = (fs::path(args.out) / name).string();
+    RunOneTarget(one);
+  }
+}
+
+void RunTransfer(const TransferArgs& args) {
+  if (args.out.empty()) throw InputError("transfer: give --out DIR");
+  if (args.plan.empty()) return RunOneTarget(args);
+  if (!args.runs.empty() || !args.base.config_path.empty() || !args.base.env.empty()) {
+    throw InputError("transfer --plan: the plan names the runs and targets; give only --out");
+  }
+  RunPlan(args);
+}
+
 }  // namespace
 
 void AddTransferCommand(CLI::App& app) {
@@ -106,6 +199,9 @@ void AddTransferCommand(CLI::App& app) {
   transfer->add_option("--workers", args->base.workers, "worker processes (0: one per core)")
       ->check(CLI::NonNegativeNumber);
   transfer->add_flag("--no-sac", args->no_sac, "leave tuned SAC out");
+  transfer->add_option("--plan", args->plan,
+                       "TOML listing runs = [...] and [[target]] tables (config or env, "
+                       "space, name), one transfer table per target under --out");
   transfer->callback([args] { RunTransfer(*args); });
 }
 

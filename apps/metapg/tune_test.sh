@@ -152,5 +152,19 @@ before=$(cat "$tmp"/transfer/*/tune.csv | md5sum)
   >"$tmp/transfer2.log" 2>&1 || fail "transfer rerun exited $?"
 [ "$(cat "$tmp"/transfer/*/tune.csv | md5sum)" = "$before" ] || fail "a transfer rerun changed a tune"
 
+# a plan that lists the runs and the targets: one table per target under --out
+printf 'runs = ["%s"]\nsac = false\n[[target]]\nenv = "pendulum_v1"\nspace = "%s"\nname = "pend"\n' \
+  "$tmp/run" "$space" >"$tmp/plan.toml"
+"$metapg" transfer --plan "$tmp/plan.toml" --out "$tmp/plan" --set env.episode_length=50 \
+  --set train.episodes=2 --set train.min_replay=64 --set learner.batch=16 --set agent.hidden=8,8 \
+  --set eval.episodes=1 --set seeds=0,1 --workers 2 >"$tmp/plan.log" 2>&1 \
+  || fail "transfer --plan exited $?: $(tail -5 "$tmp/plan.log")"
+grep -q "Evaluation and tuning environment: pendulum_v1" "$tmp/plan/pend/transfer.md" || fail "no plan table"
+grep -q "SAC (tuned)" "$tmp/plan/pend/transfer.md" && fail "sac = false still tuned SAC"
+printf 'runs = ["%s"]\n[[target]]\nenvv = "walker_walk"\n' "$tmp/run" >"$tmp/badplan.toml"
+err=$("$metapg" transfer --plan "$tmp/badplan.toml" --out "$tmp/badplan" 2>&1); rc=$?
+[ $rc -eq 2 ] && grep -q "badplan.toml:3:1: target\[0\].envv: unknown key" <<<"$err" \
+  || fail "a bad plan: exit $rc: $err"
+
 if [ $failures -eq 0 ]; then echo "tune_test: all checks passed"; fi
 exit $failures
