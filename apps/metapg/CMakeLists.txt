@@ -1,5 +1,6 @@
 add_executable(metapg main.cc env_command.cc graph_command.cc train_command.cc
-  evolve_command.cc report_command.cc store_command.cc)
+  evolve_command.cc report_command.cc store_command.cc tune_command.cc transfer_command.cc
+  halving_command.cc)
 target_include_directories(metapg PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(metapg PRIVATE metapg_core metapg_graph metapg_loss metapg_env metapg_fitness metapg_search metapg_export
   metapg_report CLI11::CLI11)
@@ -33,4 +34,7 @@ if(METAPG_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_slurm_test PROPERTIES LABELS "postgres;slurm" TIMEOUT 600
                        SKIP_RETURN_CODE 77)
+  add_test(NAME metapg_tune_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_tune_test PROPERTIES TIMEOUT 600)
 endif()

@@ -14,6 +14,9 @@ void AddGraphCommand(CLI::App& app);
 void AddEnvCommand(CLI::App& app);
 void AddTrainCommand(CLI::App& app);
 void AddEvolveCommands(CLI::App& app);  // evolve, show, worker
+void AddTuneCommand(CLI::App& app);
+void AddTransferCommand(CLI::App& app);
+void AddHalvingCommand(CLI::App& app);
 void AddStoreCommand(CLI::App& app);    // store copy
 void AddReportCommand(CLI::App& app);
 

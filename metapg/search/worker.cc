@@ -164,8 +164,8 @@ void RunWorker(const WorkerOptions& options) {
       const int threads = options.threads > 0  ? options.threads
                           : counts.queued == 0 ? 1 + std::max(0, workers - counts.running)
                                                : 1;
-      EvaluationRecord record = EvaluateJob(config, *job, store->GraphJson(job->graph_id), threads,
-                                            [&](double fraction) { progress = fraction; });
+      EvaluationRecord record = EvaluateStoredJob(*store, config, *job, threads,
+                                                  [&](double fraction) { progress = fraction; });
       record.host = host;
       record.isa = isa;
       // fenced by the claim: a worker frozen past its lease writes nothing
