@@ -85,6 +85,11 @@ cmp -s "$tmp/three/pareto.csv" "$tmp/ref/pareto.csv" || fail "3 PostgreSQL worke
 "$metapg" store copy "$uri&experiment=three" "$tmp/three.db" >/dev/null || fail "store copy to SQLite failed"
 [ "$(dump "$tmp/three.db")" = "$ref" ] || fail "3 PostgreSQL workers stored other evaluations than 1 SQLite worker"
 "$metapg" show "$uri&experiment=three" | grep -q "<- warm start" || fail "show on a URI printed no table"
+"$metapg" report "$uri&experiment=three" --out "$tmp/three-report.html" >/dev/null \
+  || fail "report on a URI failed"
+grep -q 'data-card=' "$tmp/three-report.html" || fail "the report of a URI store has no algorithm card"
+"$metapg" report "$uri&experiment=three" >/dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] || fail "report on a URI without --out: exit $rc, expected 2"
 echo "3 workers on PostgreSQL: same Pareto set and evaluations as 1 worker on SQLite"
 
 # a worker refuses, in one line, a store written by another engine

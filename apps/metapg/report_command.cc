@@ -18,15 +18,22 @@ namespace fs = std::filesystem;
 struct ReportArgs {
   std::string dir;
   std::string out;
+  std::string tune;  // a tune of SAC to compare with
 };
 
 void Report(const ReportArgs& args) {
-  const fs::path store_path = fs::path(args.dir) / "experiment.db";
-  if (!fs::exists(store_path)) throw InputError(store_path.string() + ": no experiment here");
+  const bool url = ExperimentStore::IsPostgresLocation(args.dir);
+  if (url && args.out.empty()) {
+    throw InputError(args.dir + ": a store URI has no directory to write into; give --out FILE");
+  }
+  const fs::path store_path = url ? fs::path(args.dir) : fs::path(args.dir) / "experiment.db";
+  if (!url && !fs::exists(store_path)) {
+    throw InputError(store_path.string() + ": no experiment here");
+  }
   const WebAssets assets = LoadWebAssets(WebDir());  // before reading: a missing bundle fails fast
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
   const std::string out = args.out.empty() ? DefaultReportPath(args.dir) : args.out;
-  WriteHtmlReport(*store, out, assets);
+  WriteHtmlReport(*store, out, assets, args.tune);
   std::printf("wrote %s\n", out.c_str());
 }
 
@@ -40,8 +47,14 @@ void AddReportCommand(CLI::App& app) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* report = app.add_subcommand(
       "report", "write a self-contained HTML report of an experiment (opens offline)");
-  report->add_option("dir", args->dir, "the experiment's output directory")->required();
+  report
+      ->add_option("dir", args->dir,
+                   "the experiment's output directory, or its store's postgresql:// URI")
+      ->required();
   report->add_option("--out", args->out, "the HTML file (default DIR/report.html)");
+  report->add_option("--tune", args->tune,
+                     "a finished `metapg tune` of SAC: its best-performance and "
+                     "best-generalizability configurations beside the Pareto set");
   report->callback([args] { Report(*args); });
 }
 

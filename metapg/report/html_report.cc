@@ -19,6 +19,8 @@
 #include "metapg/graph/warm_start.h"
 #include "metapg/report/html_text.h"
 #include "metapg/report/run_environment.h"
+#include "metapg/search/comparison_table.h"
+#include "metapg/search/run_tables.h"
 
 #ifndef METAPG_REPORT_WEB_DIR_DEFAULT
 #define METAPG_REPORT_WEB_DIR_DEFAULT "metapg/report/web"
@@ -84,6 +86,38 @@ std::string FrontTable(const ReportData& d) {
                       : "The latest generation's training front and the warm start "
                         "(meta-training scores).")
       << " Each links to its card below.</figcaption></figure>\n";
+  return out.str();
+}
+
+// The paper's Table 1/4-6 for this run (metapg/search/run_tables.h): the Pareto-optimal
+// algorithms, the warm start and, with a tune of SAC, its two configurations; mean ± s.e.m.
+// over the validation seeds.
+std::string ComparisonTable(const ReportData& d) {
+  std::ostringstream out;
+  out << "<h3 id=\"comparison\">The paper's comparison (Table 1 layout)</h3>\n<table "
+         "class=\"comparison\"><tr><th>algorithm</th><th>f_perf</th><th>f_gen</th></tr>\n";
+  for (const ScoreRow& row : RunComparisonRows(d.pareto, d.tuned_sac)) {
+    out << "<tr><td>" << HtmlEscape(row.label) << "</td>";
+    if (row.validation) {
+      out << "<td>" << HtmlEscape(FormatMeanSem(PerfMeanSem(*row.validation))) << "</td><td>"
+          << HtmlEscape(FormatMeanSem(GenMeanSem(*row.validation))) << "</td>";
+    } else {
+      out << "<td>not run</td><td>not run</td>";
+    }
+    out << "</tr>\n";
+  }
+  out << "</table>\n<p class=\"note\">f_perf and f_gen as the mean ± standard error of the mean "
+         "over the validation seeds (Eq. 1 and 2, not stability-adjusted), as the paper's tables "
+         "give them. ";
+  if (d.tuned_sac) {
+    out << "Tuned SAC: <code>" << HtmlEscape(d.tuned_sac_dir) << "</code> ("
+        << HtmlEscape(d.tuned_sac->config.env)
+        << (d.tuned_sac->result.complete ? "" : "; the tune has not finished") << ").";
+  } else {
+    out << "No tune of SAC given: <code>metapg tune</code>, then <code>metapg report DIR --tune "
+           "SAC_TUNE_DIR</code> adds its rows (docs/TUNING.md).";
+  }
+  out << "</p>\n";
   return out.str();
 }
 
@@ -170,6 +204,7 @@ std::string RenderHtmlReport(const ReportData& d, const std::vector<ChartSpec>& 
            "generation's training front.</p>\n";
   }
   Charts(out, charts, "pareto", FrontTable(d));
+  if (d.validated) out << ComparisonTable(d);
   out << "</section>\n<section id=\"search\"><h2>The search over generations</h2>\n";
   if (d.generations.empty()) out << "<p class=\"note\">No generation saved yet.</p>\n";
   Charts(out, charts, "search");
@@ -242,8 +277,13 @@ std::string RenderHtmlReport(const ReportData& d, const std::vector<ChartSpec>& 
   return out.str();
 }
 
-void WriteHtmlReport(ExperimentStore& store, const std::string& out_path, const WebAssets& assets) {
-  const ReportData data = ReadReportData(store);
+void WriteHtmlReport(ExperimentStore& store, const std::string& out_path, const WebAssets& assets,
+                     const std::string& tuned_sac_dir) {
+  ReportData data = ReadReportData(store);
+  if (!tuned_sac_dir.empty()) {
+    data.tuned_sac = ReadTuneDir(tuned_sac_dir);
+    data.tuned_sac_dir = tuned_sac_dir;
+  }
   const std::string html = RenderHtmlReport(data, BuildCharts(data), assets);
   const fs::path target(out_path);
   const fs::path temporary =

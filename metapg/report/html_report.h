@@ -31,8 +31,10 @@ WebAssets LoadWebAssets(const std::string& dir);
 std::string RenderHtmlReport(const ReportData& data, const std::vector<ChartSpec>& charts,
                              const WebAssets& assets);
 
-// Reads the store, renders and writes `out_path` atomically (a temporary file beside it,
-// then a rename): a reader never sees half a report.
-void WriteHtmlReport(ExperimentStore& store, const std::string& out_path, const WebAssets& assets);
+// Reads the store (and, when `tuned_sac_dir` is given, that tune of SAC to compare with),
+// renders and writes `out_path` atomically (a temporary file beside it, then a rename): a
+// reader never sees half a report.
+void WriteHtmlReport(ExperimentStore& store, const std::string& out_path, const WebAssets& assets,
+                     const std::string& tuned_sac_dir = "");
 
 }  // namespace metapg

@@ -11,7 +11,9 @@
 #include "metapg/fitness/candidate.h"
 #include "metapg/fitness/training_settings.h"
 #include "metapg/report/algorithm_card.h"
+#include "metapg/report/report_charts.h"
 #include "metapg/report/tiny_run_for_test.h"
+#include "metapg/search/comparison_table.h"
 #include "metapg/search/evaluate_job.h"
 
 namespace metapg {
@@ -59,6 +61,50 @@ TEST(HtmlReportTest, HasEveryChartAndACardPerAlgorithmAndNothingFromTheNetwork) 
   EXPECT_EQ(Count(html, "</script>"), 6);
   EXPECT_NE(html.find("<\\/script> inside"), std::string::npos);
   EXPECT_NE(html.find("pendulum_v1"), std::string::npos);
+}
+
+TEST(HtmlReportTest, ComparesWithTunedSacInThePapersTableAndBesideTheParetoSet) {
+  TinyRunForTest run;
+  ReportData data = ReadReportData(run.store());
+  ASSERT_TRUE(data.validated);
+  std::string html = RenderHtmlReport(data, BuildCharts(data), FakeAssets());
+  EXPECT_EQ(Count(html, "id=\"comparison\""), 1);
+  EXPECT_NE(html.find("<td>warm-start SAC"), std::string::npos);
+  EXPECT_EQ(html.find("SAC HPT"), std::string::npos);  // no tune given
+
+  // a tune's two validated configurations, as `metapg tune` stores them
+  StoredTune tune;
+  tune.config = run.config();
+  EvaluationRecord perf;
+  perf.perf = 0.61, perf.gen = 0.42, perf.perf_mean = 0.65, perf.perf_std = 0.04, perf.seeds = 4;
+  EvaluationRecord gen = perf;
+  gen.gen_mean = 0.73, gen.gen_std = 0.02, gen.gen = 0.71;
+  tune.result.best_perf_validation = perf;
+  tune.result.best_gen_validation = gen;
+  tune.result.complete = true;
+  data.tuned_sac = tune;
+  data.tuned_sac_dir = "runs/sac-tune";
+  const std::vector<ChartSpec> charts = BuildCharts(data);
+  html = RenderHtmlReport(data, charts, FakeAssets());
+  EXPECT_NE(html.find("<td>SAC HPT Perf</td><td>" + FormatMeanSem(PerfMeanSem(perf))),
+            std::string::npos);
+  EXPECT_NE(html.find("<td>SAC HPT Gen</td>"), std::string::npos);
+  EXPECT_NE(html.find("runs/sac-tune"), std::string::npos);
+  const nlohmann::json& rows = charts.front().spec["data"]["values"];
+  ASSERT_EQ(charts.front().id, "pareto");
+  int tuned = 0;
+  for (const nlohmann::json& row : rows) {
+    if (row["kind"] == "tuned SAC: best performance") {
+      ++tuned;
+      EXPECT_EQ(row["f_perf"], 0.61);
+      EXPECT_EQ(row["hash"], "");  // no card to open
+    }
+    if (row["kind"] == "tuned SAC: best generalizability") {
+      ++tuned;
+      EXPECT_EQ(row["f_gen"], 0.71);
+    }
+  }
+  EXPECT_EQ(tuned, 2);
 }
 
 TEST(HtmlReportTest, EachCardOffersItsLossesAsPytorchCode) {

@@ -55,12 +55,40 @@ ChartSpec ParetoChart(const ReportData& data) {
                     {"seeds", v.seeds},
                     {"equations", data.pareto_equations[i]}});
   }
+  json kinds = {"Pareto front", "validated", "warm start"};
+  json colors = {"#e15759", "#9aa5b1", "#222222"};
+  json shapes = {"circle", "circle", "square"};
+  if (data.tuned_sac) {
+    // no hash: a tuned configuration has no card to open
+    const auto add = [&](const char* kind, const std::optional<EvaluationRecord>& v) {
+      if (!v) return;
+      rows.push_back({{"hash", ""},
+                      {"kind", kind},
+                      {"on_front", false},
+                      {"on_top", 1},
+                      {"f_perf", v->perf},
+                      {"f_gen", v->gen},
+                      {"perf_mean", v->perf_mean},
+                      {"perf_std", v->perf_std},
+                      {"gen_mean", v->gen_mean},
+                      {"gen_std", v->gen_std},
+                      {"perf_lo", v->perf_mean - v->perf_std},
+                      {"perf_hi", v->perf_mean + v->perf_std},
+                      {"gen_lo", v->gen_mean - v->gen_std},
+                      {"gen_hi", v->gen_mean + v->gen_std},
+                      {"seeds", v->seeds},
+                      {"equations", "SAC, tuned: " + data.tuned_sac_dir}});
+    };
+    add("tuned SAC: best performance", data.tuned_sac->result.best_perf_validation);
+    add("tuned SAC: best generalizability", data.tuned_sac->result.best_gen_validation);
+    kinds.insert(kinds.end(), {"tuned SAC: best performance", "tuned SAC: best generalizability"});
+    colors.insert(colors.end(), {"#f28e2b", "#59a14f"});
+    shapes.insert(shapes.end(), {"diamond", "triangle-up"});
+  }
   const json kind_color = {{"field", "kind"},
                            {"type", "nominal"},
                            {"title", nullptr},
-                           {"scale",
-                            {{"domain", {"Pareto front", "validated", "warm start"}},
-                             {"range", {"#e15759", "#9aa5b1", "#222222"}}}}};
+                           {"scale", {{"domain", kinds}, {"range", colors}}}};
   const json x = {{"field", "f_perf"},
                   {"type", "quantitative"},
                   {"title", "f_perf (stability-adjusted performance)"},
@@ -111,9 +139,7 @@ ChartSpec ParetoChart(const ReportData& data) {
            {{"field", "kind"},
             {"type", "nominal"},
             {"title", nullptr},
-            {"scale",
-             {{"domain", {"Pareto front", "validated", "warm start"}},
-              {"range", {"circle", "circle", "square"}}}}}},
+            {"scale", {{"domain", kinds}, {"range", shapes}}}}},
           {"tooltip", json::array({{{"field", "hash"}},
                                    {{"field", "kind"}},
                                    {{"field", "f_perf"}, {"format", ".4f"}},
@@ -128,7 +154,8 @@ ChartSpec ParetoChart(const ReportData& data) {
           "stability-adjusted scores (mean − κ·std over seeds); hollow circles with bars: the "
           "mean ± std over seeds, joined to the score by a dotted line; the dashed line joins "
           "the front. Hover for hash, scores and equations; click a front point or "
-          "the warm start to open its card.",
+          "the warm start to open its card. With a tune of SAC (metapg report --tune), its "
+          "best-performance and best-generalizability configurations are drawn beside them.",
           spec};
 }
 

@@ -17,6 +17,7 @@
 #include "metapg/graph/graph.h"
 #include "metapg/moo/objectives.h"
 #include "metapg/search/evolution.h"
+#include "metapg/search/tune_output.h"
 #include "metapg/store/experiment_store.h"
 
 namespace metapg {
@@ -104,6 +105,10 @@ struct ReportData {
   // the validated front (or, before validation, the latest generation's training front)
   // and the warm start, which comes first
   std::vector<AlgorithmData> algorithms;
+  // a tune of SAC to compare with (`metapg report DIR --tune SAC_DIR`): its best-performance
+  // and best-generalizability configurations beside the Pareto set and in the paper's table
+  std::optional<StoredTune> tuned_sac;
+  std::string tuned_sac_dir;
 };
 
 ReportData ReadReportData(ExperimentStore& store);

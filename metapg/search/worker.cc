@@ -111,8 +111,10 @@ void RunWorker(const WorkerOptions& options) {
   std::atomic<int64_t> current{0};
   std::atomic<int64_t> current_claim{0};
   std::atomic<double> progress{-1.0};
+  // one connection per process: the heartbeat shares the loop's store (its calls are
+  // serialized), which is idle while the loop trains
   std::thread heartbeat([&] {
-    std::unique_ptr<ExperimentStore> own = ExperimentStore::Open(store_path);
+    ExperimentStore& own = *store;
     const auto period = std::chrono::duration<double>(config.workers.lease_seconds / 4);
     auto next = std::chrono::steady_clock::now() + period;
     for (;;) {
@@ -120,7 +122,7 @@ void RunWorker(const WorkerOptions& options) {
       if (stop_signalled) {
         // the job goes back at once, uncharged; the evaluation in flight dies with us
         const int64_t job = current.load();
-        const bool released = job != 0 && own->ReleaseClaim(job, name, current_claim.load());
+        const bool released = job != 0 && own.ReleaseClaim(job, name, current_claim.load());
         std::printf("worker %s: stopped by a signal%s\n", name.c_str(),
                     released ? (", gave job " + std::to_string(job) + " back").c_str() : "");
         std::fflush(stdout);
@@ -130,7 +132,7 @@ void RunWorker(const WorkerOptions& options) {
       next += period;
       const int64_t job = current.load();
       if (job != 0) {
-        own->RenewClaim(job, name, current_claim.load(), config.workers.lease_seconds,
+        own.RenewClaim(job, name, current_claim.load(), config.workers.lease_seconds,
                         progress.load());
       }
     }
