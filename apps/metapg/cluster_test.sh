@@ -33,24 +33,7 @@ uri=$("$here/../../scripts/pg-test-server" start "$pgdir" $$) || { echo "FAIL: n
 sql() { psql "$uri" -tAq -c "$1" 2>/dev/null; }
 
 # evaluations of a SQLite store, without timings: one line per (hash, phase)
-dump() {
-  python3 - "$1" <<'PY'
-import json, sqlite3, sys
-db = sqlite3.connect(sys.argv[1])
-cols = [r[1] for r in db.execute("pragma table_info(evaluations)")]
-for row in db.execute("select * from evaluations order by functional_hash, phase"):
-    r = dict(zip(cols, row))
-    blob = json.loads(r.get("result_json") or "{}")
-    def strip(x):
-        if isinstance(x, dict):
-            return {k: strip(v) for k, v in x.items() if "seconds" not in k}
-        if isinstance(x, list):
-            return [strip(v) for v in x]
-        return x
-    print(r["functional_hash"], r["phase"], r["status"], r["perf"], r["gen"],
-          json.dumps(strip(blob), sort_keys=True))
-PY
-}
+dump() { python3 "$here/testdata/dump_evaluations.py" "$1"; }
 done_count() { sql "select count(*) from $1.jobs where state = 'done'" || echo 0; }
 wait_until() {  # seconds, command...: polls every 0.1 s
   local limit=$(( $1 * 10 )); shift

@@ -12,24 +12,7 @@ failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 # evaluations of a store, without timings: one line per (hash, phase)
-dump() {
-  python3 - "$1/experiment.db" <<'PY'
-import json, sqlite3, sys
-db = sqlite3.connect(sys.argv[1])
-cols = [r[1] for r in db.execute("pragma table_info(evaluations)")]
-for row in db.execute("select * from evaluations order by functional_hash, phase"):
-    r = dict(zip(cols, row))
-    blob = json.loads(r.get("result_json") or "{}")
-    def strip(x):
-        if isinstance(x, dict):
-            return {k: strip(v) for k, v in x.items() if "seconds" not in k}
-        if isinstance(x, list):
-            return [strip(v) for v in x]
-        return x
-    print(r["functional_hash"], r["phase"], r["status"], r["perf"], r["gen"],
-          json.dumps(strip(blob), sort_keys=True))
-PY
-}
+dump() { python3 "$here/testdata/dump_evaluations.py" "$1/experiment.db"; }
 done_count() {
   python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(\"select count(*) from jobs where state='done'\").fetchone()[0])" "$1/experiment.db" 2>/dev/null || echo 0
 }

@@ -10,36 +10,15 @@
 #include "metapg/report/run_environment.h"
 #include "metapg/search/evolution.h"
 #include "metapg/search/job_runner.h"
+#include "metapg/search/tiny_experiment_for_test.h"
 #include "metapg/store/experiment_store.h"
 #include "metapg/store/temp_dir_for_test.h"
 
 namespace metapg {
 
-inline ExperimentConfig TinyReportConfig() {
-  return ParseExperimentConfig(R"(
-[experiment]
-env = "pendulum_v1"
-preset = "quick"
-population = 4
-offspring = 4
-generations = 2
-validation_seeds = [100, 101]
-[training]
-"env.episode_length" = 50
-"train.episodes" = 3
-"train.min_replay" = 64
-"learner.batch" = 16
-"agent.hidden" = [8, 8]
-"eval.episodes" = 2
-"seeds" = [0, 1]
-"early_stop.enabled" = false
-)",
-                               "tiny.toml");
-}
-
 class TinyRunForTest {
  public:
-  TinyRunForTest() : config_(TinyReportConfig()) {
+  TinyRunForTest() : config_(TinyExperimentConfig()) {
     store_ = ExperimentStore::Open(dir_.File("experiment.db"));
     store_->SetMeta("config", ResolvedConfigToml(config_));
     store_->SetMeta("config_hash", ConfigHash(config_));

@@ -7,32 +7,12 @@
 #include <set>
 
 #include "metapg/config/experiment_config.h"
+#include "metapg/search/tiny_experiment_for_test.h"
 
 namespace metapg {
 namespace {
 
-// A whole evolution in about a second: tiny networks, 50-step Pendulum, 4 + 4 individuals.
-ExperimentConfig TinyConfig() {
-  return ParseExperimentConfig(R"(
-[experiment]
-env = "pendulum_v1"
-preset = "quick"
-population = 4
-offspring = 4
-generations = 2
-validation_seeds = [100, 101]
-[training]
-"env.episode_length" = 50
-"train.episodes" = 3
-"train.min_replay" = 64
-"learner.batch" = 16
-"agent.hidden" = [8, 8]
-"eval.episodes" = 2
-"seeds" = [0, 1]
-"early_stop.enabled" = false
-)",
-                               "tiny.toml");
-}
+ExperimentConfig TinyConfig() { return TinyExperimentConfig(); }
 
 std::string TempStore(const std::string& name) {
   const auto path = std::filesystem::temp_directory_path() / ("metapg_evolution_" + name + ".db");

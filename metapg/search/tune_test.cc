@@ -9,28 +9,12 @@
 #include "metapg/graph/graph_file.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/loss/functional_hash.h"
+#include "metapg/search/tiny_experiment_for_test.h"
 
 namespace metapg {
 namespace {
 
-ExperimentConfig TinyConfig() {
-  return ParseExperimentConfig(R"(
-[experiment]
-env = "pendulum_v1"
-preset = "quick"
-validation_seeds = [100, 101]
-[training]
-"env.episode_length" = 50
-"train.episodes" = 3
-"train.min_replay" = 64
-"learner.batch" = 16
-"agent.hidden" = [8, 8]
-"eval.episodes" = 2
-"seeds" = [0, 1]
-"early_stop.enabled" = false
-)",
-                               "tiny.toml");
-}
+ExperimentConfig TinyConfig() { return TinyExperimentConfig(); }
 
 TuneSpec SacSpec(const ExperimentConfig& config) {
   TuneSpec spec;

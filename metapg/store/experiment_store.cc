@@ -3,6 +3,7 @@
 #include <string>
 
 #include "metapg/core/error.h"
+#include "metapg/store/damaged_store.h"
 #include "metapg/store/postgres_experiment_store.h"
 #include "metapg/store/sqlite_experiment_store.h"
 
@@ -30,6 +31,20 @@ std::string_view StatusName(EvaluationStatus status) {
       return "failed";
   }
   throw InternalError("unknown EvaluationStatus " + std::to_string(static_cast<int>(status)));
+}
+
+EvaluationPhase PhaseFromStoredName(const std::string& name, const std::string& location) {
+  if (name == "train") return EvaluationPhase::kTrain;
+  if (name == "validate") return EvaluationPhase::kValidate;
+  throw DamagedStoreError(location, "it holds an unknown evaluation phase '" + name + "'");
+}
+
+EvaluationStatus StatusFromStoredName(const std::string& name, const std::string& location) {
+  if (name == "ok") return EvaluationStatus::kOk;
+  if (name == "diverged") return EvaluationStatus::kDiverged;
+  if (name == "early_stopped") return EvaluationStatus::kEarlyStopped;
+  if (name == "failed") return EvaluationStatus::kFailed;
+  throw DamagedStoreError(location, "it holds an unknown evaluation status '" + name + "'");
 }
 
 bool ExperimentStore::IsPostgresLocation(std::string_view location) {

@@ -31,6 +31,10 @@ enum class EvaluationStatus { kOk, kDiverged, kEarlyStopped, kFailed };
 // Stable names, as stored: "train", "validate"; "ok", "diverged", "early_stopped", "failed".
 std::string_view PhaseName(EvaluationPhase phase);
 std::string_view StatusName(EvaluationStatus status);
+// Their inverses, for words read back from the store at `location`: a word the schema would
+// refuse means the store was changed outside metapg, a DamagedStoreError (damaged_store.h).
+EvaluationPhase PhaseFromStoredName(const std::string& name, const std::string& location);
+EvaluationStatus StatusFromStoredName(const std::string& name, const std::string& location);
 
 struct EvaluationRecord {
   std::string functional_hash;

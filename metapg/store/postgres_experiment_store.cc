@@ -81,20 +81,6 @@ pg::Param P(int64_t value) { return std::to_string(value); }
 pg::Param P(int value) { return std::to_string(value); }
 pg::Param P(double value) { return pg::Float(value); }
 
-EvaluationPhase ParsePhase(const std::string& name, const std::string& where) {
-  if (name == "train") return EvaluationPhase::kTrain;
-  if (name == "validate") return EvaluationPhase::kValidate;
-  throw DamagedStoreError(where, "it holds an unknown evaluation phase '" + name + "'");
-}
-
-EvaluationStatus ParseStatus(const std::string& name, const std::string& where) {
-  if (name == "ok") return EvaluationStatus::kOk;
-  if (name == "diverged") return EvaluationStatus::kDiverged;
-  if (name == "early_stopped") return EvaluationStatus::kEarlyStopped;
-  if (name == "failed") return EvaluationStatus::kFailed;
-  throw DamagedStoreError(where, "it holds an unknown evaluation status '" + name + "'");
-}
-
 constexpr std::string_view kEvaluationColumns =
     "id, functional_hash, phase, status, reason, perf, gen, perf_mean, perf_std, gen_mean, "
     "gen_std, seeds, seconds, result_json, host, isa";
@@ -103,8 +89,8 @@ EvaluationRecord ReadEvaluation(const pg::Result& r, int row, const std::string&
   EvaluationRecord record;
   record.id = r.Int(row, 0);
   record.functional_hash = r.Text(row, 1);
-  record.phase = ParsePhase(r.Text(row, 2), where);
-  record.status = ParseStatus(r.Text(row, 3), where);
+  record.phase = PhaseFromStoredName(r.Text(row, 2), where);
+  record.status = StatusFromStoredName(r.Text(row, 3), where);
   record.reason = r.Text(row, 4);
   record.perf = r.Double(row, 5);
   record.gen = r.Double(row, 6);
@@ -127,7 +113,7 @@ Job ReadJob(const pg::Result& r, int row, const std::string& where) {
   Job job;
   job.id = r.Int(row, 0);
   job.functional_hash = r.Text(row, 1);
-  job.phase = ParsePhase(r.Text(row, 2), where);
+  job.phase = PhaseFromStoredName(r.Text(row, 2), where);
   job.graph_id = r.Int(row, 3);
   job.attempts = static_cast<int>(r.Int(row, 4));
   job.lease_owner = r.Text(row, 5);
@@ -320,7 +306,7 @@ EvaluationCounts PostgresExperimentStore::CountEvaluations(EvaluationPhase phase
   EvaluationCounts counts;
   for (int i = 0; i < r.Rows(); ++i) {
     const int n = static_cast<int>(r.Int(i, 1));
-    switch (ParseStatus(r.Text(i, 0), location_.display)) {
+    switch (StatusFromStoredName(r.Text(i, 0), location_.display)) {
       case EvaluationStatus::kOk:
         counts.ok = n;
         break;
@@ -408,7 +394,7 @@ bool PostgresExperimentStore::CompleteClaim(int64_t job_id, std::string_view wor
         {Now(), P(job_id), P(worker), P(claim)});
     if (r.Rows() == 0) return false;  // the lease expired or went to another claim
     const std::string hash = r.Text(0, 0);
-    const EvaluationPhase phase = ParsePhase(r.Text(0, 1), location_.display);
+    const EvaluationPhase phase = PhaseFromStoredName(r.Text(0, 1), location_.display);
     METAPG_CHECK(hash == record.functional_hash && phase == record.phase)
         << "job " << job_id << " is (" << hash << ", " << PhaseName(phase)
         << ") but its result is for (" << record.functional_hash << ", " << PhaseName(record.phase)
@@ -432,7 +418,7 @@ bool PostgresExperimentStore::FailLocked(pg::Connection& c, int64_t job_id, std:
     // the worst fitness, so the generation completes and NSGA-II ranks it last.
     EvaluationRecord record;
     record.functional_hash = r.Text(0, 0);
-    record.phase = ParsePhase(r.Text(0, 1), location_.display);
+    record.phase = PhaseFromStoredName(r.Text(0, 1), location_.display);
     record.status = EvaluationStatus::kFailed;
     record.reason = std::string(reason);
     record.result_json = "{}";

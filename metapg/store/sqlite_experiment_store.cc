@@ -79,21 +79,6 @@ double WallClockSeconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// A word the schema's CHECK constraints would refuse: the file was changed outside metapg.
-EvaluationPhase ParsePhase(const std::string& name, const std::string& path) {
-  if (name == "train") return EvaluationPhase::kTrain;
-  if (name == "validate") return EvaluationPhase::kValidate;
-  throw DamagedStoreError(path, "it holds an unknown evaluation phase '" + name + "'");
-}
-
-EvaluationStatus ParseStatus(const std::string& name, const std::string& path) {
-  if (name == "ok") return EvaluationStatus::kOk;
-  if (name == "diverged") return EvaluationStatus::kDiverged;
-  if (name == "early_stopped") return EvaluationStatus::kEarlyStopped;
-  if (name == "failed") return EvaluationStatus::kFailed;
-  throw DamagedStoreError(path, "it holds an unknown evaluation status '" + name + "'");
-}
-
 // SQLite stores a NaN as NULL; read it back as NaN so a diagnostic survives the round trip.
 double ColumnReal(const sqlite::Statement& stmt, int column) {
   return stmt.IsNull(column) ? std::numeric_limits<double>::quiet_NaN() : stmt.ColumnDouble(column);
@@ -107,8 +92,8 @@ EvaluationRecord ReadEvaluation(const sqlite::Statement& stmt, const std::string
   EvaluationRecord record;
   record.id = stmt.ColumnInt(0);
   record.functional_hash = stmt.ColumnText(1);
-  record.phase = ParsePhase(stmt.ColumnText(2), path);
-  record.status = ParseStatus(stmt.ColumnText(3), path);
+  record.phase = PhaseFromStoredName(stmt.ColumnText(2), path);
+  record.status = StatusFromStoredName(stmt.ColumnText(3), path);
   record.reason = stmt.ColumnText(4);
   record.perf = ColumnReal(stmt, 5);
   record.gen = ColumnReal(stmt, 6);
@@ -131,7 +116,7 @@ Job ReadJob(const sqlite::Statement& stmt, const std::string& path) {
   Job job;
   job.id = stmt.ColumnInt(0);
   job.functional_hash = stmt.ColumnText(1);
-  job.phase = ParsePhase(stmt.ColumnText(2), path);
+  job.phase = PhaseFromStoredName(stmt.ColumnText(2), path);
   job.graph_id = stmt.ColumnInt(3);
   job.attempts = static_cast<int>(stmt.ColumnInt(4));
   job.lease_owner = stmt.ColumnText(5);
@@ -486,7 +471,7 @@ EvaluationCounts SqliteExperimentStore::CountEvaluations(EvaluationPhase phase) 
   EvaluationCounts counts;
   while (stmt.Step()) {
     const int n = static_cast<int>(stmt.ColumnInt(1));
-    switch (ParseStatus(stmt.ColumnText(0), db_.path())) {
+    switch (StatusFromStoredName(stmt.ColumnText(0), db_.path())) {
       case EvaluationStatus::kOk:
         counts.ok = n;
         break;
@@ -598,7 +583,7 @@ bool SqliteExperimentStore::CompleteClaim(int64_t job_id, std::string_view worke
   select.Bind(1, job_id).Bind(2, worker).Bind(3, clock_());
   if (!select.Step()) return false;  // the lease expired or went to another worker
   const std::string hash = select.ColumnText(0);
-  const EvaluationPhase phase = ParsePhase(select.ColumnText(1), db_.path());
+  const EvaluationPhase phase = PhaseFromStoredName(select.ColumnText(1), db_.path());
   METAPG_CHECK(hash == record.functional_hash && phase == record.phase)
       << "job " << job_id << " is (" << hash << ", " << PhaseName(phase)
       << ") but its result is for (" << record.functional_hash << ", " << PhaseName(record.phase)
@@ -633,7 +618,7 @@ bool SqliteExperimentStore::FailLocked(int64_t job_id, std::string_view worker,
   // out of attempts: the worst fitness, so the generation completes and NSGA-II ranks it last.
   EvaluationRecord record;
   record.functional_hash = select.ColumnText(0);
-  record.phase = ParsePhase(select.ColumnText(1), db_.path());
+  record.phase = PhaseFromStoredName(select.ColumnText(1), db_.path());
   record.status = EvaluationStatus::kFailed;
   record.reason = std::string(reason);
   record.result_json = "{}";

@@ -1,0 +1,32 @@
+#pragma once
+
+// The tests' tiny experiment: a whole evolution in about a second (tiny networks, 50-step
+// Pendulum, 4 + 4 individuals, 2 training and 2 validation seeds).
+
+#include "metapg/config/experiment_config.h"
+
+namespace metapg {
+
+inline ExperimentConfig TinyExperimentConfig() {
+  return ParseExperimentConfig(R"(
+[experiment]
+env = "pendulum_v1"
+preset = "quick"
+population = 4
+offspring = 4
+generations = 2
+validation_seeds = [100, 101]
+[training]
+"env.episode_length" = 50
+"train.episodes" = 3
+"train.min_replay" = 64
+"learner.batch" = 16
+"agent.hidden" = [8, 8]
+"eval.episodes" = 2
+"seeds" = [0, 1]
+"early_stop.enabled" = false
+)",
+                               "tiny.toml");
+}
+
+}  // namespace metapg
