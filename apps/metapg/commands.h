@@ -17,7 +17,7 @@ void AddEvolveCommands(CLI::App& app);  // evolve, show, worker
 void AddTuneCommand(CLI::App& app);
 void AddTransferCommand(CLI::App& app);
 void AddHalvingCommand(CLI::App& app);
-void AddStoreCommand(CLI::App& app);    // store copy
+void AddStoreCommand(CLI::App& app);  // store copy
 void AddReportCommand(CLI::App& app);
 
 // Where `metapg report DIR` and `metapg evolve` write the report: DIR/report.html.

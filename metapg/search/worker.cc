@@ -133,7 +133,7 @@ void RunWorker(const WorkerOptions& options) {
       const int64_t job = current.load();
       if (job != 0) {
         own.RenewClaim(job, name, current_claim.load(), config.workers.lease_seconds,
-                        progress.load());
+                       progress.load());
       }
     }
   });
