@@ -1,6 +1,6 @@
 # config module: the experiment file of `metapg evolve` (TOML), resolved, hashed and compared.
 metapg_library(metapg_config
-  SOURCES config_fields.cc experiment_config.cc
+  SOURCES config_fields.cc experiment_config.cc toml_location.cc
   DEPS metapg_fitness tomlplusplus::tomlplusplus)
 
 metapg_test(metapg_config_test

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "metapg/config/config_fields.h"
+#include "metapg/config/toml_location.h"
 #include "metapg/core/error.h"
 #include "metapg/fitness/training_settings.h"
 #include "metapg/graph/warm_start.h"
@@ -20,20 +21,6 @@ namespace metapg {
 namespace {
 
 constexpr std::string_view kSections[] = {"experiment", "training", "workers"};
-
-std::string Location(std::string_view source, const toml::source_region& region) {
-  std::string s(source);
-  if (region.begin.line > 0) {
-    s += ":" + std::to_string(region.begin.line) + ":" + std::to_string(region.begin.column);
-  }
-  return s;
-}
-
-[[noreturn]] void Fail(std::string_view source, const toml::source_region& region,
-                       std::string_view key, std::string_view message) {
-  throw InputError(Location(source, region) + ": " + std::string(key) + ": " +
-                   std::string(message));
-}
 
 std::string_view NodeTypeName(const toml::node& node) {
   switch (node.type()) {
@@ -132,7 +119,8 @@ const toml::table& SectionTable(std::string_view source, const toml::key& key,
                                 const toml::node& node) {
   const toml::table* table = node.as_table();
   if (table == nullptr) {
-    Fail(source, key.source(), key.str(), "expected a section [" + std::string(key.str()) + "]");
+    FailAtToml(source, key.source(), key.str(),
+               "expected a section [" + std::string(key.str()) + "]");
   }
   return *table;
 }
@@ -149,13 +137,13 @@ void ParseFields(std::string_view source, std::string_view section, const toml::
       if (f.section == section && f.key == key.str()) field = &f;
     }
     if (field == nullptr) {
-      Fail(source, key.source(), full,
-           "unknown key in [" + std::string(section) + "]; known: " + KnownKeys(section));
+      FailAtToml(source, key.source(), full,
+                 "unknown key in [" + std::string(section) + "]; known: " + KnownKeys(section));
     }
     const std::optional<FieldValue> value = ValueOf(node, field->type);
-    if (!value) Fail(source, node.source(), full, Expected(field->type, node));
+    if (!value) FailAtToml(source, node.source(), full, Expected(field->type, node));
     if (const std::string problem = field->check(*value); !problem.empty()) {
-      Fail(source, node.source(), full, problem);
+      FailAtToml(source, node.source(), full, problem);
     }
     field->set(config, *value);
     given[full] = node.source();
@@ -191,11 +179,12 @@ void ParseTraining(std::string_view source, const toml::table& table, Experiment
   for (const auto& [name, key, node] : settings) {
     const std::string full = "training." + name;
     if (!IsTrainingKey(name)) {
-      Fail(source, key->source(), full, "unknown key in [training]; known: " + KnownTrainingKeys());
+      FailAtToml(source, key->source(), full,
+                 "unknown key in [training]; known: " + KnownTrainingKeys());
     }
     const FieldType type = TrainingSettingType(name);
     const std::optional<FieldValue> value = ValueOf(*node, type);
-    if (!value) Fail(source, node->source(), full, Expected(type, *node));
+    if (!value) FailAtToml(source, node->source(), full, Expected(type, *node));
     try {
       ApplySetting(config.training, name, SettingText(*value));
     } catch (const InputError& e) {
@@ -203,7 +192,7 @@ void ParseTraining(std::string_view source, const toml::table& table, Experiment
       std::string message = e.what();
       const std::string prefix = "setting '" + name + "': ";
       if (message.starts_with(prefix)) message.erase(0, prefix.size());
-      Fail(source, node->source(), full, message);
+      FailAtToml(source, node->source(), full, message);
     }
     given[full] = node->source();
   }
@@ -221,10 +210,10 @@ void CheckAcrossFields(std::string_view source, const ExperimentConfig& config,
   if (config.evolution.max_graph_size < warm_size) {
     const toml::source_region* at = GivenAt(given, "experiment.max_graph_size");
     if (at == nullptr) at = GivenAt(given, "experiment.warm_start");
-    Fail(source, at ? *at : toml::source_region{}, "experiment.max_graph_size",
-         "expected at least " + std::to_string(warm_size) + ", the size of warm start '" +
-             config.evolution.warm_start + "', got " +
-             std::to_string(config.evolution.max_graph_size));
+    FailAtToml(source, at ? *at : toml::source_region{}, "experiment.max_graph_size",
+               "expected at least " + std::to_string(warm_size) + ", the size of warm start '" +
+                   config.evolution.warm_start + "', got " +
+                   std::to_string(config.evolution.max_graph_size));
   }
   const std::set<uint64_t> train(config.training.seeds.begin(), config.training.seeds.end());
   for (uint64_t seed : config.evolution.validation_seeds) {
@@ -235,10 +224,11 @@ void CheckAcrossFields(std::string_view source, const ExperimentConfig& config,
       key = "training.seeds";
       at = GivenAt(given, key);
     }
-    Fail(source, at ? *at : toml::source_region{}, key,
-         "validation seed " + std::to_string(seed) +
-             " is also a training seed; S_valid must be disjoint from S_train (training.seeds = " +
-             TrainingTomlLiteral("seeds", GetSetting(config.training, "seeds")) + ")");
+    FailAtToml(
+        source, at ? *at : toml::source_region{}, key,
+        "validation seed " + std::to_string(seed) +
+            " is also a training seed; S_valid must be disjoint from S_train (training.seeds = " +
+            TrainingTomlLiteral("seeds", GetSetting(config.training, "seeds")) + ")");
   }
 }
 
@@ -280,7 +270,7 @@ ExperimentConfig ParseExperimentConfig(std::string_view toml_text, std::string_v
   try {
     root = toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
-    throw InputError(Location(source, e.source()) +
+    throw InputError(TomlLocation(source, e.source()) +
                      ": TOML syntax error: " + std::string(e.description()));
   }
   ExperimentConfig config;
@@ -291,10 +281,11 @@ ExperimentConfig ParseExperimentConfig(std::string_view toml_text, std::string_v
     size_t i = 0;
     while (i < std::size(kSections) && kSections[i] != key.str()) ++i;
     if (i == std::size(kSections)) {
-      Fail(source, key.source(), key.str(),
-           node.is_table() ? "unknown section; expected [experiment], [training] or [workers]"
-                           : "unknown key outside a section; expected [experiment], [training] "
-                             "or [workers]");
+      FailAtToml(source, key.source(), key.str(),
+                 node.is_table()
+                     ? "unknown section; expected [experiment], [training] or [workers]"
+                     : "unknown key outside a section; expected [experiment], [training] "
+                       "or [workers]");
     }
     sections[i] = &SectionTable(source, key, node);
   }

@@ -11,25 +11,12 @@
 #include <set>
 #include <sstream>
 
+#include "metapg/config/toml_location.h"
 #include "metapg/core/error.h"
 #include "metapg/fitness/training_settings.h"
 
 namespace metapg {
 namespace {
-
-std::string Location(std::string_view source, const toml::source_region& region) {
-  std::string s(source);
-  if (region.begin.line > 0) {
-    s += ":" + std::to_string(region.begin.line) + ":" + std::to_string(region.begin.column);
-  }
-  return s;
-}
-
-[[noreturn]] void Fail(std::string_view source, const toml::source_region& region,
-                       std::string_view field, std::string_view message) {
-  throw InputError(Location(source, region) + ": " + std::string(field) + ": " +
-                   std::string(message));
-}
 
 std::string Shortest(double value) {
   char buffer[64];
@@ -91,27 +78,29 @@ TuneAxis ParseAxis(std::string_view source, const std::string& key, const toml::
                    const toml::node& node, const CandidateOptions& base) {
   const std::string field = "grid." + key;
   if (!KnownKey(key) || key == "seeds" || key == "threads") {
-    Fail(source, key_node.source(), field,
-         "not a training setting that can be tuned; known: " + KnownKeys());
+    FailAtToml(source, key_node.source(), field,
+               "not a training setting that can be tuned; known: " + KnownKeys());
   }
   const toml::array* values = node.as_array();
   if (!values || values->empty()) {
-    Fail(source, node.source(), field, "expected a non-empty array of values, e.g. [0.9, 0.99]");
+    FailAtToml(source, node.source(), field,
+               "expected a non-empty array of values, e.g. [0.9, 0.99]");
   }
   TuneAxis axis{key, {}};
   std::set<std::string> seen;
   for (const toml::node& item : *values) {
     const std::optional<std::string> text = ValueText(item);
-    if (!text) Fail(source, item.source(), field, "expected a number, boolean or string value");
+    if (!text)
+      FailAtToml(source, item.source(), field, "expected a number, boolean or string value");
     CandidateOptions probe = base;
     try {
       ApplySetting(probe, key, *text);
     } catch (const InputError& e) {
-      Fail(source, item.source(), field, e.what());
+      FailAtToml(source, item.source(), field, e.what());
     }
     std::string canonical = GetSetting(probe, key);
     if (!seen.insert(canonical).second) {
-      Fail(source, item.source(), field, "value " + *text + " is listed twice");
+      FailAtToml(source, item.source(), field, "value " + *text + " is listed twice");
     }
     axis.values.push_back(std::move(canonical));
   }
@@ -122,18 +111,18 @@ std::vector<int64_t> IntegerList(std::string_view source, const toml::table& tab
                                  std::string_view key, int64_t min, int64_t max) {
   const std::string field = "halving." + std::string(key);
   const toml::node* node = table.get(key);
-  if (!node) Fail(source, table.source(), field, "missing; expected an array of integers");
+  if (!node) FailAtToml(source, table.source(), field, "missing; expected an array of integers");
   const toml::array* array = node->as_array();
   if (!array || array->empty()) {
-    Fail(source, node->source(), field, "expected a non-empty array of integers");
+    FailAtToml(source, node->source(), field, "expected a non-empty array of integers");
   }
   std::vector<int64_t> out;
   for (const toml::node& item : *array) {
     const auto* i = item.as_integer();
     if (!i || i->get() < min || i->get() > max) {
-      Fail(source, item.source(), field,
-           "expected integers from " + std::to_string(min) + " to " + std::to_string(max) +
-               " (at most the full budget)");
+      FailAtToml(source, item.source(), field,
+                 "expected integers from " + std::to_string(min) + " to " + std::to_string(max) +
+                     " (at most the full budget)");
     }
     out.push_back(i->get());
   }
@@ -144,8 +133,8 @@ HalvingSchedule ParseHalving(std::string_view source, const toml::table& table,
                              const CandidateOptions& base) {
   for (const auto& [key, node] : table) {
     if (key != "episodes" && key != "seeds" && key != "keep") {
-      Fail(source, key.source(), "halving." + std::string(key.str()),
-           "unknown key; expected episodes, seeds or keep");
+      FailAtToml(source, key.source(), "halving." + std::string(key.str()),
+                 "unknown key; expected episodes, seeds or keep");
     }
   }
   const std::vector<int64_t> episodes =
@@ -153,9 +142,9 @@ HalvingSchedule ParseHalving(std::string_view source, const toml::table& table,
   const std::vector<int64_t> seeds =
       IntegerList(source, table, "seeds", 1, static_cast<int64_t>(base.seeds.size()));
   if (episodes.size() != seeds.size()) {
-    Fail(source, table.get("seeds")->source(), "halving.seeds",
-         "expected one entry per rung of halving.episodes (" + std::to_string(episodes.size()) +
-             "), got " + std::to_string(seeds.size()));
+    FailAtToml(source, table.get("seeds")->source(), "halving.seeds",
+               "expected one entry per rung of halving.episodes (" +
+                   std::to_string(episodes.size()) + "), got " + std::to_string(seeds.size()));
   }
   HalvingSchedule halving;
   for (size_t i = 0; i < episodes.size(); ++i) {
@@ -164,7 +153,7 @@ HalvingSchedule ParseHalving(std::string_view source, const toml::table& table,
   if (const toml::node* keep = table.get("keep")) {
     const std::optional<double> value = keep->value<double>();
     if (!value || !(*value > 0.0 && *value <= 1.0)) {
-      Fail(source, keep->source(), "halving.keep", "expected a fraction in (0, 1]");
+      FailAtToml(source, keep->source(), "halving.keep", "expected a fraction in (0, 1]");
     }
     halving.keep = *value;
   }
@@ -199,7 +188,7 @@ TuneSpace ParseTuneSpace(std::string_view toml_text, std::string_view source,
   try {
     root = toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
-    throw InputError(Location(source, e.source()) +
+    throw InputError(TomlLocation(source, e.source()) +
                      ": TOML syntax error: " + std::string(e.description()));
   }
   TuneSpace space;
@@ -222,12 +211,12 @@ TuneSpace ParseTuneSpace(std::string_view toml_text, std::string_view source,
     } else if (key == "halving" && table) {
       space.halving = ParseHalving(source, *table, base);
     } else {
-      Fail(source, key.source(), key.str(), "unknown section; expected [grid] or [halving]");
+      FailAtToml(source, key.source(), key.str(), "unknown section; expected [grid] or [halving]");
     }
   }
   if (!has_grid || space.axes.empty()) {
-    Fail(source, toml::source_region{}, "grid",
-         "missing; expected a [grid] section with at least one setting");
+    FailAtToml(source, toml::source_region{}, "grid",
+               "missing; expected a [grid] section with at least one setting");
   }
   return space;
 }
