@@ -335,18 +335,28 @@ void SqliteExperimentStore::CreateOrCheckSchema() {
   sqlite::Statement version = db_.Prepare("SELECT value FROM meta WHERE key = 'schema_version'");
   std::string found = version.Step() ? version.ColumnText(0) : "(none)";
   version.Reset();
+  // An older store is upgraded in place, in this transaction. A file that a metapg store of
+  // that version cannot be altered into (found by fuzz/store_open_fuzzer: a header claiming
+  // UTF-16 text) is damaged, and the rollback leaves it as it was.
+  const auto upgrade = [&](const char* sql) {
+    try {
+      db_.Exec(sql);
+    } catch (const sqlite::SqliteError& e) {
+      throw DamagedStoreError(db_.path(), "it cannot be upgraded from schema version " + found +
+                                              ": " + e.sqlite_message());
+    }
+  };
   if (found == "1") {
-    // version 2 added jobs.progress; nothing else changed, so a version-1 store (an
-    // experiment started by an older metapg) is upgraded in place, in this transaction.
-    db_.Exec("ALTER TABLE jobs ADD COLUMN progress REAL NOT NULL DEFAULT 0");
-    db_.Exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+    // version 2 added jobs.progress; nothing else changed
+    upgrade("ALTER TABLE jobs ADD COLUMN progress REAL NOT NULL DEFAULT 0");
+    upgrade("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
     found = "2";
   }
   if (found == "2") {
     // version 3 added where each evaluation ran; older ones ran somewhere unrecorded
-    db_.Exec("ALTER TABLE evaluations ADD COLUMN host TEXT NOT NULL DEFAULT ''");
-    db_.Exec("ALTER TABLE evaluations ADD COLUMN isa TEXT NOT NULL DEFAULT ''");
-    db_.Exec("UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+    upgrade("ALTER TABLE evaluations ADD COLUMN host TEXT NOT NULL DEFAULT ''");
+    upgrade("ALTER TABLE evaluations ADD COLUMN isa TEXT NOT NULL DEFAULT ''");
+    upgrade("UPDATE meta SET value = '3' WHERE key = 'schema_version'");
     found = "3";
   }
   if (found != std::to_string(kSchemaVersion)) {

@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "metapg/core/error.h"
+#include "metapg/store/damaged_store.h"
 #include "metapg/store/experiment_store.h"
 #include "metapg/store/sqlite.h"
 #include "metapg/store/store_backends_for_test.h"
@@ -119,6 +122,32 @@ TEST(ExperimentStoreOpenTest, AVersionTwoStoreIsUpgradedKeepingItsEvaluations) {
   record.result_json = "{}";
   ASSERT_TRUE(store->CompleteJob(job->id, "w1", record));
   EXPECT_EQ(store->FindEvaluation("00000000000000aa", EvaluationPhase::kValidate)->host, "node1");
+}
+
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// What fuzz/store_open_fuzzer found (kept in its seed corpus): a version-2 store whose header
+// claims another text encoding than its tables were written in passes every check but
+// cannot be altered into version 3. It was changed outside metapg: a damaged store, refused
+// with the file left as it was, not an internal error.
+TEST(ExperimentStoreOpenTest, AnOlderStoreThatCannotBeUpgradedIsDamagedAndLeftAlone) {
+  TempDirForTest dir;
+  const std::string path = dir.File("v2.db");
+  std::filesystem::copy_file(
+      std::string(METAPG_SOURCE_DIR) + "/fuzz/corpus/store_open/v2_upgrade_fails.db", path);
+  const std::string before = FileBytes(path);
+  try {
+    ExperimentStore::Open(path);
+    FAIL() << "expected a DamagedStoreError";
+  } catch (const DamagedStoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot be upgraded from schema version 2"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(FileBytes(path), before);
 }
 
 TEST(ExperimentStoreOpenTest, NonDatabaseFileIsInputErrorNamingIt) {
