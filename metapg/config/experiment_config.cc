@@ -266,13 +266,7 @@ std::vector<Entry> Entries(const ExperimentConfig& config) {
 }  // namespace
 
 ExperimentConfig ParseExperimentConfig(std::string_view toml_text, std::string_view source) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(TomlLocation(source, e.source()) +
-                     ": TOML syntax error: " + std::string(e.description()));
-  }
+  const toml::table root = ParseTomlOrFail(toml_text, source);
   ExperimentConfig config;
   config.source = std::string(source);
   Given given;

@@ -18,4 +18,13 @@ void FailAtToml(std::string_view source, const toml::source_region& region, std:
                    std::string(message));
 }
 
+toml::table ParseTomlOrFail(std::string_view toml_text, std::string_view source) {
+  try {
+    return toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(TomlLocation(source, e.source()) +
+                     ": TOML syntax error: " + std::string(e.description()));
+  }
+}
+
 }  // namespace metapg

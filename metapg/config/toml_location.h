@@ -17,4 +17,8 @@ std::string TomlLocation(std::string_view source, const toml::source_region& reg
 [[noreturn]] void FailAtToml(std::string_view source, const toml::source_region& region,
                              std::string_view field, std::string_view message);
 
+// Parses a TOML document; a syntax error is an InputError "SOURCE:LINE:COLUMN: TOML syntax
+// error: ...".
+toml::table ParseTomlOrFail(std::string_view toml_text, std::string_view source);
+
 }  // namespace metapg

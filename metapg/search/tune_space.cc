@@ -184,13 +184,7 @@ TuneSpace Table7Space() {
 
 TuneSpace ParseTuneSpace(std::string_view toml_text, std::string_view source,
                          const CandidateOptions& base) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(TomlLocation(source, e.source()) +
-                     ": TOML syntax error: " + std::string(e.description()));
-  }
+  const toml::table root = ParseTomlOrFail(toml_text, source);
   TuneSpace space;
   bool has_grid = false;
   for (const auto& [key, node] : root) {

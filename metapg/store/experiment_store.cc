@@ -47,6 +47,20 @@ EvaluationStatus StatusFromStoredName(const std::string& name, const std::string
   throw DamagedStoreError(location, "it holds an unknown evaluation status '" + name + "'");
 }
 
+int& EvaluationCounts::of(EvaluationStatus status) {
+  switch (status) {
+    case EvaluationStatus::kOk:
+      return ok;
+    case EvaluationStatus::kDiverged:
+      return diverged;
+    case EvaluationStatus::kEarlyStopped:
+      return early_stopped;
+    case EvaluationStatus::kFailed:
+      return failed;
+  }
+  throw InternalError("unknown EvaluationStatus " + std::to_string(static_cast<int>(status)));
+}
+
 bool ExperimentStore::IsPostgresLocation(std::string_view location) {
   return location.starts_with("postgresql://") || location.starts_with("postgres://");
 }

@@ -71,6 +71,7 @@ struct JobCounts {
 struct EvaluationCounts {
   int ok = 0, diverged = 0, early_stopped = 0, failed = 0;
   int total() const { return ok + diverged + early_stopped + failed; }
+  int& of(EvaluationStatus status);  // the counter of that status
 };
 
 // A running job's training progress, as its worker's heartbeat last recorded it.

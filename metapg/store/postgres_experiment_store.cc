@@ -306,20 +306,7 @@ EvaluationCounts PostgresExperimentStore::CountEvaluations(EvaluationPhase phase
   EvaluationCounts counts;
   for (int i = 0; i < r.Rows(); ++i) {
     const int n = static_cast<int>(r.Int(i, 1));
-    switch (StatusFromStoredName(r.Text(i, 0), location_.display)) {
-      case EvaluationStatus::kOk:
-        counts.ok = n;
-        break;
-      case EvaluationStatus::kDiverged:
-        counts.diverged = n;
-        break;
-      case EvaluationStatus::kEarlyStopped:
-        counts.early_stopped = n;
-        break;
-      case EvaluationStatus::kFailed:
-        counts.failed = n;
-        break;
-    }
+    counts.of(StatusFromStoredName(r.Text(i, 0), location_.display)) = n;
   }
   return counts;
 }

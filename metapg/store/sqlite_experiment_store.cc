@@ -481,20 +481,7 @@ EvaluationCounts SqliteExperimentStore::CountEvaluations(EvaluationPhase phase) 
   EvaluationCounts counts;
   while (stmt.Step()) {
     const int n = static_cast<int>(stmt.ColumnInt(1));
-    switch (StatusFromStoredName(stmt.ColumnText(0), db_.path())) {
-      case EvaluationStatus::kOk:
-        counts.ok = n;
-        break;
-      case EvaluationStatus::kDiverged:
-        counts.diverged = n;
-        break;
-      case EvaluationStatus::kEarlyStopped:
-        counts.early_stopped = n;
-        break;
-      case EvaluationStatus::kFailed:
-        counts.failed = n;
-        break;
-    }
+    counts.of(StatusFromStoredName(stmt.ColumnText(0), db_.path())) = n;
   }
   return counts;
 }
