@@ -141,6 +141,23 @@ class ReportRefresher {
   bool disabled_ = false;
 };
 
+// Local workers train on this machine, so one that cannot run the experiment's precision
+// refuses before any work. A coordinator only (a shared store, no local workers) trains
+// nothing: a login node without AMX can coordinate a bf16 experiment whose workers have it.
+void RequirePrecisionForLocalWorkers(ExperimentConfig config, int workers_arg, bool shared) {
+  if (workers_arg >= 0) config.workers.count = workers_arg;
+  const Precision precision = config.training.train.learner.precision;
+  if (LocalWorkerCount(config, shared) > 0) {
+    RequirePrecisionSupported(precision);
+  } else if (!PrecisionUnsupportedReason(precision).empty()) {
+    std::printf(
+        "note: this machine could not train engine.precision = \"%s\" (no AMX kernel "
+        "in oneDNN here); coordinating only, it trains nothing: the workers must have "
+        "it\n",
+        ToString(precision).c_str());
+  }
+}
+
 void Evolve(const EvolveArgs& args) {
   if (args.config_path.empty() && !args.resume) {
     throw InputError("evolve: give a config file, or --resume DIR");
@@ -167,7 +184,7 @@ void Evolve(const EvolveArgs& args) {
   std::optional<ExperimentConfig> fresh;
   if (!args.resume) {
     fresh = LoadExperimentConfig(args.config_path);
-    RequirePrecisionSupported(fresh->training.train.learner.precision);
+    RequirePrecisionForLocalWorkers(*fresh, args.workers, shared);
   }
   fs::create_directories(out);
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
@@ -175,7 +192,6 @@ void Evolve(const EvolveArgs& args) {
   ExperimentConfig config;
   if (args.resume) {
     config = LoadStoredConfig(*store);
-    RequirePrecisionSupported(config.training.train.learner.precision);
     if (!args.config_path.empty()) {
       const ExperimentConfig given = LoadExperimentConfig(args.config_path);
       std::vector<std::string> differences;
@@ -196,6 +212,7 @@ void Evolve(const EvolveArgs& args) {
     store->SetMeta("config_hash", ConfigHash(config));
   }
   if (args.workers >= 0) config.workers.count = args.workers;
+  if (args.resume) RequirePrecisionForLocalWorkers(config, -1, shared);
   {
     std::ofstream resolved(fs::path(out) / "config.toml");
     resolved << ResolvedConfigToml(config);

@@ -43,6 +43,38 @@ rc=$?
 grep -q 'needs the CPU.s AMX matrix engine' <<<"$err" || fail "evolve: message '$err'"
 [ -e "$tmp/run" ] && fail "evolve left $tmp/run behind"
 
+# with local workers on a shared store it refuses in the same way; a coordinator only (a
+# shared store, --workers 0) trains nothing, so it coordinates the bf16 experiment on a machine
+# without AMX, saying so, while a worker on that machine refuses to take its jobs.
+err=$(ONEDNN_MAX_CPU_ISA=AVX512_CORE "$metapg" evolve "$tmp/bf16.toml" --out "$tmp/run" \
+  --store "$tmp/shared.db" --workers 1 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "evolve bf16, a local worker on a shared store, without AMX: exit $rc ($err)"
+[ -e "$tmp/shared.db" ] && fail "the refused evolve created $tmp/shared.db"
+ONEDNN_MAX_CPU_ISA=AVX512_CORE "$metapg" evolve "$tmp/bf16.toml" --out "$tmp/coordinator" \
+  --store "$tmp/shared.db" --workers 0 >"$tmp/coordinator.log" 2>&1 &
+coordinator=$!
+for _ in $(seq 1 300); do
+  grep -q 'worker processes' "$tmp/coordinator.log" && break
+  kill -0 $coordinator 2>/dev/null || break
+  sleep 0.1
+done
+grep -q '^0 worker processes' "$tmp/coordinator.log" ||
+  fail "coordinator only, bf16 without AMX: did not start: $(cat "$tmp/coordinator.log")"
+grep -q 'note: this machine could not train engine.precision = "bf16"' "$tmp/coordinator.log" ||
+  fail "coordinator only: no note that this machine cannot train bf16: $(cat "$tmp/coordinator.log")"
+# (a worker on a store with no experiment yet waits for one: the timeout keeps a failure here
+# from hanging the test)
+err=$(ONEDNN_MAX_CPU_ISA=AVX512_CORE timeout 60 "$metapg" worker --store "$tmp/shared.db" 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "a worker without AMX on a bf16 experiment: exit $rc, expected 2 ($err)"
+grep -q 'needs the CPU.s AMX matrix engine' <<<"$err" || fail "worker: message '$err'"
+kill -0 $coordinator 2>/dev/null || fail "the coordinator stopped: $(cat "$tmp/coordinator.log")"
+kill -TERM $coordinator 2>/dev/null
+wait $coordinator
+running=$(python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(\"select count(*) from jobs where state='running'\").fetchone()[0])" "$tmp/shared.db" 2>&1)
+[ "$running" = "0" ] || fail "jobs left running after the refused worker: $running"
+
 err=$("$metapg" train "${tiny[@]}" --set engine.precision=fp16 2>&1)
 rc=$?
 [ $rc -eq 2 ] || fail "fp16: exit $rc, expected 2"

@@ -37,6 +37,10 @@ std::string CurrentExecutable() {
   return std::string(buffer, n);
 }
 
+int LocalWorkerCount(const ExperimentConfig& config, bool shared_store) {
+  return shared_store ? std::max(0, config.workers.count) : CountOrCores(config.workers.count);
+}
+
 WorkerPool::WorkerPool(const ExperimentConfig& config, std::string executable,
                        std::string store_path, std::function<bool()> stop_requested,
                        bool shared_store)
@@ -45,8 +49,7 @@ WorkerPool::WorkerPool(const ExperimentConfig& config, std::string executable,
       store_path_(std::move(store_path)),
       stop_requested_(std::move(stop_requested)),
       shared_store_(shared_store) {
-  workers_.resize(shared_store ? std::max(0, config.workers.count)
-                               : CountOrCores(config.workers.count));
+  workers_.resize(LocalWorkerCount(config, shared_store));
 }
 
 WorkerPool::~WorkerPool() { KillAll(); }

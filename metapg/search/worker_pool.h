@@ -17,6 +17,10 @@
 
 namespace metapg {
 
+// The worker processes a coordinator starts on its own machine: workers.count, where 0 means
+// one per core on a local store and none (a coordinator only) on a shared one.
+int LocalWorkerCount(const ExperimentConfig& config, bool shared_store);
+
 class WorkerPool : public JobRunner {
  public:
   // `executable` is the metapg binary; `store_path` the store the workers open. When
