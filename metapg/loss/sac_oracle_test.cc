@@ -24,7 +24,7 @@ namespace metapg {
 namespace {
 
 using testing_util::ExpectClose;
-using testing_util::MatrixEngineOrRefusal;
+using testing_util::ReducedPrecisionForTest;
 using testing_util::ToTorch;
 namespace ref = torch_reference;
 
@@ -168,13 +168,15 @@ TEST(SacOracleTest, CartpoleSizesMatchLibTorch) { CheckSacAgainstLibTorch({64, 5
 TEST(SacOracleTest, WalkerSizesMatchLibTorch) { CheckSacAgainstLibTorch({128, 24, 6, 256}, 3); }
 
 TEST(SacOracleTest, Bf16x3AtPaperSizesMatchesLibTorchAndF32) {
-  if (!MatrixEngineOrRefusal(Precision::kBf16x3)) GTEST_SKIP() << "no AMX: the refusal is checked";
+  const ReducedPrecisionForTest bf16x3(Precision::kBf16x3);
+  if (!bf16x3.runs()) GTEST_SKIP() << "oneDNN has no bf16 matmul here";
   CheckSacAgainstLibTorch({64, 5, 1, 256}, 2, Precision::kBf16x3);
   CheckSacAgainstLibTorch({128, 24, 6, 256}, 3, Precision::kBf16x3);
 }
 
 TEST(SacOracleTest, Bf16AtPaperSizesMatchesLibTorchAndF32) {
-  if (!MatrixEngineOrRefusal(Precision::kBf16)) GTEST_SKIP() << "no AMX: the refusal is checked";
+  const ReducedPrecisionForTest bf16(Precision::kBf16);
+  if (!bf16.runs()) GTEST_SKIP() << "oneDNN has no bf16 matmul here";
   CheckSacAgainstLibTorch({64, 5, 1, 256}, 2, Precision::kBf16);
   CheckSacAgainstLibTorch({128, 24, 6, 256}, 3, Precision::kBf16);
 }

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <map>
 #include <new>
+#include <optional>
 #include <vector>
 #if defined(__SSE__)
 #include <xmmintrin.h>
@@ -17,6 +18,7 @@
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/tensor/gemm.h"
+#include "metapg/tensor/matrix_engine_for_test.h"
 #include "metapg/tensor/product_engine.h"
 
 namespace metapg {
@@ -139,8 +141,9 @@ TEST(LearnerTest, ReducedPrecisionUpdatesMakeNoPrimitiveAndAllocateOnlyInsideOne
       LearnerOptions o = SmallOptions();
       o.precision = precision;
       EXPECT_THROW(Learner(SacGraph(), kObs, kAction, o, rng), InputError);
-      continue;
     }
+    const testing_util::ReducedPrecisionForTest available(precision);
+    if (!available.runs()) continue;
     const Batches batches(3, 16, 7);
     Rng rng(1);
     LearnerOptions o = SmallOptions();
@@ -168,7 +171,9 @@ TEST(LearnerTest, ReducedPrecisionsAreDeterministicAndDifferFromF32) {
   const Batches batches(5, 16, 3);
   std::map<Precision, std::vector<float>> policy;
   for (Precision precision : {Precision::kF32, Precision::kBf16x3, Precision::kBf16}) {
-    if (!PrecisionUnsupportedReason(precision).empty()) continue;
+    std::optional<testing_util::ReducedPrecisionForTest> available;
+    if (precision != Precision::kF32) available.emplace(precision);
+    if (available && !available->runs()) continue;
     std::vector<float> runs[2];
     for (int run = 0; run < 2; ++run) {
       Rng rng(11);

@@ -56,14 +56,18 @@ std::string Bf16MatmulKernel() {
   return kernel;
 }
 
+int bf16_without_matrix_engine_scopes = 0;
+
 }  // namespace
 
 std::string PrecisionUnsupportedReason(Precision precision) {
   if (precision == Precision::kF32) return "";
-  // Without AMX, oneDNN's bf16 matmuls run on AVX-512 or reference kernels that are no faster
-  // than float32, so the setting would only change the numbers: refuse instead.
+  // Without AMX, oneDNN's bf16 matmuls run on AVX-512 or reference kernels that are slower
+  // than float32 (gemm:jit on an AVX-512 Skylake without AVX512_BF16: ~3x dnnl_sgemm's time
+  // at 64x256x256), so the setting would only change the numbers: refuse instead.
   static const std::string kernel = Bf16MatmulKernel();
   if (kernel.find("amx") != std::string::npos) return "";
+  if (bf16_without_matrix_engine_scopes > 0 && kernel != "none") return "";
   std::string reason = "engine.precision = \"" + ToString(precision) +
                        "\" needs the CPU's AMX matrix engine (amx_bf16, amx_tile), and oneDNN "
                        "picks '" +
@@ -77,6 +81,14 @@ std::string PrecisionUnsupportedReason(Precision precision) {
 void RequirePrecisionSupported(Precision precision) {
   const std::string reason = PrecisionUnsupportedReason(precision);
   if (!reason.empty()) throw InputError(reason);
+}
+
+ScopedBf16WithoutMatrixEngineForTesting::ScopedBf16WithoutMatrixEngineForTesting() {
+  ++bf16_without_matrix_engine_scopes;
+}
+
+ScopedBf16WithoutMatrixEngineForTesting::~ScopedBf16WithoutMatrixEngineForTesting() {
+  --bf16_without_matrix_engine_scopes;
 }
 
 }  // namespace metapg

@@ -29,4 +29,17 @@ std::string PrecisionUnsupportedReason(Precision precision);
 // Throws InputError with PrecisionUnsupportedReason when it is not empty.
 void RequirePrecisionSupported(Precision precision);
 
+// Tests only: while one lives, the reduced precisions also run where oneDNN has bf16 matmul
+// kernels but no AMX ones (AVX-512 or reference kernels: the same bf16 operands and float32
+// accumulation, several times slower than f32, which is why users are refused there),
+// so that their numbers are checked on every machine. Scopes nest; not for concurrent use.
+class ScopedBf16WithoutMatrixEngineForTesting {
+ public:
+  ScopedBf16WithoutMatrixEngineForTesting();
+  ~ScopedBf16WithoutMatrixEngineForTesting();
+  ScopedBf16WithoutMatrixEngineForTesting(const ScopedBf16WithoutMatrixEngineForTesting&) = delete;
+  ScopedBf16WithoutMatrixEngineForTesting& operator=(
+      const ScopedBf16WithoutMatrixEngineForTesting&) = delete;
+};
+
 }  // namespace metapg

@@ -13,7 +13,7 @@
 namespace metapg {
 namespace {
 
-using testing_util::MatrixEngineOrRefusal;
+using testing_util::ReducedPrecisionForTest;
 
 struct Operands {
   int m, n, k, lda, ldb, ldc;
@@ -86,7 +86,8 @@ double Bf16x3Bound(int k) { return 3 * kBf16Roundoff * kBf16Roundoff + (3 * k + 
 class ProductEngineTest : public ::testing::TestWithParam<std::tuple<bool, bool, float>> {};
 
 TEST_P(ProductEngineTest, Bf16WithinItsRoundoffBound) {
-  if (!MatrixEngineOrRefusal(Precision::kBf16)) GTEST_SKIP() << "no AMX: the refusal is checked";
+  const ReducedPrecisionForTest bf16(Precision::kBf16);
+  if (!bf16.runs()) GTEST_SKIP() << "oneDNN has no bf16 matmul here";
   const auto [ta, tb, beta] = GetParam();
   const double err = RunAndMeasure(Precision::kBf16, ta, tb, 48, 40, 64, beta);
   EXPECT_LE(err, Bf16Bound(64));
@@ -95,7 +96,8 @@ TEST_P(ProductEngineTest, Bf16WithinItsRoundoffBound) {
 }
 
 TEST_P(ProductEngineTest, Bf16x3WithinItsRoundoffBound) {
-  if (!MatrixEngineOrRefusal(Precision::kBf16x3)) GTEST_SKIP() << "no AMX: the refusal is checked";
+  const ReducedPrecisionForTest bf16x3(Precision::kBf16x3);
+  if (!bf16x3.runs()) GTEST_SKIP() << "oneDNN has no bf16 matmul here";
   const auto [ta, tb, beta] = GetParam();
   const double err = RunAndMeasure(Precision::kBf16x3, ta, tb, 48, 40, 64, beta);
   EXPECT_LE(err, Bf16x3Bound(64));
@@ -109,7 +111,7 @@ INSTANTIATE_TEST_SUITE_P(TransposesAndBeta, ProductEngineTest,
 TEST(ProductEngineScopeTest, ThinProductsAndF32StayBitIdenticalToSgemm) {
   Rng rng(5);
   // thin (k = 6, the first layer) and wide shapes, with and without an engine installed.
-  for (const auto [m, n, k] : {std::tuple{64, 256, 6}, std::tuple{64, 256, 256}}) {
+  for (const auto& [m, n, k] : {std::tuple{64, 256, 6}, std::tuple{64, 256, 256}}) {
     Operands o = MakeOperands(false, false, m, n, k, rng);
     std::vector<float> plain = o.c, with_f32 = o.c, with_bf16 = o.c;
     Gemm(false, false, m, n, k, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, 0.0f, plain.data(),
@@ -121,7 +123,9 @@ TEST(ProductEngineScopeTest, ThinProductsAndF32StayBitIdenticalToSgemm) {
            o.ldc);
     }
     EXPECT_EQ(plain, with_f32);
-    if (k >= ProductEngine::kMinDim || !MatrixEngineOrRefusal(Precision::kBf16)) continue;
+    if (k >= ProductEngine::kMinDim) continue;
+    const ReducedPrecisionForTest available(Precision::kBf16);
+    if (!available.runs()) continue;
     ProductEngine bf16(Precision::kBf16);
     EXPECT_FALSE(bf16.UsesMatrixEngine(m, n, k, 1.0f));
     {
@@ -135,7 +139,8 @@ TEST(ProductEngineScopeTest, ThinProductsAndF32StayBitIdenticalToSgemm) {
 }
 
 TEST(ProductEngineScopeTest, OnePrimitivePerShapeAndScopesRestore) {
-  if (!MatrixEngineOrRefusal(Precision::kBf16)) GTEST_SKIP() << "no AMX: the refusal is checked";
+  const ReducedPrecisionForTest bf16(Precision::kBf16);
+  if (!bf16.runs()) GTEST_SKIP() << "oneDNN has no bf16 matmul here";
   Rng rng(9);
   Operands o = MakeOperands(false, true, 64, 64, 64, rng);
   ProductEngine engine(Precision::kBf16);
@@ -167,7 +172,8 @@ TEST(ProductEngineScopeTest, OnePrimitivePerShapeAndScopesRestore) {
 // memory, and a new step sees the operand's new values.
 TEST(ProductEngineScopeTest, ConstantOperandsConvertOncePerStepAndFollowChanges) {
   for (Precision precision : {Precision::kBf16, Precision::kBf16x3}) {
-    if (!MatrixEngineOrRefusal(precision)) GTEST_SKIP() << "no AMX: the refusal is checked";
+    const ReducedPrecisionForTest available(precision);
+    if (!available.runs()) GTEST_SKIP() << "oneDNN has no bf16 matmul here";
     for (const bool tb : {false, true}) {
       Rng rng(21);
       // B square, so that W and W^T have the same dimensions.
