@@ -2,12 +2,13 @@ metapg_library(metapg_search
   SOURCES mutation.cc evaluate_job.cc job_runner.cc evolution.cc worker_pool.cc worker.cc
           results_output.cc stored_data.cc evolution_eta.cc interrupt.cc engine_fingerprint.cc
           tune_space.cc tune_trial.cc tune_ranking.cc tune.cc tune_output.cc tune_session.cc
+          tune_eta.cc evaluation_cost.cc
           comparison_table.cc algorithm_source.cc run_tables.cc
   DEPS metapg_graph metapg_moo metapg_loss metapg_fitness metapg_store metapg_config)
 metapg_test(metapg_search_test SOURCES mutation_test.cc evolution_test.cc results_output_test.cc
   evolution_eta_test.cc random_graph_check_test.cc
   DEPS metapg_search)
-metapg_test(metapg_tune_test SOURCES tune_space_test.cc tune_ranking_test.cc tune_test.cc
+metapg_test(metapg_tune_test SOURCES tune_space_test.cc tune_ranking_test.cc tune_test.cc tune_eta_test.cc
   comparison_table_test.cc
   DEPS metapg_search)
 if(TARGET metapg_tune_test)

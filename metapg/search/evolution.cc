@@ -16,6 +16,7 @@
 #include "metapg/moo/non_dominated_sort.h"
 #include "metapg/moo/survival.h"
 #include "metapg/moo/tournament.h"
+#include "metapg/search/evaluation_cost.h"
 #include "metapg/search/mutation.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/store/damaged_store.h"
@@ -291,25 +292,6 @@ RunSummary Evolution::ReadSummary(std::set<std::string>& seen) {
   return summary;
 }
 
-namespace {
-
-// Core-seconds of an evaluation: its seeds' training and evaluation times (result_json, as
-// fitness/result_json.h writes it); negative for a failed one, which has none.
-double CoreSeconds(const EvaluationRecord& record) {
-  const nlohmann::json j = nlohmann::json::parse(record.result_json, nullptr, false);
-  if (!j.is_object() || !j.contains("seeds") || !j["seeds"].is_array()) return -1.0;
-  double seconds = 0.0;
-  for (const nlohmann::json& seed : j["seeds"]) {
-    if (!seed.is_object()) continue;
-    for (const char* key : {"train_seconds", "eval_seconds"}) {
-      if (seed.contains(key) && seed[key].is_number()) seconds += seed[key].get<double>();
-    }
-  }
-  return seconds > 0 ? seconds : -1.0;
-}
-
-}  // namespace
-
 void Evolution::ReadNewEvaluations() {
   // a window of the latest ones at the start (a resumed paper-scale store holds thousands of
   // results), then each new one as it lands
@@ -318,7 +300,7 @@ void Evolution::ReadNewEvaluations() {
                              std::pair{EvaluationPhase::kValidate, &validation_cost_}}) {
     for (const EvaluationRecord& r : store_.LatestEvaluations(phase, cost->last_id, kWindow)) {
       cost->last_id = r.id;
-      const double seconds = CoreSeconds(r);
+      const double seconds = CoreSecondsOf(r);
       if (seconds <= 0) continue;
       ++cost->jobs;
       cost->core_seconds += seconds;

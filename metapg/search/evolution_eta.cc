@@ -35,17 +35,11 @@ double JobPace::SecondsPerJob() const {
   return n > 0 ? sum / n : -1.0;
 }
 
-namespace {
-
-// Wall seconds for `jobs` jobs of `core_seconds` each: a batch smaller than the cores still
-// spreads each job's seeds over the idle ones (the workers do), no further.
 double BatchSeconds(double jobs, double core_seconds, int seeds, int cores) {
   if (jobs <= 0) return 0.0;
   const double parallel = std::clamp(jobs * std::max(1, seeds), 1.0, static_cast<double>(cores));
   return jobs * core_seconds / parallel;
 }
-
-}  // namespace
 
 double EstimateSecondsLeft(const EtaInputs& in) {
   const int cores = std::max(1, in.cores);

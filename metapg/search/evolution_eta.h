@@ -61,4 +61,8 @@ struct EtaInputs {
 // Seconds to the end of the run; negative while no cost is known.
 double EstimateSecondsLeft(const EtaInputs& in);
 
+// Wall seconds for `jobs` jobs of `core_seconds` each on `cores` workers: a batch smaller than
+// the cores still spreads each job's seeds over the idle ones (the workers do), no further.
+double BatchSeconds(double jobs, double core_seconds, int seeds, int cores);
+
 }  // namespace metapg

@@ -1,10 +1,14 @@
 #include "metapg/search/tune.h"
 
 #include <chrono>
+#include <map>
 #include <set>
 
 #include "metapg/core/check.h"
+#include "metapg/core/cores.h"
 #include "metapg/search/evaluate_job.h"
+#include "metapg/search/evaluation_cost.h"
+#include "metapg/search/tune_eta.h"
 #include "metapg/search/tune_ranking.h"
 
 namespace metapg {
@@ -72,14 +76,57 @@ void Tune::Evaluate(const std::vector<TrialSpec>& trials, EvaluationPhase phase)
     store_.EnqueueJob(key, phase, id);
   }
   progress_.trials = static_cast<int>(trials.size());
+  std::map<std::string, int> episodes_of;  // this batch's trial keys
+  for (const TrialSpec& trial : trials) {
+    episodes_of[TrialKey(spec_.graph_hash, trial)] = trial.budget.episodes;
+  }
   auto report = [&] {
     if (!on_progress_) return;
+    const double now = Now();
     progress_.jobs = store_.CountJobs();
-    progress_.elapsed_seconds = Now() - start_;
+    std::vector<double> fractions;
+    std::vector<std::pair<int64_t, double>> observed;
+    for (const JobProgress& j : store_.RunningJobProgress()) {
+      fractions.push_back(j.fraction);
+      observed.emplace_back(j.job_id, j.fraction);
+    }
+    pace_.Observe(observed, now);
+    // the trials that finished since the last look (a window: a resumed store's latest)
+    int64_t& last = last_seen_id_[phase == EvaluationPhase::kTrain ? 0 : 1];
+    for (const EvaluationRecord& r : store_.LatestEvaluations(phase, last, 200)) {
+      last = r.id;
+      const auto it = episodes_of.find(r.functional_hash);
+      if (it != episodes_of.end()) CountCost(r, it->second);
+    }
+    progress_.elapsed_seconds = now - start_;
+    progress_.eta_seconds = EstimateSecondsLeft(static_cast<int>(trials.size()), fractions);
     on_progress_(progress_);
   };
   report();
   runner_->Drain(store_, report);
+}
+
+void Tune::CountCost(const EvaluationRecord& record, int episodes) {
+  const double seconds = CoreSecondsOf(record);
+  if (seconds <= 0 || record.seeds <= 0 || !costed_.insert(record.id).second) return;
+  cost_core_seconds_ += seconds;
+  cost_seed_episodes_ += static_cast<double>(record.seeds) * episodes;
+}
+
+double Tune::EstimateSecondsLeft(int trials, const std::vector<double>& running_fractions) const {
+  TuneEtaInputs in;
+  in.budgets = budgets_;
+  in.keep = spec_.space.halving.keep;
+  in.rung = progress_.stage == "validation" ? static_cast<int>(budgets_.size()) : progress_.rung;
+  in.rung_trials = trials;
+  in.queued = progress_.jobs.queued;
+  in.running_fractions = running_fractions;
+  in.validation_seeds = static_cast<int>(config_.evolution.validation_seeds.size());
+  if (cost_seed_episodes_ > 0)
+    in.core_seconds_per_seed_episode = cost_core_seconds_ / cost_seed_episodes_;
+  in.running_job_seconds = pace_.SecondsPerJob();
+  in.cores = CountOrCores(config_.workers.count);
+  return EstimateTuneSecondsLeft(in);
 }
 
 TuneResult Tune::Run() {
@@ -97,6 +144,7 @@ TuneResult Tune::Walk(bool run) {
   result.budgets = spec_.space.halving.rungs;
   result.budgets.push_back(FullBudget());
   const int rungs = static_cast<int>(result.budgets.size());
+  budgets_ = result.budgets;
   progress_.rungs = rungs;
   for (size_t i = 0; i < configurations_.size(); ++i) {
     result.rows.push_back(
@@ -124,6 +172,7 @@ TuneResult Tune::Walk(bool run) {
         continue;
       }
       result.rows[candidates[k]].rungs[static_cast<size_t>(r)] = record;
+      CountCost(*record, budget.episodes);
       scores[candidates[k]] = ScoreOf(*record);
       result.seed_episodes += static_cast<int64_t>(record->seeds) * budget.episodes;
       result.seconds += record->seconds;
@@ -148,6 +197,7 @@ TuneResult Tune::Walk(bool run) {
   result.complete = result.best_perf_validation && result.best_gen_validation;
   if (run && on_progress_) {
     progress_.stage = "done";
+    progress_.eta_seconds = 0.0;
     progress_.jobs = store_.CountJobs();
     progress_.elapsed_seconds = Now() - start_;
     on_progress_(progress_);

@@ -14,10 +14,12 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "metapg/config/experiment_config.h"
+#include "metapg/search/evolution_eta.h"
 #include "metapg/search/job_runner.h"
 #include "metapg/search/tune_space.h"
 #include "metapg/search/tune_trial.h"
@@ -65,6 +67,7 @@ struct TuneProgress {
   int trials = 0;  // in the current stage
   JobCounts jobs;
   double elapsed_seconds = 0.0;
+  double eta_seconds = -1.0;  // to the end of the tune (tune_eta.h); negative while unknown
 };
 
 class Tune {
@@ -87,6 +90,9 @@ class Tune {
   TuneResult Walk(bool run);
   // Registers and enqueues the trials (idempotent), then drains the queue.
   void Evaluate(const std::vector<TrialSpec>& trials, EvaluationPhase phase);
+  // Adds a finished trial of `episodes` per seed to the ETA's measured cost, once per record.
+  void CountCost(const EvaluationRecord& record, int episodes);
+  double EstimateSecondsLeft(int trials, const std::vector<double>& running_fractions) const;
 
   const TuneSpec& spec_;
   const ExperimentConfig& config_;
@@ -96,6 +102,12 @@ class Tune {
   std::vector<Configuration> configurations_;
   TuneProgress progress_;
   double start_ = 0.0;
+  // the ETA's inputs: every rung's budget, the finished trials' cost, the running jobs' pace
+  std::vector<TrialBudget> budgets_;
+  double cost_core_seconds_ = 0.0, cost_seed_episodes_ = 0.0;
+  std::set<int64_t> costed_;
+  int64_t last_seen_id_[2] = {0, 0};  // per phase
+  JobPace pace_;
 };
 
 }  // namespace metapg

@@ -41,12 +41,16 @@ size_t BestByGen(const std::vector<TrialScore>& scores, const std::vector<size_t
   return Ranked(scores, candidates, Gen).front();
 }
 
+size_t PromotedPerRanking(size_t candidates, double keep) {
+  METAPG_CHECK(keep > 0.0 && keep <= 1.0);
+  return std::clamp<size_t>(
+      static_cast<size_t>(std::ceil(keep * static_cast<double>(candidates) - 1e-9)), 1,
+      std::max<size_t>(1, candidates));
+}
+
 std::vector<size_t> Promote(const std::vector<TrialScore>& scores,
                             const std::vector<size_t>& candidates, double keep) {
-  METAPG_CHECK(keep > 0.0 && keep <= 1.0);
-  const size_t count = std::clamp<size_t>(
-      static_cast<size_t>(std::ceil(keep * static_cast<double>(candidates.size()) - 1e-9)), 1,
-      candidates.size());
+  const size_t count = PromotedPerRanking(candidates.size(), keep);
   std::set<size_t> promoted;
   for (auto score : {Perf, Gen}) {
     const std::vector<size_t> order = Ranked(scores, candidates, score);

@@ -21,7 +21,10 @@ struct TrialScore {
 size_t BestByPerf(const std::vector<TrialScore>& scores, const std::vector<size_t>& candidates);
 size_t BestByGen(const std::vector<TrialScore>& scores, const std::vector<size_t>& candidates);
 
-// ceil(keep × |candidates|) (at least 1) best by f_perf ∪ as many best by f_gen, ascending.
+// ceil(keep × candidates), at least 1 and at most candidates: how many each ranking promotes.
+size_t PromotedPerRanking(size_t candidates, double keep);
+
+// PromotedPerRanking best by f_perf ∪ as many best by f_gen, ascending.
 std::vector<size_t> Promote(const std::vector<TrialScore>& scores,
                             const std::vector<size_t>& candidates, double keep);
 

@@ -33,10 +33,12 @@ class TuneStatus {
     const std::string stage =
         p.stage == "rung" ? "rung " + std::to_string(p.rung + 1) + "/" + std::to_string(p.rungs)
                           : p.stage;
+    const std::string eta =
+        p.eta_seconds < 0 ? "?" : std::to_string(static_cast<int>(p.eta_seconds)) + "s";
     std::snprintf(line, sizeof line,
-                  "[%s] %d trials  done %d, running %d, queued %d, failed %d  elapsed %ds",
+                  "[%s] %d trials  done %d, running %d, queued %d, failed %d  elapsed %ds  ETA %s",
                   stage.c_str(), p.trials, p.jobs.done, p.jobs.running, p.jobs.queued,
-                  p.jobs.failed, static_cast<int>(p.elapsed_seconds));
+                  p.jobs.failed, static_cast<int>(p.elapsed_seconds), eta.c_str());
     if (tty_) {
       std::printf("\r\033[K%s", line);
     } else if (stage != last_stage_ || p.elapsed_seconds - last_print_ >= 10) {

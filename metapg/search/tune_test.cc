@@ -128,6 +128,32 @@ TEST(TuneTest, HalvesThenValidatesTheTwoWinnersAndResumesWithoutRetraining) {
   EXPECT_EQ(read.best_gen_validation->gen, result.best_gen_validation->gen);
 }
 
+// The progress carries an ETA: unknown until a trial has finished, then a time while work is
+// left, and 0 at the end.
+TEST(TuneTest, ProgressCarriesAnEtaOnceATrialHasFinished) {
+  const ExperimentConfig config = TinyConfig();
+  const TuneSpec spec = SacSpec(config);
+  auto store = ExperimentStore::Open(TempStore("eta"));
+  InProcessRunner runner(config);
+  std::vector<TuneProgress> seen;
+  ASSERT_TRUE(Tune(spec, config, *store, &runner, [&](const TuneProgress& p) { seen.push_back(p); })
+                  .Run()
+                  .complete);
+  ASSERT_GT(seen.size(), 3u);
+  EXPECT_EQ(seen.front().jobs.done, 0);
+  EXPECT_LT(seen.front().eta_seconds, 0);  // nothing measured yet
+  int with_work_left = 0;
+  for (const TuneProgress& p : seen) {
+    const bool last_batch_finished = p.stage == "validation" && p.jobs.queued + p.jobs.running == 0;
+    if (p.stage == "done" || p.jobs.done == 0 || last_batch_finished) continue;
+    EXPECT_GT(p.eta_seconds, 0) << p.stage << " rung " << p.rung << ", " << p.jobs.done << " done";
+    ++with_work_left;
+  }
+  EXPECT_GT(with_work_left, 0);
+  EXPECT_EQ(seen.back().stage, "done");
+  EXPECT_EQ(seen.back().eta_seconds, 0);
+}
+
 TEST(TuneTest, ReadingAnUnfinishedTuneGivesWhatIsKnown) {
   const ExperimentConfig config = TinyConfig();
   const TuneSpec spec = SacSpec(config);
