@@ -14,10 +14,12 @@ inline std::atomic<long> allocations{0};
 inline long AllocationCount() { return allocations.load(); }
 }  // namespace metapg::testing_util
 
-void* operator new(size_t size) {
+// Not inlined: inlined into a caller, GCC 12 pairs the malloc of one with the free of the
+// other and warns of a mismatched new/delete (-Wmismatched-new-delete) that is not one.
+__attribute__((noinline)) void* operator new(size_t size) {
   ++metapg::testing_util::allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p, size_t) noexcept { std::free(p); }
