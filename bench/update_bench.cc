@@ -9,8 +9,8 @@
 // peak measured first. UPDATE_BENCH_SHAPES=1 adds a table of every product shape of an
 // update at the paper's sizes, timed on dnnl_sgemm and on the matrix engine.
 //
-//   OMP_NUM_THREADS=1 UPDATE_BENCH_SHAPES=1 build/bench/update_bench --benchmark_min_time=1 \
-//       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//   OMP_NUM_THREADS=1 UPDATE_BENCH_SHAPES=1 build/bench/update_bench --benchmark_min_time=1
+//       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true    (one command)
 
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>

@@ -57,7 +57,8 @@ void AddGraphCommand(CLI::App& app) {
   AddSourceOptions(dot, *args);
   dot->add_flag("--dead-nodes", args->dead_nodes, "also draw nodes that reach no output, greyed");
   dot->callback([args] {
-    std::cout << PrintDot(LoadGraphArg(*args), {.include_dead_nodes = args->dead_nodes});
+    std::cout << PrintDot(LoadGraphArg(*args),
+                          {.include_dead_nodes = args->dead_nodes, .highlighted = {}});
   });
 
   CLI::App* check = graph->add_subcommand(

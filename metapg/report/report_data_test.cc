@@ -121,7 +121,9 @@ TEST(ReportDataTest, ReadsAWholeRunAsTheStoreRecordsIt) {
   ASSERT_FALSE(d.sweeps.empty());
   for (const SweepInfo& sweep : d.sweeps) {
     for (const ConfigReturn& c : d.algorithms[0].details.configs) {
-      if (c.sweep == sweep.name && c.training) EXPECT_EQ(c.value, sweep.training_value);
+      if (c.sweep == sweep.name && c.training) {
+        EXPECT_EQ(c.value, sweep.training_value);
+      }
     }
   }
 }

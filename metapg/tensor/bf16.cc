@@ -42,6 +42,13 @@ void ToBf16PartsScalar(const float* src, int rows, int cols, int ld, const Bf16P
 
 #define METAPG_AVX512_BF16 __attribute__((target("avx512f,avx512bw,avx512vl,avx512bf16")))
 
+// GCC 12 warns that _mm512_cvtepu16_epi32's own undefined-vector placeholder "may be used
+// uninitialized" (a false positive inside the intrinsic); the pragma changes no code.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 // Converts 16 floats (the lanes in mask) at column j of output row offset `out`.
 METAPG_AVX512_BF16 inline void Convert16(__m512 x, __mmask16 mask, size_t at,
                                          const Bf16Parts& parts) {
@@ -82,6 +89,9 @@ METAPG_AVX512_BF16 void ToBf16PartsAvx512(const float* src, int rows, int cols, 
   }
 }
 
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #undef METAPG_AVX512_BF16
 
 bool HasAvx512Bf16() {

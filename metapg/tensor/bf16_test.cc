@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -55,12 +56,14 @@ TEST(Bf16Test, VectorPathGivesTheScalarBits) {
     for (int j = 0; j < cols; ++j) {
       const float x = src[r * ld + j];
       const Bf16 want_hi = RoundToBf16(x);
-      ASSERT_EQ(hi[r * cols + j], want_hi) << "x bits " << std::hex << *(uint32_t*)&x;
+      ASSERT_EQ(hi[r * cols + j], want_hi) << "x bits " << std::hex << std::bit_cast<uint32_t>(x);
       ASSERT_EQ(hi_copy[r * cols + j], want_hi);
       const Bf16 want_lo = RoundToBf16(x - Bf16ToFloat(want_hi));
       const bool both_nan =
           std::isnan(Bf16ToFloat(lo[r * cols + j])) && std::isnan(Bf16ToFloat(want_lo));
-      if (!both_nan) ASSERT_EQ(lo[r * cols + j], want_lo);
+      if (!both_nan) {
+        ASSERT_EQ(lo[r * cols + j], want_lo);
+      }
     }
   }
 }
