@@ -122,8 +122,9 @@ double Tune::EstimateSecondsLeft(int trials, const std::vector<double>& running_
   in.queued = progress_.jobs.queued;
   in.running_fractions = running_fractions;
   in.validation_seeds = static_cast<int>(config_.evolution.validation_seeds.size());
-  if (cost_seed_episodes_ > 0)
+  if (cost_seed_episodes_ > 0) {
     in.core_seconds_per_seed_episode = cost_core_seconds_ / cost_seed_episodes_;
+  }
   in.running_job_seconds = pace_.SecondsPerJob();
   in.cores = CountOrCores(config_.workers.count);
   return EstimateTuneSecondsLeft(in);
