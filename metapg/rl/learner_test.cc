@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <map>
 #include <new>
-#include <optional>
 #include <vector>
 #if defined(__SSE__)
 #include <xmmintrin.h>
@@ -171,9 +170,8 @@ TEST(LearnerTest, ReducedPrecisionsAreDeterministicAndDifferFromF32) {
   const Batches batches(5, 16, 3);
   std::map<Precision, std::vector<float>> policy;
   for (Precision precision : {Precision::kF32, Precision::kBf16x3, Precision::kBf16}) {
-    std::optional<testing_util::ReducedPrecisionForTest> available;
-    if (precision != Precision::kF32) available.emplace(precision);
-    if (available && !available->runs()) continue;
+    const testing_util::ReducedPrecisionForTest available(precision);  // f32: nothing to do
+    if (!available.runs()) continue;
     std::vector<float> runs[2];
     for (int run = 0; run < 2; ++run) {
       Rng rng(11);
