@@ -21,6 +21,7 @@
 #include "metapg/report/run_environment.h"
 #include "metapg/search/engine_fingerprint.h"
 #include "metapg/search/evolution.h"
+#include "metapg/search/evolution_eta.h"
 #include "metapg/search/interrupt.h"
 #include "metapg/search/results_output.h"
 #include "metapg/search/run_tables.h"
@@ -59,8 +60,7 @@ std::string RunningProgress(const std::vector<double>& fractions) {
 
 std::string StatusLine(const EvolutionProgress& p) {
   char line[640];
-  const std::string eta =
-      p.eta_seconds < 0 ? "?" : std::to_string(static_cast<int>(p.eta_seconds)) + "s";
+  const std::string eta = FormatEta(p.eta_seconds);
   std::snprintf(line, sizeof line,
                 "[%s] repeat %d/%d  generation %d/%d  evaluations done %d, running %d%s, queued "
                 "%d, failed %d  children %d (cache hits %d, invalid %d)  diverged %d  front %d  "

@@ -35,6 +35,10 @@ double JobPace::SecondsPerJob() const {
   return n > 0 ? sum / n : -1.0;
 }
 
+std::string FormatEta(double seconds) {
+  return seconds < 0 ? "?" : std::to_string(static_cast<int>(seconds)) + "s";
+}
+
 double BatchSeconds(double jobs, double core_seconds, int seeds, int cores) {
   if (jobs <= 0) return 0.0;
   const double parallel = std::clamp(jobs * std::max(1, seeds), 1.0, static_cast<double>(cores));

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <map>
+#include <string>
 #include <vector>
 
 namespace metapg {
@@ -60,6 +61,9 @@ struct EtaInputs {
 
 // Seconds to the end of the run; negative while no cost is known.
 double EstimateSecondsLeft(const EtaInputs& in);
+
+// A status line's ETA: "?" while unknown (negative), else whole seconds, "123s".
+std::string FormatEta(double seconds);
 
 // Wall seconds for `jobs` jobs of `core_seconds` each on `cores` workers: a batch smaller than
 // the cores still spreads each job's seeds over the idle ones (the workers do), no further.

@@ -9,6 +9,7 @@
 #include "metapg/core/error.h"
 #include "metapg/fitness/training_settings.h"
 #include "metapg/search/evaluate_job.h"
+#include "metapg/search/evolution_eta.h"
 #include "metapg/search/interrupt.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/search/tune_output.h"
@@ -33,8 +34,7 @@ class TuneStatus {
     const std::string stage =
         p.stage == "rung" ? "rung " + std::to_string(p.rung + 1) + "/" + std::to_string(p.rungs)
                           : p.stage;
-    const std::string eta =
-        p.eta_seconds < 0 ? "?" : std::to_string(static_cast<int>(p.eta_seconds)) + "s";
+    const std::string eta = FormatEta(p.eta_seconds);
     std::snprintf(line, sizeof line,
                   "[%s] %d trials  done %d, running %d, queued %d, failed %d  elapsed %ds  ETA %s",
                   stage.c_str(), p.trials, p.jobs.done, p.jobs.running, p.jobs.queued,
