@@ -19,6 +19,13 @@ option(METAPG_FUZZ_TESTS "Fuzz the input parsers in ctest (a clang sub-build)" O
 option(METAPG_FUZZ "Build only the libFuzzer harnesses, with clang, ASan and UBSan" OFF)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# GCC 12 warns -Wrestrict inside libstdc++'s own std::string code once it is inlined at -O2
+# (a known false positive, GCC bug 105329: "literal" + std::to_string(n), even a plain
+# assignment of a short literal); each one points into basic_string.h, not at our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(METAPG_FUZZ)
   include(cmake/fuzz_flags.cmake)
 endif()

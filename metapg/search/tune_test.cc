@@ -60,6 +60,19 @@ TEST(TrialKeyTest, DistinctTrialsGetDistinctKeys) {
   EXPECT_NE(TrialKey("h", c), TrialKey("h", d));
 }
 
+// A tune's store finds finished trials by key, so a key that changed between versions would
+// make `metapg tune --resume` train every finished trial again. These are the keys as
+// released; a change to TrialKey's text or to HashString must keep them.
+TEST(TrialKeyTest, KeysStayAsReleased) {
+  EXPECT_EQ(TrialKey("abc", TrialSpec{{{"learner.discount", "0.9"}}, {3, 2}}),
+            "trial-5950fb12a672fbc7965d608db4b9e4c4");
+  EXPECT_EQ(
+      TrialKey("1026355a98c4388d",
+               TrialSpec{{{"learner.batch", "128"}, {"agent.learning_rate", "0.001"}}, {100, 10}}),
+      "trial-9491c44764a6406a5f8b88b3f87b942a");
+  EXPECT_EQ(TrialKey("h", TrialSpec{{}, {1, 1}}), "trial-fcce230a75004ecb9faf92a23ea06733");
+}
+
 TEST(TrialPayloadTest, RoundTripsAndConfiguresTheTrial) {
   const ExperimentConfig base = TinyConfig();
   const TrialSpec trial{{{"learner.discount", "0.9"}, {"learner.batch", "32"}}, {2, 1}};
