@@ -28,5 +28,6 @@ metapg_bench(moo_bench DEPS metapg_moo)
 # the PostgreSQL store under 64 worker processes: claims/s, peak connections, jobs table size.
 metapg_bench(store_load_bench DEPS metapg_store)
 target_compile_definitions(store_load_bench PRIVATE METAPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# the optimizer step: Adam's IEEE arithmetic against its refined reciprocal estimates.
+# the optimizer step against the same traffic without the divider: what Adam's square root
+# and division cost on this CPU.
 metapg_bench(adam_bench DEPS metapg_nn)

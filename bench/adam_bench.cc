@@ -1,9 +1,9 @@
 // The optimizer step of one SAC update (Agent::ApplyGradients: Adam on the policy and both
-// critics, the critics' Polyak fused in) at the paper's sizes, in each Adam arithmetic:
-// kIeee (torch's square root and division: the f32 path) and kEstimate (refined reciprocal
-// estimates: the reduced precisions' path). The two agents step alternately in the same loop,
-// so the ratio is measured under the same machine load; counters are µs per step and
-// ieee/estimate.
+// critics, the critics' Polyak fused in) at the paper's sizes, against a pass over the same
+// buffers that makes the same loads, stores, multiplies and adds but no square root and no
+// division. The ratio says how much of Adam the divider costs on this CPU, so the most any
+// divider-free Adam (reciprocal estimates, issue 13) could gain here. The two are timed
+// alternately in one loop, so they share the machine's load.
 //
 //   OMP_NUM_THREADS=1 build/bench/adam_bench --benchmark_min_time=1
 //       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
@@ -12,8 +12,10 @@
 #include <xmmintrin.h>
 
 #include <chrono>
-#include <memory>
+#include <cstddef>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "metapg/core/rng.h"
 #include "metapg/nn/agent.h"
@@ -28,48 +30,70 @@ struct Preset {
 
 constexpr Preset kPresets[] = {{"cartpole", 5, 1}, {"walker", 24, 6}};
 
-std::unique_ptr<Agent> MakeAgent(const Preset& preset, AdamArithmetic arithmetic) {
-  AgentOptions options;
-  options.policy_adam.arithmetic = arithmetic;
-  options.critic_adam.arithmetic = arithmetic;
-  Rng rng(1);
-  auto agent = std::make_unique<Agent>(preset.obs, preset.action, options, rng);
-  for (Network n : {Network::kPolicy, Network::kQ1, Network::kQ2}) {
-    // gradients of mixed scale, some exactly zero (dead units), like a real network's.
-    std::span<float> g = agent->gradients(n);
-    for (size_t i = 0; i < g.size(); ++i) {
-      g[i] = i % 97 == 0 ? 0.0f : static_cast<float>(1e-2 * rng.Normal());
-    }
+// Adam's loop (metapg/nn/adam.cc) with sqrt(v) + ε and the division replaced by one
+// multiply: the same traffic and vector width, what is left when the divider costs nothing.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void DividerFreePass(
+    size_t n, float* __restrict m, float* __restrict v, float* __restrict p,
+    const float* __restrict g, float* __restrict target) {
+  for (size_t i = 0; i < n; ++i) {
+    const float mi = m[i] * 0.9f + 0.1f * g[i];
+    const float vi = v[i] * 0.999f + 0.001f * g[i] * g[i];
+    m[i] = mi;
+    v[i] = vi;
+    const float pi = p[i] + -3e-4f * (mi * vi);
+    p[i] = pi;
+    if (target != nullptr) target[i] = 0.995f * target[i] + 0.005f * pi;
   }
-  return agent;
 }
+
+// One network's buffers for DividerFreePass, as Adam and the agent hold them.
+struct Buffers {
+  explicit Buffers(size_t n, bool with_target)
+      : m(n), v(n), p(n, 0.1f), g(n, 0.01f), target(with_target ? n : 0, 0.1f) {}
+  void Pass() {
+    DividerFreePass(p.size(), m.data(), v.data(), p.data(), g.data(),
+                    target.empty() ? nullptr : target.data());
+  }
+  std::vector<float> m, v, p, g, target;
+};
 
 void BM_ApplyGradients(benchmark::State& state, Preset preset) {
   // as Learner::Update runs it: denormals flushed (a dead unit's moments decay through them).
   const unsigned saved_csr = _mm_getcsr();
   _mm_setcsr(saved_csr | 0x8040);
-  const std::unique_ptr<Agent> ieee = MakeAgent(preset, AdamArithmetic::kIeee);
-  const std::unique_ptr<Agent> estimate = MakeAgent(preset, AdamArithmetic::kEstimate);
-  double ieee_s = 0.0, estimate_s = 0.0;
+  Rng rng(1);
+  Agent agent(preset.obs, preset.action, AgentOptions{}, rng);
+  size_t parameters = 0;
+  for (Network n : {Network::kPolicy, Network::kQ1, Network::kQ2}) {
+    // gradients of mixed scale, some exactly zero (dead units), like a real network's.
+    std::span<float> g = agent.gradients(n);
+    for (size_t i = 0; i < g.size(); ++i) {
+      g[i] = i % 97 == 0 ? 0.0f : static_cast<float>(1e-2 * rng.Normal());
+    }
+    parameters += g.size();
+  }
+  Buffers policy(agent.gradients(Network::kPolicy).size(), false);
+  Buffers q1(agent.gradients(Network::kQ1).size(), true);
+  Buffers q2(agent.gradients(Network::kQ2).size(), true);
+  double adam_s = 0.0, free_s = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(estimate->ApplyGradients());
+    benchmark::DoNotOptimize(agent.ApplyGradients());
     const auto t1 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(ieee->ApplyGradients());
+    policy.Pass();
+    q1.Pass();
+    q2.Pass();
+    benchmark::ClobberMemory();
     const auto t2 = std::chrono::steady_clock::now();
-    estimate_s += std::chrono::duration<double>(t1 - t0).count();
-    ieee_s += std::chrono::duration<double>(t2 - t1).count();
+    adam_s += std::chrono::duration<double>(t1 - t0).count();
+    free_s += std::chrono::duration<double>(t2 - t1).count();
   }
   _mm_setcsr(saved_csr);
   const double n = static_cast<double>(state.iterations());
-  size_t parameters = 0;
-  for (Network net : {Network::kPolicy, Network::kQ1, Network::kQ2}) {
-    parameters += ieee->parameters(net).size();
-  }
   state.counters["params"] = static_cast<double>(parameters);
-  state.counters["ieee_us"] = 1e6 * ieee_s / n;
-  state.counters["estimate_us"] = 1e6 * estimate_s / n;
-  state.counters["ieee/estimate"] = ieee_s / estimate_s;
+  state.counters["adam_us"] = 1e6 * adam_s / n;
+  state.counters["divider_free_us"] = 1e6 * free_s / n;
+  state.counters["adam/divider_free"] = adam_s / free_s;
 }
 
 }  // namespace

@@ -9,11 +9,6 @@
 // one division fewer; see adam.cc).
 // One fused loop over the buffer per step; the moments are allocated once, Step allocates
 // nothing.
-//
-// AdamArithmetic::kEstimate (an experiment for the reduced precisions, not used by the
-// Learner) forms sqrt(v) and the division from the CPU's reciprocal(-square-root) estimates,
-// each refined by one Newton step, instead of the IEEE square root and division: the moments
-// stay bit for bit as kIeee's, the step is within a few float roundings of it.
 
 #include <cstddef>
 #include <cstdint>
@@ -22,17 +17,11 @@
 
 namespace metapg {
 
-enum class AdamArithmetic {
-  kIeee,      // correctly rounded square root and division: torch's arithmetic
-  kEstimate,  // refined estimates, on AVX-512 (elsewhere it runs kIeee, see adam.cc)
-};
-
 struct AdamOptions {
   float learning_rate = 3e-4f;
   float beta1 = 0.9f;
   float beta2 = 0.999f;
   float epsilon = 1e-8f;
-  AdamArithmetic arithmetic = AdamArithmetic::kIeee;
 };
 
 class Adam {
