@@ -21,6 +21,8 @@ export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1${ASAN_OPTIONS:+:
   -artifact_prefix="$artifacts/" "${dict[@]}" "$@" "$work" "$seeds" >"$log" 2>&1
 rc=$?
 runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+# with -fork=N the parent prints no final stats, only its status lines "#RUNS: cov: ..."
+[ -n "$runs" ] || runs=$(sed -n 's/^#\([0-9][0-9]*\): .*/\1/p' "$log" | tail -1)
 corpus=$(ls "$work" | wc -l)
 name=$(basename "$fuzzer")
 if [ $rc -ne 0 ]; then
