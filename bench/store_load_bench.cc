@@ -69,9 +69,7 @@ int main(int argc, char** argv) {
   {
     std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(location);
     for (int i = 0; i < jobs; ++i) {
-      // (appended, not "h" + to_string: GCC 12 warns of a memcpy overlap there that is not one)
-      std::string hash = "h";
-      hash += std::to_string(i);
+      const std::string hash = "h" + std::to_string(i);
       store->EnqueueJob(hash, EvaluationPhase::kTrain,
                         store->PutGraph("{\"g\":" + std::to_string(i) + "}", hash, true, ""));
     }

@@ -96,10 +96,7 @@ std::vector<uint64_t> ParseSeedList(std::string_view key, std::string_view value
 template <typename T>
 std::string Join(const std::vector<T>& v) {
   std::string s;
-  for (size_t i = 0; i < v.size(); ++i) {
-    if (i > 0) s += ",";
-    s += std::to_string(v[i]);
-  }
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + std::to_string(v[i]);
   return s;
 }
 

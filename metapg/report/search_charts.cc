@@ -8,15 +8,8 @@ namespace {
 using nlohmann::json;
 
 std::string StepLabel(const ReportData& data, const GenerationData& g) {
-  // appended, not "r" + to_string(...): GCC 12 warns of a memcpy overlap there that is not one
-  std::string label;
-  if (data.config.evolution.repeats > 1) {
-    label += "r";
-    label += std::to_string(g.repeat + 1);
-    label += " ";
-  }
-  label += "g";
-  label += std::to_string(g.generation);
+  std::string label = "g" + std::to_string(g.generation);
+  if (data.config.evolution.repeats > 1) label = "r" + std::to_string(g.repeat + 1) + " " + label;
   return label;
 }
 

@@ -65,8 +65,7 @@ nlohmann::json RecordJson(const EvaluationRecord& r) {
 std::string FormatTuneTable(const TuneResult& result) {
   std::string out = "rungs:";
   for (size_t r = 0; r < result.budgets.size(); ++r) {
-    out += " ";
-    out += std::to_string(r) + " = " + BudgetText(result.budgets[r]) + ";";
+    out += " " + std::to_string(r) + " = " + BudgetText(result.budgets[r]) + ";";
   }
   out += "\n  #  rung  f_perf  f_gen   perf_mean±std    gen_mean±std     status         settings\n";
   for (const TuneRow* row : RankedRows(result)) {

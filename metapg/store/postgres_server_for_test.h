@@ -24,10 +24,7 @@ class PostgresServerForTest {
     METAPG_CHECK(mkdtemp(pattern.data()) != nullptr) << "mkdtemp " << pattern;
     dir_ = pattern;
     // stopped by the script too if this process is killed before its destructor runs
-    // (appended, not " " + to_string: GCC 12 warns of a memcpy overlap there that is not one)
-    std::string owner = " ";
-    owner += std::to_string(getpid());
-    uri_ = Run("start", owner);
+    uri_ = Run("start", " " + std::to_string(getpid()));
     METAPG_CHECK(uri_.starts_with("postgresql://")) << "pg-test-server start printed " << uri_;
   }
   PostgresServerForTest(const PostgresServerForTest&) = delete;
