@@ -6,9 +6,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include "metapg/store/experiment_store.h"
@@ -41,11 +44,14 @@ void ExpectEachJobOnce(const std::string& path, const std::vector<int64_t>& clai
   EXPECT_EQ(store->AllEvaluations(EvaluationPhase::kTrain).size(), static_cast<size_t>(kJobs));
 }
 
-// Claims and completes until the queue is empty; returns the ids it claimed.
-std::vector<int64_t> Work(ExperimentStore& store, const std::string& worker) {
+// Claims and completes until the queue is empty, spending `train` on each job between its
+// claim and its result, as a worker trains; returns the ids it claimed.
+std::vector<int64_t> Work(ExperimentStore& store, const std::string& worker,
+                          std::chrono::microseconds train = {}) {
   std::vector<int64_t> claimed;
   while (std::optional<Job> job = store.ClaimJob(worker, 600)) {
     claimed.push_back(job->id);
+    if (train.count() > 0) std::this_thread::sleep_for(train);
     EvaluationRecord record;
     record.functional_hash = job->functional_hash;
     record.phase = job->phase;
@@ -108,15 +114,30 @@ TEST_P(StoreConcurrencyTest, ProcessesNeverClaimTheSameJob) {
   const std::string path = NewStoreLocation(GetParam(), dir);
   FillQueue(path);  // the parent's connection is closed before fork
   constexpr int kProcesses = 4;
+  // a start line: each child connects, then waits until the parent has forked them all
+  // (the pipe's end of file), so that they race for the queue instead of the first child
+  // draining it before the last one exists
+  int start[2];
+  ASSERT_EQ(pipe(start), 0);
   std::vector<pid_t> children;
   for (int p = 0; p < kProcesses; ++p) {
     const pid_t pid = fork();
+    if (pid < 0) close(start[1]);  // the children forked so far must not wait for ever
     ASSERT_GE(pid, 0);
     if (pid == 0) {
       // the child writes the ids it claimed, one a line, and leaves without destructors.
       int code = 0;
       try {
-        std::vector<int64_t> claimed = Work(path, "proc" + std::to_string(p));
+        close(start[1]);
+        std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
+        char byte;
+        while (read(start[0], &byte, 1) < 0 && errno == EINTR) {
+        }
+        // a job that takes no time lets the first claimant drain the queue in one burst
+        // while the others sleep in SQLite's busy handler (seen in 5 of 20 runs): 1 ms a job
+        // leaves the write lock free most of the time, as real training does
+        std::vector<int64_t> claimed =
+            Work(*store, "proc" + std::to_string(p), std::chrono::milliseconds(1));
         std::ofstream out(dir.File("claimed" + std::to_string(p)));
         for (int64_t id : claimed) out << id << "\n";
         code = out.good() ? 0 : 2;
@@ -127,6 +148,8 @@ TEST_P(StoreConcurrencyTest, ProcessesNeverClaimTheSameJob) {
     }
     children.push_back(pid);
   }
+  close(start[1]);  // go
+  close(start[0]);
   for (pid_t pid : children) {
     int status = 0;
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
@@ -147,6 +170,8 @@ TEST_P(StoreConcurrencyTest, ProcessesNeverClaimTheSameJob) {
   }
   ExpectEachJobOnce(path, all);
   RecordProperty("workers_with_jobs", workers_with_jobs);
+  // claims by one process alone would pass the checks above without testing a race
+  EXPECT_GE(workers_with_jobs, 2) << "only one of " << kProcesses << " processes claimed jobs";
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, StoreConcurrencyTest,
