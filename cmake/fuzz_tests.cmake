@@ -2,6 +2,9 @@
 # registers each harness as a ctest test that fuzzes for METAPG_FUZZ_SECONDS on the seed
 # corpus in fuzz/corpus/ (fuzz/run_fuzzer.sh). The product binary and the other tests stay
 # on the main compiler.
+# run_fuzzer.sh's own verdicts (no clang needed): zero or unknown executions fail
+add_test(NAME fuzz_run_fuzzer_script COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer_test.sh)
+set_tests_properties(fuzz_run_fuzzer_script PROPERTIES TIMEOUT 15 LABELS fuzz)
 find_program(METAPG_CLANGXX NAMES clang++-14 clang++)
 find_program(METAPG_CLANG NAMES clang-14 clang)
 if(NOT METAPG_CLANGXX OR NOT METAPG_CLANG)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer harness for a bounded time and fails on any crash, leak, timeout or
-# sanitizer report, printing the input that found it. Seeds come from the repository's
-# corpus; what the run finds goes to a working corpus (in the build directory), which the
-# next run of the same build starts from. Used by ctest (cmake/fuzz_tests.cmake) and by hand:
+# sanitizer report, printing the input that found it, and on a run whose log shows no input
+# executed (a count of zero, or none at all). Seeds come from the repository's corpus; what the
+# run finds goes to a working corpus (in the build directory), which the next run of the same
+# build starts from. Used by ctest (cmake/fuzz_tests.cmake) and by hand:
 #   fuzz/run_fuzzer.sh FUZZER SEED_DIR WORK_DIR [SECONDS] [extra libFuzzer flags...]
 set -u
 fuzzer="$1" seeds="$2" work="$3" seconds="${4:-30}"
@@ -38,4 +39,20 @@ if [ $rc -ne 0 ]; then
   done
   exit 1
 fi
-echo "$name: ${runs:-?} executions in $seconds s, no findings (working corpus $corpus inputs)"
+# a harness that never ran an input (it exits at once, or a changed libFuzzer prints its counts
+# otherwise) found nothing because it looked at nothing: that is no pass
+case "$runs" in
+  '' | *[!0-9]*)
+    echo "FAIL: $name exited 0 but its log gives no execution count (no" \
+         "'stat::number_of_executed_units:' and no '#N:' status line), so it cannot be told" \
+         "to have fuzzed anything; its log ends:"
+    tail -n 40 "$log"
+    exit 1 ;;
+  *)
+    if [ "$runs" -eq 0 ]; then
+      echo "FAIL: $name exited 0 after 0 executions in $seconds s: it fuzzed nothing; its log ends:"
+      tail -n 40 "$log"
+      exit 1
+    fi ;;
+esac
+echo "$name: $runs executions in $seconds s, no findings (working corpus $corpus inputs)"
