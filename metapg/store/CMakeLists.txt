@@ -4,7 +4,7 @@ metapg_library(metapg_store SOURCES sqlite.cc damaged_store.cc experiment_store.
   DEPS metapg_core SQLite::SQLite3 PostgreSQL::PostgreSQL)
 metapg_test(metapg_store_test SOURCES sqlite_test.cc experiment_store_test.cc
   sqlite_experiment_store_test.cc store_concurrency_test.cc store_crash_test.cc
-  store_damage_test.cc store_copy_test.cc DEPS metapg_store Threads::Threads)
+  store_damage_test.cc store_copy_test.cc store_readers_test.cc DEPS metapg_store Threads::Threads)
 
 # The shared store suites and the backend's own tests against a real PostgreSQL server that
 # the binary starts (scripts/pg-test-server): one ctest test, so one server, labelled
@@ -12,7 +12,7 @@ metapg_test(metapg_store_test SOURCES sqlite_test.cc experiment_store_test.cc
 if(METAPG_BUILD_TESTS)
   target_compile_definitions(metapg_store_test PRIVATE METAPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_executable(metapg_store_postgres_test experiment_store_test.cc store_concurrency_test.cc
-    store_copy_test.cc postgres_experiment_store_test.cc)
+    store_copy_test.cc store_readers_test.cc postgres_experiment_store_test.cc)
   target_link_libraries(metapg_store_postgres_test PRIVATE metapg_store Threads::Threads
     GTest::gtest GTest::gtest_main)
   target_compile_definitions(metapg_store_postgres_test PRIVATE

@@ -162,10 +162,25 @@ pg::Param PostgresExperimentStore::Now() const {
   return pg::Float(clock_());
 }
 
+bool PostgresExperimentStore::SchemaIsCurrent(pg::Connection& c) {
+  // plain reads: opening a store to read it (show, report, a second coordinator) takes no
+  // lock that the writers, or the opens of other readers, would wait for. "meta" resolves
+  // in the experiment's schema only (search_path), and a missing table would abort the
+  // statement, so the catalogue is asked first.
+  const pg::Result has_meta =
+      c.Exec("SELECT 1 FROM pg_tables WHERE schemaname = $1 AND tablename = 'meta'",
+             {P(location_.schema)});
+  if (has_meta.Rows() == 0) return false;
+  const pg::Result version = c.Exec("SELECT value FROM meta WHERE key = 'schema_version'");
+  return version.Rows() > 0 && version.Text(0, 0) == std::to_string(kSchemaVersion);
+}
+
 void PostgresExperimentStore::CreateOrCheckSchema() {
   std::lock_guard lock(mutex_);
   const std::string& schema = location_.schema;
   Retrying([&](pg::Connection& c) {
+    if (SchemaIsCurrent(c)) return;
+    // creating or upgrading: once per experiment, under a lock, everything checked again
     pg::Transaction txn(c);
     // many workers may open a new experiment at once: one creates it, the others wait
     c.Exec("SELECT pg_advisory_xact_lock(hashtext($1))", {P("metapg schema " + schema)});

@@ -88,6 +88,10 @@ class PostgresExperimentStore final : public ExperimentStore {
 
  private:
   PostgresExperimentStore(pg::Location location, pg::Connection conn, Clock clock);
+  // True when the experiment's schema holds this metapg's tables: reads only.
+  bool SchemaIsCurrent(pg::Connection& c);
+  // Creates the schema of a new experiment under an advisory lock; a current one is only
+  // read.
   void CreateOrCheckSchema();
   // Runs `work` on the connection; when the connection is lost, remakes it with backoff and
   // runs `work` again (so `work` must be one transaction or idempotent).

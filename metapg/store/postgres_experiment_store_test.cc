@@ -72,14 +72,27 @@ TEST(PostgresStoreTest, ExperimentsAreSchemasOfOneDatabase) {
 TEST(PostgresStoreTest, LeasesAreJudgedByTheServersClock) {
   std::unique_ptr<ExperimentStore> store =
       StoreWithOneJob(SharedPostgresServer().NewExperiment());  // no test clock
-  std::optional<Job> job = store->ClaimJob("w", 0.5);
+  std::optional<Job> job = store->ClaimJob("w", 2);
   ASSERT_TRUE(job.has_value());
   // the server runs on this machine, so its clock is this one's within a second
-  EXPECT_NEAR(job->lease_expiry, WallSeconds() + 0.5, 1.0);
-  EXPECT_EQ(store->ExpireLeases(3), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  EXPECT_NEAR(job->lease_expiry, WallSeconds() + 2, 1.0);
+  // poll until the server expires it (bounded by count), and check by this clock, read
+  // after each call, that it never expired early: however loaded the machine, a late read
+  // only makes the check easier, never a false failure
+  bool expired = false;
+  for (int i = 0; i < 200 && !expired; ++i) {
+    const int n = store->ExpireLeases(3);
+    const double now = WallSeconds();
+    if (n == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
+    EXPECT_EQ(n, 1);
+    EXPECT_GE(now, job->lease_expiry - 1.0) << "the lease expired early";
+    expired = true;
+  }
+  ASSERT_TRUE(expired) << "the lease never expired";
   EXPECT_FALSE(store->RenewLease(job->id, "w", 10));
-  EXPECT_EQ(store->ExpireLeases(3), 1);
   EXPECT_EQ(store->CountJobs().queued, 1);
 }
 

@@ -23,13 +23,16 @@ Database Database::Open(const std::string& path) {
 }
 
 Database::Database(Database&& other) noexcept
-    : db_(std::exchange(other.db_, nullptr)), path_(std::move(other.path_)) {}
+    : db_(std::exchange(other.db_, nullptr)),
+      path_(std::move(other.path_)),
+      busy_timeout_ms_(other.busy_timeout_ms_) {}
 
 Database& Database::operator=(Database&& other) noexcept {
   if (this != &other) {
     Close();
     db_ = std::exchange(other.db_, nullptr);
     path_ = std::move(other.path_);
+    busy_timeout_ms_ = other.busy_timeout_ms_;
   }
   return *this;
 }
@@ -52,6 +55,7 @@ void Database::Fail(int code, std::string_view sql) const {
     if (db_ != nullptr) KeepFileOnClose();
     throw DamagedStoreError(path_, message);
   }
+  if (primary == SQLITE_BUSY) throw StoreBusyError(path_, busy_timeout_ms_);
   if (primary == SQLITE_CANTOPEN) {
     throw InputError("store " + path_ + " is not a usable SQLite database: " + message);
   }
@@ -83,6 +87,7 @@ Statement Database::Prepare(std::string_view sql) {
 void Database::SetBusyTimeout(int milliseconds) {
   const int code = sqlite3_busy_timeout(db_, milliseconds);
   if (code != SQLITE_OK) Fail(code, "busy_timeout");
+  busy_timeout_ms_ = milliseconds;
 }
 
 void Database::KeepFileOnClose() const {

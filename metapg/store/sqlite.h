@@ -32,6 +32,18 @@ class SqliteError : public InternalError {
   std::string sqlite_message_;
 };
 
+// Another process held the store's write lock past the busy timeout (SQLITE_BUSY): neither
+// a bug nor damage, and nothing was changed; the person running metapg can act on it, so it
+// is one line and exit 2, not an internal error.
+class StoreBusyError : public InputError {
+ public:
+  StoreBusyError(const std::string& path, int waited_ms)
+      : InputError("store " + path + " is busy: another process held its write lock " +
+                   (waited_ms > 0 ? "for more than " + std::to_string(waited_ms) + " ms" : "") +
+                   " (another metapg writing to it, or a sqlite3 shell with an open "
+                   "transaction?); nothing was changed, try again once it is done") {}
+};
+
 // One connection (sqlite3*). Not copyable; closes on destruction.
 class Database {
  public:
@@ -49,7 +61,8 @@ class Database {
   void Exec(std::string_view sql);
   // Compiles one statement.
   Statement Prepare(std::string_view sql);
-  // Sets how long a statement waits for another connection's lock before SQLITE_BUSY.
+  // Sets how long a statement waits for another connection's lock before SQLITE_BUSY (a
+  // StoreBusyError).
   void SetBusyTimeout(int milliseconds);
   // While kept, closing the last connection does not checkpoint the write-ahead log into the
   // database file (SQLite does by default): for a file that may be damaged, left as found.
@@ -70,6 +83,7 @@ class Database {
 
   sqlite3* db_ = nullptr;
   std::string path_;
+  int busy_timeout_ms_ = 0;
 };
 
 // One prepared statement (sqlite3_stmt*). Bind parameters are 1-based, columns 0-based,

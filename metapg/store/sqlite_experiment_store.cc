@@ -170,7 +170,9 @@ std::unique_ptr<ExperimentStore> SqliteExperimentStore::Open(const std::string& 
     db.CheckpointOnClose();
   }
   db.Exec("PRAGMA foreign_keys = ON");
-  {
+  // a store already in WAL mode is left as it is: asking for WAL again would be a no-op
+  // that still has to read the header, and a reader must not touch what a writer owns
+  if (!InWalMode(db)) {
     sqlite::Statement wal = db.Prepare("PRAGMA journal_mode = WAL");
     METAPG_CHECK(wal.Step()) << "PRAGMA journal_mode returned no row";
     const std::string mode = wal.ColumnText(0);
@@ -307,7 +309,28 @@ SqliteExperimentStore::SqliteExperimentStore(sqlite::Database db, Clock clock)
 
 SqliteExperimentStore::~SqliteExperimentStore() = default;
 
+bool SqliteExperimentStore::InWalMode(sqlite::Database& db) {
+  sqlite::Statement mode = db.Prepare("PRAGMA journal_mode");
+  METAPG_CHECK(mode.Step()) << "PRAGMA journal_mode returned no row";
+  return mode.ColumnText(0) == "wal";
+}
+
+bool SqliteExperimentStore::SchemaIsCurrent() {
+  // one read snapshot, no lock a writer waits for (WAL): opening a store to read it, as
+  // show, report or a second coordinator do, must never compete for the write lock
+  sqlite::Transaction txn(db_, sqlite::Transaction::Mode::kDeferred);
+  sqlite::Statement meta =
+      db_.Prepare("SELECT COUNT(*) FROM sqlite_schema WHERE type = 'table' AND name = 'meta'");
+  METAPG_CHECK(meta.Step()) << "COUNT returned no row";
+  if (meta.ColumnInt(0) == 0) return false;
+  sqlite::Statement version = db_.Prepare("SELECT value FROM meta WHERE key = 'schema_version'");
+  return version.Step() && version.ColumnText(0) == std::to_string(kSchemaVersion);
+}
+
 void SqliteExperimentStore::CreateOrCheckSchema() {
+  if (SchemaIsCurrent()) return;
+  // creating or upgrading writes, once per store: only then is the write lock taken, and
+  // everything is checked again under it (another process may have just done it)
   sqlite::Transaction txn(db_);
   sqlite::Statement tables =
       db_.Prepare("SELECT name FROM sqlite_schema WHERE type = 'table' ORDER BY name");

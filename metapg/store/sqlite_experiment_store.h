@@ -75,6 +75,12 @@ class SqliteExperimentStore final : public ExperimentStore {
   // The tables of a store of this schema version (or version 1) have the columns this
   // metapg reads: a file edited outside metapg fails here rather than in a later query.
   static void CheckTableShapes(sqlite::Database& db);
+  static bool InWalMode(sqlite::Database& db);
+  // True when the store holds the tables of this metapg's schema version: read in one
+  // snapshot, without the write lock.
+  bool SchemaIsCurrent();
+  // Creates the schema in a new store or upgrades an older one, under the write lock; a
+  // current store is only read.
   void CreateOrCheckSchema();
   // FailJob's work inside an open transaction.
   bool FailLocked(int64_t job_id, std::string_view worker, std::string_view reason,

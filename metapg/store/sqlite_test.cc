@@ -68,6 +68,33 @@ TEST(SqliteTest, SqlErrorIsInternalErrorWithSqlAndMessage) {
   }
 }
 
+TEST(SqliteTest, ALockHeldPastTheBusyTimeoutIsAStoreBusyErrorNotAnInternalOne) {
+  TempDirForTest dir;
+  const std::string path = dir.File("busy.db");
+  Database holder = Database::Open(path);
+  holder.Exec("PRAGMA journal_mode = WAL");
+  holder.Exec("CREATE TABLE t(x)");
+  holder.Exec("BEGIN IMMEDIATE");
+  holder.Exec("INSERT INTO t VALUES (1)");
+  Database writer = Database::Open(path);
+  writer.SetBusyTimeout(50);
+  try {
+    writer.Exec("BEGIN IMMEDIATE");
+    FAIL() << "a second write lock was granted";
+  } catch (const StoreBusyError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find("is busy"), std::string::npos) << message;
+    EXPECT_NE(message.find("more than 50 ms"), std::string::npos) << message;
+    EXPECT_NE(message.find("nothing was changed"), std::string::npos) << message;
+  }
+  // a reader of the same file is not held up by the lock (WAL)
+  Database reader = Database::Open(path);
+  Statement count = reader.Prepare("SELECT COUNT(*) FROM t");
+  ASSERT_TRUE(count.Step());
+  EXPECT_EQ(count.ColumnInt(0), 0);  // the holder's row is not committed
+}
+
 TEST(SqliteTest, UnopenablePathIsInputErrorNamingIt) {
   TempDirForTest dir;
   const std::string path = dir.File("missing_dir/a.db");

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <thread>
 
+#include "metapg/core/child_process_for_test.h"
 #include "metapg/store/experiment_store.h"
 #include "metapg/store/sqlite.h"
 #include "metapg/store/temp_dir_for_test.h"
@@ -19,35 +20,34 @@ namespace {
 constexpr int kPopulation = 3000;  // large generations: a kill often lands inside one
 
 // The child's endless work: enqueue, claim, complete, and every few jobs save a generation
-// whose population repeats the graphs so far. Bounded only as a safety net.
-[[noreturn]] void WriteUntilKilled(const std::string& path, int round) {
-  try {
-    auto store = ExperimentStore::Open(path);
-    const std::string worker = "child" + std::to_string(round);
-    int generation = store->LastGeneration(round).value_or(-1) + 1;
-    std::vector<int64_t> graphs;
-    for (int i = 0; i < 1'000'000; ++i) {
-      const std::string hash = "r" + std::to_string(round) + "-" + std::to_string(i);
-      const int64_t g = store->PutGraph("{\"h\":\"" + hash + "\"}", hash, true, "");
-      graphs.push_back(g);
-      store->EnqueueJob(hash, EvaluationPhase::kTrain, g);
-      std::optional<Job> job = store->ClaimJob(worker, 600);
-      if (i % 7 == 3) continue;  // leave some jobs running, as a dying worker does
-      EvaluationRecord record;
-      record.functional_hash = job->functional_hash;
-      record.perf = i;
-      record.result_json = std::string(2000, 'x');
-      store->CompleteJob(job->id, worker, record);
-      if (i % 5 == 0) {
-        std::vector<int64_t> population(kPopulation);
-        for (int k = 0; k < kPopulation; ++k) population[k] = graphs[k % graphs.size()];
-        store->SaveGeneration(round, generation++, population, "{\"i\":" + std::to_string(i) + "}");
-      }
+// whose population repeats the graphs so far. It goes on until killed; as a safety net it
+// stops itself after kWriterSeconds (and ChildProcessForTest's alarm after that).
+constexpr int kWriterSeconds = 60;
+
+void WriteUntilKilled(const std::string& path, int round) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kWriterSeconds);
+  auto store = ExperimentStore::Open(path);
+  const std::string worker = "child" + std::to_string(round);
+  int generation = store->LastGeneration(round).value_or(-1) + 1;
+  std::vector<int64_t> graphs;
+  for (int i = 0; std::chrono::steady_clock::now() < deadline; ++i) {
+    const std::string hash = "r" + std::to_string(round) + "-" + std::to_string(i);
+    const int64_t g = store->PutGraph("{\"h\":\"" + hash + "\"}", hash, true, "");
+    graphs.push_back(g);
+    store->EnqueueJob(hash, EvaluationPhase::kTrain, g);
+    std::optional<Job> job = store->ClaimJob(worker, 600);
+    if (i % 7 == 3) continue;  // leave some jobs running, as a dying worker does
+    EvaluationRecord record;
+    record.functional_hash = job->functional_hash;
+    record.perf = i;
+    record.result_json = std::string(2000, 'x');
+    store->CompleteJob(job->id, worker, record);
+    if (i % 5 == 0) {
+      std::vector<int64_t> population(kPopulation);
+      for (int k = 0; k < kPopulation; ++k) population[k] = graphs[k % graphs.size()];
+      store->SaveGeneration(round, generation++, population, "{\"i\":" + std::to_string(i) + "}");
     }
-  } catch (...) {
-    _exit(1);
   }
-  _exit(0);
 }
 
 int64_t Scalar(sqlite::Database& db, const std::string& sql) {
@@ -94,23 +94,22 @@ TEST(StoreCrashTest, SigkillMidStreamLeavesOnlyWholeTransactions) {
   const std::string path = dir.File("run.db");
   ExperimentStore::Open(path);
   for (int round = 0; round < 3; ++round) {
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) WriteUntilKilled(path, round);
+    ChildProcessForTest child([&] { WriteUntilKilled(path, round); },
+                              {.time_limit_seconds = kWriterSeconds + 30});
     {
-      // wait (bounded by count) until the child has saved a few generations, then kill it.
+      // wait until the child has saved a few generations, then kill it. The watcher only
+      // reads, so it never competes with the child for the write lock (issue 26: under
+      // load it once starved in Open's BEGIN IMMEDIATE, threw, and left the child running).
       auto watcher = ExperimentStore::Open(path);
       const int target = 3 + 2 * round;
-      int polls = 0;
-      while (watcher->LastGeneration(round).value_or(-1) < target && polls < 4000) {
+      std::optional<int> ended;
+      while (watcher->LastGeneration(round).value_or(-1) < target && !(ended = child.TryWait())) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        ++polls;
       }
-      EXPECT_LT(polls, 4000) << "the child made no progress";
+      ASSERT_FALSE(ended) << "the child ended (status " << *ended << ") before it was killed";
     }
-    ASSERT_EQ(kill(pid, SIGKILL), 0);
-    int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(child.Signal(SIGKILL));
+    const int status = child.Wait();
     ASSERT_TRUE(WIFSIGNALED(status)) << "the child ended before it was killed";
     EXPECT_EQ(WTERMSIG(status), SIGKILL);
 
@@ -141,34 +140,24 @@ TEST(StoreCrashTest, SigkillInsideOpenTransactionLeavesNoTrace) {
   }
   int ready[2];
   ASSERT_EQ(pipe(ready), 0);
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    try {
-      sqlite::Database db = sqlite::Database::Open(path);
-      db.Exec("BEGIN IMMEDIATE");
-      db.Exec("INSERT INTO generations VALUES (0, 1, 1000, '{}', 0)");
-      for (int k = 0; k < 500; ++k) {
-        db.Exec("INSERT INTO generation_members VALUES (0, 1, " + std::to_string(k) + ", 1)");
-      }
-      const char byte = 1;
-      if (write(ready[1], &byte, 1) != 1) _exit(2);
-      pause();
-    } catch (...) {
-      _exit(1);
+  ChildProcessForTest child([&] {
+    sqlite::Database db = sqlite::Database::Open(path);
+    db.Exec("BEGIN IMMEDIATE");
+    db.Exec("INSERT INTO generations VALUES (0, 1, 1000, '{}', 0)");
+    for (int k = 0; k < 500; ++k) {
+      db.Exec("INSERT INTO generation_members VALUES (0, 1, " + std::to_string(k) + ", 1)");
     }
-    _exit(0);
-  }
+    const char byte = 1;
+    if (write(ready[1], &byte, 1) != 1) _exit(2);
+    pause();
+  });
   close(ready[1]);  // so that a child that dies early ends the read with 0 bytes
   char byte = 0;
   const ssize_t got = read(ready[0], &byte, 1);
   close(ready[0]);
-  if (got != 1) kill(pid, SIGKILL);
   ASSERT_EQ(got, 1) << "the child failed before it held the transaction";
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_TRUE(child.Signal(SIGKILL));
+  ASSERT_TRUE(WIFSIGNALED(child.Wait()));
 
   ExpectOnlyWholeTransactions(path);
   auto store = ExperimentStore::Open(path);
