@@ -34,6 +34,9 @@ if(METAPG_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_slurm_test PROPERTIES LABELS "postgres;slurm" TIMEOUT 600
                        SKIP_RETURN_CODE 77)
+  add_test(NAME metapg_evolve_set_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/evolve_set_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_evolve_set_test PROPERTIES TIMEOUT 30)
   add_test(NAME metapg_tune_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_tune_test PROPERTIES TIMEOUT 600)

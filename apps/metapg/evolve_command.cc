@@ -16,6 +16,8 @@
 
 #include "apps/metapg/commands.h"
 #include "metapg/config/experiment_config.h"
+#include "metapg/config/warmup_check.h"
+#include "metapg/core/cores.h"
 #include "metapg/core/error.h"
 #include "metapg/report/html_report.h"
 #include "metapg/report/run_environment.h"
@@ -45,6 +47,7 @@ struct EvolveArgs {
   std::string store;  // a shared store (path or postgresql:// URI); empty: OUT/experiment.db
   int workers = -1;
   bool resume = false;
+  std::vector<std::string> sets;  // --set KEY=VALUE of [training], as train and tune take
 };
 
 // " (41% 7%)": how far each running job's training is, as its worker last reported.
@@ -76,8 +79,14 @@ std::string StatusLine(const EvolutionProgress& p) {
 // generation, when the output is a file or a pipe.
 class StatusPrinter {
  public:
-  StatusPrinter() : tty_(isatty(STDOUT_FILENO)) {}
+  // `cores`: what the ETA was estimated for (the long-run note's core-hours)
+  explicit StatusPrinter(int cores) : tty_(isatty(STDOUT_FILENO)), cores_(cores) {}
   void operator()(const EvolutionProgress& p) {
+    if (const std::string note = noted_ ? "" : LongRunNote(p.eta_seconds, cores_); !note.empty()) {
+      EndLine();
+      std::printf("%s\n", note.c_str());
+      noted_ = true;
+    }
     const std::string line = StatusLine(p);
     if (tty_) {
       std::printf("\r\033[K%s", line.c_str());
@@ -101,6 +110,8 @@ class StatusPrinter {
 
  private:
   bool tty_;
+  int cores_;
+  bool noted_ = false;  // the long-run note is printed once
   bool ended_ = false;
   int last_generation_ = -1;
   std::string last_stage_;
@@ -160,7 +171,7 @@ void RequirePrecisionForLocalWorkers(ExperimentConfig config, int workers_arg, b
 
 void Evolve(const EvolveArgs& args) {
   if (args.config_path.empty() && !args.resume) {
-    throw InputError("evolve: give a config file, or --resume DIR");
+    throw InputError("evolve: give a config file, or --resume --out DIR");
   }
   std::string out = args.out;
   if (out.empty()) {
@@ -183,7 +194,10 @@ void Evolve(const EvolveArgs& args) {
   // a bad config must not leave an empty experiment behind that blocks the corrected rerun
   std::optional<ExperimentConfig> fresh;
   if (!args.resume) {
-    fresh = LoadExperimentConfig(args.config_path);
+    fresh = WithTrainingOverrides(LoadExperimentConfig(args.config_path), args.sets);
+    if (const std::string reason = NeverLearnsReason(fresh->training); !reason.empty()) {
+      throw InputError(fresh->source + ": " + reason);
+    }
     RequirePrecisionForLocalWorkers(*fresh, args.workers, shared);
   }
   fs::create_directories(out);
@@ -192,8 +206,15 @@ void Evolve(const EvolveArgs& args) {
   ExperimentConfig config;
   if (args.resume) {
     config = LoadStoredConfig(*store);
-    if (!args.config_path.empty()) {
-      const ExperimentConfig given = LoadExperimentConfig(args.config_path);
+    // where it came from (the file and its --set), for the messages and the resolved header
+    if (const std::optional<std::string> source = store->GetMeta("config_source")) {
+      config.source = *source;
+    }
+    // the file and the --set overrides are checked like the file alone: together they must
+    // give the stored config; --set alone is checked against the stored config
+    if (!args.config_path.empty() || !args.sets.empty()) {
+      const ExperimentConfig given = WithTrainingOverrides(
+          args.config_path.empty() ? config : LoadExperimentConfig(args.config_path), args.sets);
       std::vector<std::string> differences;
       for (const std::string& d : ConfigDifferences(config, given)) {
         if (d.rfind("workers.", 0) != 0) differences.push_back(d);  // workers do not change results
@@ -201,13 +222,18 @@ void Evolve(const EvolveArgs& args) {
       if (!differences.empty()) {
         std::string list;
         for (const std::string& d : differences) list += "\n  " + d;
+        list += "\n(it was started from " + config.source + ")";
         throw InputError("refusing to resume " + out + " with a changed config (" +
-                         args.config_path + "):" + list);
+                         (args.config_path.empty()
+                              ? std::string("--set")
+                              : args.config_path + (args.sets.empty() ? "" : " and --set")) +
+                         "):" + list);
       }
       config.workers = given.workers;
     }
   } else {
     config = *fresh;
+    store->SetMeta("config_source", config.source);
     store->SetMeta("config", ResolvedConfigToml(config));
     store->SetMeta("config_hash", ConfigHash(config));
   }
@@ -238,7 +264,7 @@ void Evolve(const EvolveArgs& args) {
   std::printf("%d worker processes, population %d, offspring %d, %d generations, %d repeat(s)\n",
               pool.size(), config.evolution.population, config.evolution.offspring,
               config.evolution.generations, config.evolution.repeats);
-  StatusPrinter printer;
+  StatusPrinter printer(CountOrCores(config.workers.count));
   ReportRefresher report(*store, out);
   Evolution evolution(config, *store, pool, [&](const EvolutionProgress& p) {
     printer(p);
@@ -259,7 +285,10 @@ void Evolve(const EvolveArgs& args) {
   std::printf("%s", FormatRunSummary(evolution.Summarize()).c_str());
   std::printf("\nwrote %s/pareto.json, %s/pareto.csv and %s/graphs/\n", out.c_str(), out.c_str(),
               out.c_str());
-  if (report.Write()) std::printf("report: %s\n", DefaultReportPath(out).c_str());
+  if (report.Write()) {
+    std::printf("report: %s (open it in a browser; it needs no server or network)\n",
+                DefaultReportPath(out).c_str());
+  }
 }
 
 struct ShowArgs {
@@ -329,6 +358,9 @@ void AddEvolveCommands(CLI::App& app) {
       ->add_option("--workers", args->workers,
                    "local worker processes (0: one per core; with --store, 0: none)")
       ->check(CLI::NonNegativeNumber);
+  evolve->add_option("--set", args->sets,
+                     "KEY=VALUE training setting (repeatable; `metapg train --list-settings`): "
+                     "applied to [training] and stored; a resume must give the same");
   evolve->add_flag("--resume", args->resume, "continue the experiment stored in --out");
   evolve->callback([args] { Evolve(*args); });
 

@@ -15,7 +15,6 @@
 
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
-#include "metapg/env/quiet_mujoco_warnings.h"
 #include "metapg/fitness/candidate.h"
 #include "metapg/fitness/result_json.h"
 #include "metapg/fitness/training_eta.h"
@@ -128,16 +127,8 @@ void PrintSummary(const CandidateResult& r, const CandidateOptions& o) {
 }
 
 void Run(const TrainArgs& args) {
-  // environment faults are reported per seed; MuJoCo's own log file would only pile up
-  const QuietMujocoWarnings quiet;
   CandidateOptions options = PresetOptions(args.preset, args.env);
-  for (const std::string& setting : args.settings) {
-    const size_t eq = setting.find('=');
-    if (eq == std::string::npos) {
-      throw InputError("--set '" + setting + "': expected KEY=VALUE");
-    }
-    ApplySetting(options, setting.substr(0, eq), setting.substr(eq + 1));
-  }
+  ApplySettings(options, args.settings);
   if (!args.seeds.empty()) ApplySetting(options, "seeds", args.seeds);
   if (args.threads >= 0) options.threads = args.threads;
   RequirePrecisionSupported(options.train.learner.precision);  // before any training

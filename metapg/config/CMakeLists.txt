@@ -1,10 +1,10 @@
 # config module: the experiment file of `metapg evolve` (TOML), resolved, hashed and compared.
 metapg_library(metapg_config
-  SOURCES config_fields.cc experiment_config.cc toml_location.cc
+  SOURCES config_fields.cc experiment_config.cc toml_location.cc warmup_check.cc
   DEPS metapg_fitness tomlplusplus::tomlplusplus)
 
 metapg_test(metapg_config_test
-  SOURCES experiment_config_test.cc
+  SOURCES experiment_config_test.cc warmup_check_test.cc
   DEPS metapg_config)
 if(TARGET metapg_config_test)
   # the preset files and docs are read from the source tree.

@@ -292,6 +292,15 @@ ExperimentConfig ParseExperimentConfig(std::string_view toml_text, std::string_v
   return config;
 }
 
+ExperimentConfig WithTrainingOverrides(ExperimentConfig config,
+                                       const std::vector<std::string>& sets) {
+  if (sets.empty()) return config;
+  ApplySettings(config.training, sets);
+  for (const std::string& set : sets) config.source += " --set " + set;
+  CheckAcrossFields(config.source, config, Given{});
+  return config;
+}
+
 ExperimentConfig LoadExperimentConfig(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {

@@ -64,6 +64,12 @@ ExperimentConfig LoadExperimentConfig(const std::string& path);
 // `source` names the text in messages (usually its file name).
 ExperimentConfig ParseExperimentConfig(std::string_view toml_text, std::string_view source);
 
+// The config with each "KEY=VALUE" of `sets` (`--set`, in order) applied to [training], then
+// checked across fields as a file is. Its source becomes "FILE --set KEY=VALUE ...", which
+// ResolvedConfigToml's header records. No sets: the config unchanged.
+ExperimentConfig WithTrainingOverrides(ExperimentConfig config,
+                                       const std::vector<std::string>& sets);
+
 // Every field, resolved (preset applied), with its description as a comment: written next to
 // the results. Parsing it back gives an equal config.
 std::string ResolvedConfigToml(const ExperimentConfig& config);

@@ -322,5 +322,36 @@ TEST(ExperimentConfigErrorTest, SyntaxError) {
   ExpectError("[experiment]\npopulation = 10\npopulation = 12\n", 3, "TOML syntax error");
 }
 
+TEST(ExperimentConfigTest, TrainingOverridesApplyAreRecordedAndCheckedAcrossFields) {
+  const ExperimentConfig file = LoadPreset("configs/paper/cartpole.toml");
+  EXPECT_EQ(WithTrainingOverrides(file, {}).source, file.source);
+  const ExperimentConfig f32 =
+      WithTrainingOverrides(file, {"engine.precision=f32", "learner.batch=32"});
+  EXPECT_EQ(f32.training.train.learner.precision, Precision::kF32);
+  EXPECT_EQ(f32.training.train.learner.batch, 32);
+  // the stored config holds the values and says where they came from
+  const std::string resolved = ResolvedConfigToml(f32);
+  EXPECT_NE(resolved.find("--set engine.precision=f32 --set learner.batch=32"), std::string::npos)
+      << resolved.substr(0, 300);
+  const ExperimentConfig back = ParseExperimentConfig(resolved, "stored");
+  EXPECT_TRUE(ConfigDifferences(f32, back).empty());
+  EXPECT_EQ(ConfigDifferences(file, f32),
+            (std::vector<std::string>{"training.learner.batch: 64 -> 32",
+                                      "training.engine.precision: \"bf16\" -> \"f32\""}));
+  // what a file could not hold is refused the same way: a bad value, and a training seed that
+  // is also a validation seed
+  EXPECT_THROW(WithTrainingOverrides(file, {"learner.batch=0"}), InputError);
+  EXPECT_THROW(WithTrainingOverrides(file, {"no.such.key=1"}), InputError);
+  try {
+    WithTrainingOverrides(file, {"seeds=1000"});
+    ADD_FAILURE() << "seeds=1000 overlaps the validation seeds";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set seeds=1000: training.seeds: validation seed 1000 "
+                                         "is also a training seed"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace metapg

@@ -270,6 +270,18 @@ void ApplySetting(CandidateOptions& options, std::string_view key, std::string_v
   Find(key).set(options, value);
 }
 
+void ApplySettings(CandidateOptions& options, const std::vector<std::string>& key_values) {
+  for (const std::string& key_value : key_values) {
+    const size_t eq = key_value.find('=');
+    if (eq == std::string::npos) {
+      throw InputError("--set '" + key_value + "': expected KEY=VALUE (see metapg train " +
+                       "--list-settings)");
+    }
+    ApplySetting(options, std::string_view(key_value).substr(0, eq),
+                 std::string_view(key_value).substr(eq + 1));
+  }
+}
+
 std::string GetSetting(const CandidateOptions& options, std::string_view key) {
   return Find(key).get(options);
 }

@@ -24,6 +24,10 @@ const std::vector<SettingInfo>& TrainingSettings();
 // Sets one key from its text value; throws InputError naming the key and what was expected.
 void ApplySetting(CandidateOptions& options, std::string_view key, std::string_view value);
 
+// Applies command-line overrides in order, each "KEY=VALUE" (`--set`, repeatable) as
+// ApplySetting does; one without '=' is an InputError naming it.
+void ApplySettings(CandidateOptions& options, const std::vector<std::string>& key_values);
+
 // The current value of a key as text (for writing resolved configs back).
 std::string GetSetting(const CandidateOptions& options, std::string_view key);
 

@@ -39,6 +39,23 @@ TEST(TrainingSettingsTest, AppliesValues) {
   EXPECT_FALSE(o.train.evaluation.sweeps);
 }
 
+TEST(TrainingSettingsTest, AppliesKeyValueOverridesInOrder) {
+  CandidateOptions o;
+  ApplySettings(o, {"learner.batch=32", "seeds=7", "learner.batch=16"});
+  EXPECT_EQ(o.train.learner.batch, 16);  // the last one wins, as on a command line
+  EXPECT_EQ(o.seeds, (std::vector<uint64_t>{7}));
+  try {
+    ApplySettings(o, {"learner.batch"});
+    ADD_FAILURE() << "a --set without '=' was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set 'learner.batch': expected KEY=VALUE"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(ApplySettings(o, {"learner.batch=big"}), InputError);
+  EXPECT_EQ(o.train.learner.batch, 16);
+}
+
 TEST(TrainingSettingsTest, BadValuesNameTheKeyAndWhatWasExpected) {
   EXPECT_NE(ErrorOf("learner.batchsize", "1").find("unknown setting 'learner.batchsize'"),
             std::string::npos);

@@ -1,6 +1,9 @@
 #include "metapg/search/evolution_eta.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
 
 namespace metapg {
 
@@ -36,7 +39,30 @@ double JobPace::SecondsPerJob() const {
 }
 
 std::string FormatEta(double seconds) {
-  return seconds < 0 ? "?" : std::to_string(static_cast<int>(seconds)) + "s";
+  if (!(seconds >= 0) || !std::isfinite(seconds)) return "?";
+  // beyond ~3e7 years an estimate says nothing more, and int64 must not overflow
+  const int64_t s = static_cast<int64_t>(std::min(seconds, 1e15));
+  constexpr int64_t kMinute = 60, kHour = 60 * kMinute, kDay = 24 * kHour;
+  const auto two = [](int64_t big, const char* big_unit, int64_t small, const char* small_unit) {
+    return std::to_string(big) + " " + big_unit + " " + std::to_string(small) + " " + small_unit;
+  };
+  if (s < kMinute) return std::to_string(s) + " s";
+  if (s < kHour) return two(s / kMinute, "min", s % kMinute, "s");
+  if (s < kDay) return two(s / kHour, "h", s % kHour / kMinute, "min");
+  return two(s / kDay, "d", s % kDay / kHour, "h");
+}
+
+std::string LongRunNote(double eta_seconds, int cores) {
+  constexpr double kDay = 24 * 3600;
+  if (!(eta_seconds > kDay) || !std::isfinite(eta_seconds)) return "";
+  cores = std::max(1, cores);
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "note: at this pace the run needs about %.0f core-hours more (ETA %s on %d "
+                "core%s); docs/CLUSTER.md runs it on workers of many machines",
+                eta_seconds * cores / 3600, FormatEta(eta_seconds).c_str(), cores,
+                cores == 1 ? "" : "s");
+  return line;
 }
 
 double BatchSeconds(double jobs, double core_seconds, int seeds, int cores) {

@@ -62,8 +62,14 @@ struct EtaInputs {
 // Seconds to the end of the run; negative while no cost is known.
 double EstimateSecondsLeft(const EtaInputs& in);
 
-// A status line's ETA: "?" while unknown (negative), else whole seconds, "123s".
+// A status line's ETA, for people: "?" while unknown (negative or not finite), else the two
+// largest units, truncated: "45 s", "12 min 5 s", "3 h 20 min", "891 d 4 h".
 std::string FormatEta(double seconds);
+
+// One line for the start of a run whose ETA passes a day: the core-hours left at this pace
+// (the ETA times the cores it was estimated for) and where to spread them (docs/CLUSTER.md).
+// Empty for a day or less, or an unknown ETA.
+std::string LongRunNote(double eta_seconds, int cores);
 
 // Wall seconds for `jobs` jobs of `core_seconds` each on `cores` workers: a batch smaller than
 // the cores still spreads each job's seeds over the idle ones (the workers do), no further.

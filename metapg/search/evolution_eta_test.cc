@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -25,6 +26,38 @@ TEST(JobPaceTest, TimesAJobBetweenTheChangesOfItsReportedFraction) {
   EXPECT_DOUBLE_EQ(pace.SecondsPerJob(), 100.0);
   pace.Observe({}, 40.0);  // finished: its cost now comes from the store
   EXPECT_LT(pace.SecondsPerJob(), 0);
+}
+
+TEST(FormatEtaTest, PrintsTheTwoLargestUnitsForPeople) {
+  EXPECT_EQ(FormatEta(-1), "?");
+  EXPECT_EQ(FormatEta(std::nan("")), "?");
+  EXPECT_EQ(FormatEta(HUGE_VAL), "?");
+  EXPECT_EQ(FormatEta(0), "0 s");
+  EXPECT_EQ(FormatEta(45.9), "45 s");  // truncated, as the elapsed seconds are
+  EXPECT_EQ(FormatEta(59.99), "59 s");
+  EXPECT_EQ(FormatEta(60), "1 min 0 s");
+  EXPECT_EQ(FormatEta(725), "12 min 5 s");
+  EXPECT_EQ(FormatEta(3599), "59 min 59 s");
+  EXPECT_EQ(FormatEta(3600), "1 h 0 min");
+  EXPECT_EQ(FormatEta(3 * 3600 + 20 * 60 + 59), "3 h 20 min");
+  EXPECT_EQ(FormatEta(86399), "23 h 59 min");
+  EXPECT_EQ(FormatEta(86400), "1 d 0 h");
+  // the paper-scale run on 2 cores in f32 that printed "ETA 76978808s"
+  EXPECT_EQ(FormatEta(76978808), "890 d 23 h");
+  EXPECT_EQ(FormatEta(891 * 86400.0 + 4 * 3600), "891 d 4 h");
+  EXPECT_EQ(FormatEta(1e300), "11574074074 d 1 h");  // capped at 1e15 s, no overflow
+}
+
+TEST(LongRunNoteTest, OnlyPastADayWithTheCoreHoursAndTheClusterGuide) {
+  EXPECT_EQ(LongRunNote(-1, 2), "");
+  EXPECT_EQ(LongRunNote(86400, 2), "");  // a day is not past a day
+  const std::string note = LongRunNote(86400 * 10.0, 2);
+  EXPECT_NE(note.find("480 core-hours"), std::string::npos) << note;
+  EXPECT_NE(note.find("ETA 10 d 0 h on 2 cores"), std::string::npos) << note;
+  EXPECT_NE(note.find("docs/CLUSTER.md"), std::string::npos) << note;
+  EXPECT_EQ(note.find('\n'), std::string::npos) << "one line";
+  EXPECT_NE(LongRunNote(86401, 1).find("24 core-hours more (ETA 1 d 0 h on 1 core)"),
+            std::string::npos);
 }
 
 TEST(EvolutionEtaTest, UnknownUntilAJobHasACost) {

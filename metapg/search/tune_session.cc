@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "metapg/config/warmup_check.h"
+#include "metapg/core/cores.h"
 #include "metapg/core/error.h"
 #include "metapg/fitness/training_settings.h"
 #include "metapg/search/evaluate_job.h"
@@ -13,6 +15,7 @@
 #include "metapg/search/interrupt.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/search/tune_output.h"
+#include "metapg/search/tune_trial.h"
 #include "metapg/search/worker_pool.h"
 #include "metapg/tensor/precision.h"
 
@@ -24,12 +27,19 @@ namespace fs = std::filesystem;
 // A status line: live on a terminal, at most every 10 s (or on a new stage) in a log.
 class TuneStatus {
  public:
-  explicit TuneStatus(bool enabled) : enabled_(enabled), tty_(isatty(STDOUT_FILENO)) {}
+  // `cores`: what the ETA was estimated for (the long-run note's core-hours)
+  TuneStatus(bool enabled, int cores)
+      : enabled_(enabled), tty_(isatty(STDOUT_FILENO)), cores_(cores) {}
   ~TuneStatus() {
     if (enabled_ && tty_) std::printf("\n");
   }
   void operator()(const TuneProgress& p) {
     if (!enabled_) return;
+    if (const std::string note = noted_ ? "" : LongRunNote(p.eta_seconds, cores_); !note.empty()) {
+      if (tty_) std::printf("\r\033[K");  // in place of the live line, which follows it
+      std::printf("%s\n", note.c_str());
+      noted_ = true;
+    }
     char line[256];
     const std::string stage =
         p.stage == "rung" ? "rung " + std::to_string(p.rung + 1) + "/" + std::to_string(p.rungs)
@@ -51,9 +61,45 @@ class TuneStatus {
 
  private:
   bool enabled_, tty_;
+  int cores_;
+  bool noted_ = false;  // the long-run note is printed once
   std::string last_stage_;
   double last_print_ = -1e9;
 };
+
+// A trial whose training never leaves the replay warm-up scores an untrained policy: refused
+// when every trial of the full budget would, else one warning a budget that has such trials
+// (a short rung, or some of the grid's configurations).
+void CheckTrialsLearn(const TuneSpec& spec, const ExperimentConfig& config) {
+  const std::vector<Configuration> configurations = EnumerateConfigurations(spec.space);
+  std::vector<TrialBudget> budgets = spec.space.halving.rungs;
+  budgets.push_back(
+      {config.training.train.training_episodes, static_cast<int>(config.training.seeds.size())});
+  for (size_t r = 0; r < budgets.size(); ++r) {
+    size_t never = 0;
+    std::string reason, example;  // the first configuration's
+    for (const Configuration& c : configurations) {
+      const std::string why = NeverLearnsReason(TrialConfig(config, {c, budgets[r]}).training);
+      if (why.empty()) continue;
+      if (never++ == 0) {
+        reason = why;
+        example = c.empty() ? why : ConfigurationText(c) + ": " + why;
+      }
+    }
+    if (never == 0) continue;
+    const bool full = r + 1 == budgets.size();
+    if (full && never == configurations.size()) {
+      throw InputError(config.source + ": " + reason +
+                       (never > 1 ? " (in all " + std::to_string(never) + " configurations)" : ""));
+    }
+    const std::string budget = full ? "the full budget" : "rung " + std::to_string(r + 1);
+    std::fprintf(stderr,
+                 "warning: %s (train.episodes = %d): %zu of %zu configurations never leave the "
+                 "warm-up, so they score untrained policies; e.g. %s\n",
+                 budget.c_str(), budgets[r].episodes, never, configurations.size(),
+                 (never == configurations.size() ? reason : example).c_str());
+  }
+}
 
 }  // namespace
 
@@ -70,11 +116,7 @@ ExperimentConfig TuneBaseConfig(const TuneBaseArgs& args) {
         "[experiment]\nenv = \"" + args.env + "\"\npreset = \"" + args.preset + "\"\n",
         "--env " + args.env + " --preset " + args.preset);
   }
-  for (const std::string& set : args.sets) {
-    const size_t eq = set.find('=');
-    if (eq == std::string::npos) throw InputError("--set " + set + ": expected KEY=VALUE");
-    ApplySetting(config.training, set.substr(0, eq), set.substr(eq + 1));
-  }
+  ApplySettings(config.training, args.sets);
   if (args.config_path.empty()) {
     config.evolution.validation_seeds.clear();
     for (size_t i = 0; i < config.training.seeds.size(); ++i) {
@@ -115,6 +157,7 @@ TuneResult RunTuneSession(const std::string& dir, const TuneSpec& spec,
                      "choose another --out");
   }
   RequirePrecisionSupported(config.training.train.learner.precision);
+  if (!exists) CheckTrialsLearn(spec, config);  // before the directory: a refusal leaves none
   fs::create_directories(dir);
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
   if (exists && store->GetMeta("config")) {
@@ -146,7 +189,7 @@ TuneResult RunTuneSession(const std::string& dir, const TuneSpec& spec,
   }
   TuneResult result;
   {
-    TuneStatus status(options.print_status);
+    TuneStatus status(options.print_status, CountOrCores(config.workers.count));
     Tune tune(spec, config, *store, &pool, [&](const TuneProgress& p) { status(p); });
     result = tune.Run();
   }

@@ -75,7 +75,10 @@ std::string PrecisionUnsupportedReason(Precision precision) {
   if (std::getenv("ONEDNN_MAX_CPU_ISA") != nullptr) {
     reason += " (ONEDNN_MAX_CPU_ISA=" + std::string(std::getenv("ONEDNN_MAX_CPU_ISA")) + ")";
   }
-  return reason + "; set engine.precision = \"f32\" (--set engine.precision=f32, or in [training])";
+  // one text for every command that trains (the worker, which takes no --set, too)
+  return reason +
+         "; set engine.precision = \"f32\" (in [training], or --set engine.precision=f32 with "
+         "evolve, train, tune or transfer), or run it on a machine with AMX";
 }
 
 void RequirePrecisionSupported(Precision precision) {
