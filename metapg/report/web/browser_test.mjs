@@ -1,7 +1,8 @@
 // Opens a metapg report from disk in headless Chromium (Debian's, driven by puppeteer-core)
 // and fails on any console error or network request, on a chart that draws no marks, on a
-// missing or empty algorithm card, or when clicking the warm start's point in the Pareto
-// chart does not open its card. Saves screenshots.
+// missing or empty algorithm card, when clicking the warm start's point in the Pareto chart
+// does not open its card, when a card's content runs past its edge at 1,400 px, or when a
+// click on a card's drawing does not open it at its own size. Saves screenshots.
 //   node browser_test.mjs REPORT.html SCREENSHOT_DIR [running]
 // "running": the report of a run before meta-validation, which has no Pareto chart.
 import fs from 'node:fs';
@@ -117,6 +118,79 @@ try {
                                                el.querySelector(':scope > details').open, card);
     if (!opened) fail('clicking the warm start point did not open its card');
     await page.evaluate(() => { document.querySelectorAll('.card > details').forEach((d) => { d.open = true; }); });
+  }
+
+  // at 1,400 px every card's content stays inside the card: long lines scroll or wrap in it
+  const overflows = await page.evaluate(() => {
+    document.querySelectorAll('.card details').forEach((d) => { d.open = true; });
+    const out = [];
+    const name = (el) => el.tagName.toLowerCase() +
+        (typeof el.className === 'string' && el.className ? '.' + el.className.split(' ')[0] : '');
+    for (const card of document.querySelectorAll('.card')) {
+      const style = getComputedStyle(card);
+      const right = card.getBoundingClientRect().right - parseFloat(style.borderRightWidth) -
+                    parseFloat(style.paddingRight);
+      for (const el of card.querySelectorAll('.card-body *')) {
+        if (el.closest('svg') && el.tagName.toLowerCase() !== 'svg') continue;  // a drawing's parts
+        // inside a scroll box it is clipped there: the box itself is checked
+        let clipped = false;
+        for (let up = el.parentElement; up && up !== card; up = up.parentElement) {
+          if (getComputedStyle(up).overflowX !== 'visible') clipped = true;
+        }
+        if (clipped) continue;
+        const box = el.getBoundingClientRect();
+        const own = getComputedStyle(el).overflowX === 'visible' && el.clientWidth > 0 &&
+                    el.tagName.toLowerCase() !== 'svg' ? el.scrollWidth - el.clientWidth : 0;
+        if (box.width > 0 && (box.right > right + 0.5 || own > 1)) {
+          out.push(card.getAttribute('data-card').slice(0, 12) + ': ' + name(el) +
+                   (own > 1 ? "'s text runs " + own + ' px past its box'
+                            : ' ends ' + Math.round(box.right - right) + " px past the card's edge"));
+          break;  // one a card
+        }
+      }
+    }
+    return out;
+  });
+  for (const o of overflows) fail('card content past the card at 1,400 px: ' + o);
+
+  // a click on a card's drawing opens it at its own size, larger than the card shows it
+  const graph = await page.$('.card .card-graph');
+  const small = graph && await page.evaluate((g) => {
+    const svg = g.querySelector('svg');
+    return { shown: svg.getBoundingClientRect().width, own: svg.width.baseVal.value };
+  }, graph);
+  if (!graph) {
+    fail('no card drawing to click');
+  } else {
+    await graph.click();
+    await new Promise((resolve) => setTimeout(resolve, 200));
+    const big = await page.evaluate(() => {
+      const viewer = document.querySelector('dialog.graph-viewer');
+      const svg = viewer && viewer.querySelector('.graph-full svg');
+      if (!viewer || !viewer.open || !svg) return null;
+      const box = viewer.getBoundingClientRect();
+      const top = document.elementFromPoint(box.left + box.width / 2, box.top + box.height / 2);
+      return { width: svg.getBoundingClientRect().width, nodes: svg.querySelectorAll('g.node').length,
+               onTop: !!top && viewer.contains(top) };
+    });
+    console.log('drawing: ' + Math.round(small.shown) + ' px in the card, own size ' +
+                Math.round(small.own) + ' px, opened ' + (big ? Math.round(big.width) : 0) + ' px');
+    if (!big) {
+      fail('a click on the drawing opened no viewer');
+    } else {
+      if (Math.abs(big.width - small.own) > 1) fail('the opened drawing is not at its own size');
+      if (small.own > small.shown + 1 && !(big.width > small.shown + 1)) {
+        fail('the opened drawing is no larger than in the card');
+      }
+      if (big.nodes === 0) fail('the opened drawing has no nodes');
+      if (!big.onTop) fail('the opened drawing is not in front of the page');
+      await page.screenshot({ path: path.join(shotDir, 'graph-viewer.png') });
+      await page.keyboard.press('Escape');
+      await new Promise((resolve) => setTimeout(resolve, 100));
+      if (await page.evaluate(() => document.querySelector('dialog.graph-viewer').open)) {
+        fail('Escape did not close the drawing');
+      }
+    }
   }
   await page.screenshot({ path: path.join(shotDir, 'report-full.png'), fullPage: true });
   for (const section of ['pareto', 'search', 'generalization', 'training', 'algorithms']) {

@@ -51,6 +51,44 @@
     document.body.setAttribute('data-ready', 'true');
   });
 
+  // A card's drawing is scaled down to its column; a click (or Enter) opens it at its own
+  // size in a dialog, which Escape, the close button or a click beside it closes.
+  const viewer = document.createElement('dialog');
+  viewer.className = 'graph-viewer';
+  viewer.innerHTML = '<div class="viewer-bar"><b class="viewer-title"></b>' +
+                     '<button type="button" class="viewer-close">close (Esc)</button></div>' +
+                     '<div class="graph-full"></div>';
+  document.body.appendChild(viewer);
+  viewer.querySelector('.viewer-close').addEventListener('click', function () { viewer.close(); });
+  viewer.addEventListener('click', function (event) {
+    if (event.target === viewer) viewer.close();  // the backdrop
+  });
+  function openGraph(graph) {
+    const svg = graph.querySelector('svg');
+    if (!svg) return false;
+    const card = graph.closest('.card');
+    const label = card && card.querySelector('summary b');
+    viewer.querySelector('.viewer-title').textContent =
+        (label ? label.textContent : 'algorithm') + ': loss graph';
+    const full = viewer.querySelector('.graph-full');
+    full.replaceChildren(svg.cloneNode(true));  // Graphviz's width and height: its own size
+    viewer.showModal();
+    return true;
+  }
+  report.openGraph = openGraph;
+  for (const graph of document.querySelectorAll('.card-graph')) {
+    graph.tabIndex = 0;
+    graph.setAttribute('role', 'button');
+    graph.title = 'click to open the drawing full size';
+    graph.addEventListener('click', function () { openGraph(graph); });
+    graph.addEventListener('keydown', function (event) {
+      if (event.key === 'Enter' || event.key === ' ') {
+        event.preventDefault();
+        openGraph(graph);
+      }
+    });
+  }
+
   // "Vega-Lite spec" links download the chart's spec (data inline), for the Vega editor.
   const specs = {};
   for (const chart of charts) specs[chart.id] = chart.spec;
