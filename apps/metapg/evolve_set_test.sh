@@ -5,7 +5,8 @@
 #   config with it passes the check, trains, and stores the override.
 # - A resume gives the same file and --set, or none; a difference is refused, naming the key.
 # - A training that never leaves the replay warm-up is refused at start, naming both keys,
-#   by evolve and by tune; a tune grid some of whose configurations learn only warns.
+#   by evolve and by tune; a tune grid some of whose configurations learn only warns, and so
+#   does train.
 set -u
 metapg="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -86,6 +87,11 @@ rc=$?
 grep -q 'fewer than the 64 train.min_replay waits for.*(in all 324 configurations)' <<<"$err" ||
   fail "tune that never learns: message '$err'"
 [ -e "$tmp/tune-never" ] && fail "the refused tune left $tmp/tune-never behind"
+# train, a diagnostic run, only warns
+err=$("$metapg" train --env pendulum_v1 --preset quick --seeds 0 --threads 1 \
+  --set env.episode_length=50 --set train.episodes=1 --set agent.hidden=8,8 \
+  --set eval.sweeps=false --set eval.episodes=1 2>&1 >/dev/null) || fail "train that never learns failed: $err"
+grep -q '^warning: train.episodes = 1 episode of 50 steps' <<<"$err" || fail "train: no warning: '$err'"
 # a grid half of which learns: a warning, and the tune runs
 printf '[grid]\n"train.min_replay" = [32, 64]\n' >"$tmp/space.toml"
 "$metapg" tune --config "$tiny" --set train.episodes=1 --space "$tmp/space.toml" \

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "apps/metapg/commands.h"
+#include "metapg/config/warmup_check.h"
 #include "metapg/core/error.h"
 #include "metapg/fitness/candidate.h"
 #include "metapg/fitness/result_json.h"
@@ -21,6 +22,7 @@
 #include "metapg/fitness/training_settings.h"
 #include "metapg/graph/graph_file.h"
 #include "metapg/graph/warm_start.h"
+#include "metapg/search/evolution_eta.h"
 #include "metapg/tensor/precision.h"
 
 namespace metapg::cli {
@@ -53,7 +55,7 @@ class Progress {
     previous_elapsed_ = elapsed;
     const double learning_seconds = learning_since_ < 0 ? 0.0 : elapsed - learning_since_;
     const double eta = eta_.SecondsLeft(elapsed);
-    const std::string eta_text = eta < 0 ? "?" : std::to_string(std::lround(eta)) + "s";
+    const std::string eta_text = FormatEta(eta);  // the status lines' text: "3 h 20 min"
     std::printf(
         "seed %llu  episode %d/%d  steps %lld  return %.1f  L_pi %.3g  L_Q %.3g  "
         "entropy %.2f  updates/s %.0f  elapsed %.0fs  ETA %s\n",
@@ -132,6 +134,10 @@ void Run(const TrainArgs& args) {
   if (!args.seeds.empty()) ApplySetting(options, "seeds", args.seeds);
   if (args.threads >= 0) options.threads = args.threads;
   RequirePrecisionSupported(options.train.learner.precision);  // before any training
+  // a diagnostic run may mean it (an untrained policy's scores); evolve and tune refuse it
+  if (const std::string reason = NeverLearnsReason(options); !reason.empty()) {
+    std::fprintf(stderr, "warning: %s\n", reason.c_str());
+  }
   const Graph graph = args.graph == "sac" ? WarmStart("sac") : LoadGraphFile(args.graph);
   Validate(graph);
 
