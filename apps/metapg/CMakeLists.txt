@@ -41,3 +41,10 @@ if(METAPG_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_tune_test PROPERTIES TIMEOUT 600)
 endif()
+if(METAPG_BUILD_TESTS)
+  # issue 26: the same results with 1 and 2 workers on Cartpole (evolve, tune, transfer), and
+  # failed evaluations marked failed with exit 4 (about 75 s on 2 loaded cores)
+  add_test(NAME metapg_worker_count_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/worker_count_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_worker_count_test PROPERTIES TIMEOUT 400)
+endif()

@@ -312,6 +312,7 @@ void Show(const ShowArgs& args) {
     std::printf("%s: tune of %s on %s\n%s\n%s", dir.c_str(), tune.spec.algorithm.c_str(),
                 tune.config.env.c_str(), FormatTuneTable(tune.result).c_str(),
                 FormatTuneSummary(tune.result).c_str());
+    ThrowIfFailed(TuneFailures(tune.result), dir);  // after the table: exit 4, one line
     return;
   }
   const ExperimentConfig config = LoadStoredConfig(*store);
@@ -326,6 +327,7 @@ void Show(const ShowArgs& args) {
       std::ofstream(args.csv) << ScoreTableCsv(RunComparisonRows(results, sac));
       std::printf("\nwrote %s\n", args.csv.c_str());
     }
+    ThrowIfFailed(ScoreTableFailures(RunComparisonRows(results, sac)), dir + " --tables");
     return;
   }
   const bool all = args.all;

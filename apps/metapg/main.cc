@@ -5,6 +5,8 @@
 
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
+#include "metapg/env/mujoco_errors.h"
+#include "metapg/search/failed_evaluations.h"
 #include "metapg/search/interrupt.h"
 
 int main(int argc, char** argv) {
@@ -26,6 +28,14 @@ int main(int argc, char** argv) {
   } catch (const metapg::Interrupted& e) {
     std::cerr << e.what() << "\n";
     return 130;  // 128 + SIGINT, as a shell reports a process Ctrl-C ended
+  } catch (const metapg::FailedEvaluationsError& e) {
+    // the table is printed; this line says it holds failures, not scores
+    std::cerr << "error: " << e.what() << "\n";
+    return metapg::kFailedEvaluationsExitCode;
+  } catch (const metapg::MujocoError& e) {
+    // the engine failed (out of memory, say) in this process: the machine's, not a bug
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
   } catch (const metapg::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -14,7 +14,9 @@
 #include "metapg/core/error.h"
 #include "metapg/search/algorithm_source.h"
 #include "metapg/search/comparison_table.h"
+#include "metapg/search/failed_evaluations.h"
 #include "metapg/search/interrupt.h"
+#include "metapg/search/tune_output.h"
 #include "metapg/search/tune_session.h"
 
 namespace metapg::cli {
@@ -37,7 +39,8 @@ struct Entry {
   Algorithm algorithm;
 };
 
-void RunOneTarget(const TransferArgs& args) {
+// Returns the failures behind the table it printed.
+FailureTally RunOneTarget(const TransferArgs& args) {
   const ExperimentConfig config = TuneBaseConfig(args.base);
   const TuneSpace space =
       args.space_path.empty() ? Table7Space() : LoadTuneSpace(args.space_path, config.training);
@@ -77,9 +80,12 @@ void RunOneTarget(const TransferArgs& args) {
           "interrupted: " + std::string(e.what()) + "; rerun the same command to resume",
           e.requeued());
     }
-    TransferRow row{entry.label, result.best_perf_validation, result.best_gen_validation, "", ""};
-    row.best_perf_settings = ConfigurationText(result.rows[*result.best_perf].settings);
-    row.best_gen_settings = ConfigurationText(result.rows[*result.best_gen].settings);
+    TransferRow row{entry.label,
+                    result.best_perf_validation,
+                    result.best_gen_validation,
+                    ConfigurationText(result.rows[*result.best_perf].settings),
+                    ConfigurationText(result.rows[*result.best_gen].settings),
+                    TuneTrialFailures(result)};
     rows.push_back(std::move(row));
   }
   const std::string markdown = TransferTableMarkdown(config.env, rows);
@@ -89,6 +95,7 @@ void RunOneTarget(const TransferArgs& args) {
       << TransferTableJson(config.env, rows).dump(2) << "\n";
   std::printf("\n%s\nwrote %s/transfer.md, transfer.csv and transfer.json\n", markdown.c_str(),
               args.out.c_str());
+  return TransferTableFailures(rows);
 }
 
 [[noreturn]] void PlanError(const std::string& file, const toml::source_region& at,
@@ -111,7 +118,7 @@ std::string PlanString(const std::string& file, const toml::table& table, const 
 
 // A plan: runs = [...], sac = true|false, then [[target]] tables with config (or env and
 // preset), optional space and name; each target is tuned in DIR/<name> (default: its env).
-void RunPlan(const TransferArgs& args) {
+FailureTally RunPlan(const TransferArgs& args) {
   toml::table root;
   try {
     root = toml::parse_file(args.plan);
@@ -145,6 +152,7 @@ void RunPlan(const TransferArgs& args) {
   if (!targets || targets->empty()) {
     PlanError(args.plan, {}, "target", "missing; expected at least one [[target]]");
   }
+  FailureTally failures;  // every target runs; the failures are told at the end
   for (size_t i = 0; i < targets->size(); ++i) {
     const std::string field = "target[" + std::to_string(i) + "]";
     const toml::table* table = (*targets)[i].as_table();
@@ -168,17 +176,21 @@ void RunPlan(const TransferArgs& args) {
     std::string name = PlanString(args.plan, *table, field, "name");
     if (name.empty()) name = TuneBaseConfig(one.base).env;
     one.out = (fs::path(args.out) / name).string();
-    RunOneTarget(one);
+    failures.Merge(name + ": ", RunOneTarget(one));
   }
+  return failures;
 }
 
 void RunTransfer(const TransferArgs& args) {
   if (args.out.empty()) throw InputError("transfer: give --out DIR");
-  if (args.plan.empty()) return RunOneTarget(args);
+  if (args.plan.empty()) {
+    ThrowIfFailed(RunOneTarget(args), "transfer table " + args.out + "/transfer.md");
+    return;
+  }
   if (!args.runs.empty() || !args.base.config_path.empty() || !args.base.env.empty()) {
     throw InputError("transfer --plan: the plan names the runs and targets; give only --out");
   }
-  RunPlan(args);
+  ThrowIfFailed(RunPlan(args), "transfer tables under " + args.out);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
 #include "metapg/search/algorithm_source.h"
+#include "metapg/search/failed_evaluations.h"
 #include "metapg/search/interrupt.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/search/tune_output.h"
@@ -62,6 +63,7 @@ void RunTune(const TuneArgs& args) {
   std::printf("\n%s", FormatTuneSummary(result).c_str());
   std::printf("\nwrote %s/tune.json and %s/tune.csv; every configuration: metapg show %s\n",
               args.out.c_str(), args.out.c_str(), args.out.c_str());
+  ThrowIfFailed(TuneFailures(result), "tune " + args.out);
 }
 
 }  // namespace

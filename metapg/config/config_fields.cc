@@ -174,7 +174,9 @@ std::vector<ConfigField> BuildFields() {
             AtLeast(0)),
       Field(kWork, "evaluation_timeout_seconds", "a candidate running longer fails its attempt",
             METAPG_FIELD(workers.evaluation_timeout_seconds), Positive()),
-      Field(kWork, "memory_limit_mb", "address-space limit of a worker; 0 is none",
+      Field(kWork, "memory_limit_mb",
+            "resident memory (MB) per seed a worker trains at once: a job on N threads "
+            "may use N times it; 0 is none",
             METAPG_FIELD(workers.memory_limit_mb), AtLeast(0)),
       Field(kWork, "max_attempts", "tries of a job before it is recorded as failed (worst fitness)",
             METAPG_FIELD(workers.max_attempts), AtLeast(1)),

@@ -37,6 +37,7 @@ metapg_library(metapg_env
     joint_randomizer.cc
     mjcf_edit.cc
     mujoco_env.cc
+    mujoco_errors.cc
     mujoco_model.cc
     pendulum.cc
     perturbation.cc
@@ -54,6 +55,7 @@ metapg_test(metapg_env_test
     env_spec_test.cc
     mjcf_edit_test.cc
     mujoco_env_test.cc
+    mujoco_errors_test.cc
     pendulum_test.cc
     perturbation_test.cc
     tolerance_test.cc

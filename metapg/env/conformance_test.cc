@@ -11,7 +11,6 @@
 #include "metapg/core/check.h"
 #include "metapg/core/error.h"
 #include "metapg/core/rng.h"
-#include "metapg/env/quiet_mujoco_warnings.h"
 #include "metapg/env/registry.h"
 
 namespace metapg {
@@ -211,7 +210,6 @@ TEST_P(ConformanceTest, EpisodeTruncatesAtItsLengthAndMustBeReset) {
 }
 
 TEST_P(ConformanceTest, BrokenStateIsReportedOnlyForThatInstance) {
-  QuietMujocoWarnings quiet;
   auto env = MakeBatchedEnv(GetParam(), {Seeded(1), Seeded(2)});
   Rollout r(*env);
   env->ResetAll(r.obs.data());

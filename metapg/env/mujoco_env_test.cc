@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include "metapg/env/quiet_mujoco_warnings.h"
 #include "metapg/env/registry.h"
 
 namespace metapg {
@@ -49,7 +48,6 @@ TEST(MujocoEnvTest, StepEqualsPlainMjStepsFollowedByStep1) {
 }
 
 TEST(MujocoEnvTest, HugeVelocityIsReportedThoughMujocoResetsTheSimulation) {
-  QuietMujocoWarnings quiet;
   auto env = MakeBatchedEnv("cartpole_swingup", {Seeded(1)});
   One one;
   env->Reset(0, one.obs);
@@ -69,7 +67,6 @@ TEST(MujocoEnvTest, HugeVelocityIsReportedThoughMujocoResetsTheSimulation) {
 }
 
 TEST(MujocoEnvTest, NanPositionIsReportedAsBadQpos) {
-  QuietMujocoWarnings quiet;
   auto env = MakeBatchedEnv("cartpole_swingup", {Seeded(1), Seeded(2)});
   float obs[10], rewards[2];
   uint8_t faults[2], truncated[2];
@@ -82,7 +79,6 @@ TEST(MujocoEnvTest, NanPositionIsReportedAsBadQpos) {
 }
 
 TEST(MujocoEnvTest, WalkerBlowUpIsReported) {
-  QuietMujocoWarnings quiet;
   auto env = MakeBatchedEnv("walker_walk", {Seeded(1)});
   One one;
   env->Reset(0, one.obs);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "metapg/core/error.h"
+#include "metapg/env/mujoco_errors.h"
 
 namespace metapg {
 namespace {
@@ -19,6 +20,7 @@ struct VfsDeleter {
 }  // namespace
 
 MjModelPtr CompileModel(std::string_view xml, std::string_view label) {
+  InstallMujocoHandlers();
   // mjVFS is a ~2 MB struct of fixed arrays: keep it off the stack.
   std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
@@ -38,12 +40,19 @@ MjModelPtr CompileModel(std::string_view xml, std::string_view label) {
     model = mj_loadXML(file_name.c_str(), vfs.get(), error, sizeof(error));
   }
   if (model == nullptr) {
-    throw InternalError("MuJoCo could not compile " + file_name + ": " + error);
+    const std::string message = "MuJoCo could not compile " + file_name + ": " + error;
+    // the compiler reports what the engine raised (out of memory, say) as an "engine error":
+    // the machine's fault, not our model's
+    if (std::string_view(error).find("engine error") != std::string_view::npos) {
+      throw MujocoError(message);
+    }
+    throw InternalError(message);
   }
   return MjModelPtr(model);
 }
 
 MjDataPtr MakeData(const mjModel* model) {
+  InstallMujocoHandlers();
   mjData* data = mj_makeData(model);
   if (data == nullptr) throw InternalError("mj_makeData failed");
   return MjDataPtr(data);

@@ -20,7 +20,8 @@ using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
 // Compiles MJCF text through MuJoCo's virtual file system. `label` names the model in the
-// InternalError thrown when MuJoCo rejects it (our own files are never the user's fault).
+// error thrown when MuJoCo rejects it: an InternalError when the model is wrong (our own
+// files are never the user's fault), a MujocoError when the engine failed (mujoco_errors.h).
 MjModelPtr CompileModel(std::string_view xml, std::string_view label);
 
 MjDataPtr MakeData(const mjModel* model);

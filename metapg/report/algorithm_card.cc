@@ -11,6 +11,7 @@
 #include "metapg/report/html_text.h"
 #include "metapg/report/report_charts.h"
 #include "metapg/search/evaluate_job.h"
+#include "metapg/search/failed_evaluations.h"
 
 namespace metapg {
 namespace {
@@ -39,6 +40,11 @@ void ScoreRow(std::ostringstream& out, const char* phase,
     out << "<td colspan=\"7\">not evaluated</td></tr>\n";
     return;
   }
+  if (r->status == EvaluationStatus::kFailed) {  // no score: the stored one only ranks it
+    out << "<td colspan=\"5\" class=\"failed\">failed</td><td>" << StatusName(r->status)
+        << "</td><td>" << HtmlEscape(r->reason) << "</td></tr>\n";
+    return;
+  }
   out << "<td>" << Fixed(r->perf) << "</td><td>" << Fixed(r->gen) << "</td><td>"
       << Fixed(r->perf_mean) << " ± " << Fixed(r->perf_std) << "</td><td>" << Fixed(r->gen_mean)
       << " ± " << Fixed(r->gen_std) << "</td><td>" << r->seeds << "</td><td>"
@@ -52,7 +58,9 @@ void Card(std::ostringstream& out, const ReportData& data, size_t index, const G
       << "<details open><summary><span class=\"swatch\" style=\"background:"
       << AlgorithmColor(index) << "\"></span><b>" << HtmlEscape(a.label) << "</b> <code>"
       << HtmlEscape(a.hash) << "</code>";
-  if (a.validation) {
+  if (IsFailed(a.validation)) {
+    out << " · validation failed";
+  } else if (a.validation) {
     out << " · validation f_perf " << Fixed(a.validation->perf) << ", f_gen "
         << Fixed(a.validation->gen);
   } else if (a.train) {

@@ -20,6 +20,7 @@
 #include "metapg/report/html_text.h"
 #include "metapg/report/run_environment.h"
 #include "metapg/search/comparison_table.h"
+#include "metapg/search/failed_evaluations.h"
 #include "metapg/search/run_tables.h"
 
 #ifndef METAPG_REPORT_WEB_DIR_DEFAULT
@@ -67,6 +68,12 @@ std::string ReadFile(const fs::path& path, const std::string& remedy) {
   return text.str();
 }
 
+// A score cell: empty when not evaluated, "failed" when the evaluation failed (no score).
+std::string ScoreText(const std::optional<EvaluationRecord>& r, double EvaluationRecord::*score) {
+  if (IsFailed(r)) return "failed";
+  return r ? Fixed((*r).*score) : "";
+}
+
 // The front and the warm start in a table beside the Pareto chart, each linked to its card.
 std::string FrontTable(const ReportData& d) {
   std::ostringstream out;
@@ -77,9 +84,9 @@ std::string FrontTable(const ReportData& d) {
     const std::optional<EvaluationRecord>& r = d.validated ? a.validation : a.train;
     out << "<tr><td><span class=\"swatch\" style=\"background:" << AlgorithmColor(i)
         << "\"></span></td><td><a href=\"#card-" << HtmlEscape(a.hash) << "\">"
-        << HtmlEscape(a.label) << "</a></td><td>" << (r ? Fixed(r->perf) : "") << "</td><td>"
-        << (r ? Fixed(r->gen) : "") << "</td><td><code>" << HtmlEscape(a.hash)
-        << "</code></td></tr>\n";
+        << HtmlEscape(a.label) << "</a></td><td>" << ScoreText(r, &EvaluationRecord::perf)
+        << "</td><td>" << ScoreText(r, &EvaluationRecord::gen) << "</td><td><code>"
+        << HtmlEscape(a.hash) << "</code></td></tr>\n";
   }
   out << "</table><figcaption>"
       << (d.validated ? "The validated front and the warm start (meta-validation scores)."
@@ -96,9 +103,12 @@ std::string ComparisonTable(const ReportData& d) {
   std::ostringstream out;
   out << "<h3 id=\"comparison\">The paper's comparison (Table 1 layout)</h3>\n<table "
          "class=\"comparison\"><tr><th>algorithm</th><th>f_perf</th><th>f_gen</th></tr>\n";
-  for (const ScoreRow& row : RunComparisonRows(d.pareto, d.tuned_sac)) {
+  const std::vector<ScoreRow> rows = RunComparisonRows(d.pareto, d.tuned_sac);
+  for (const ScoreRow& row : rows) {
     out << "<tr><td>" << HtmlEscape(row.label) << "</td>";
-    if (row.validation) {
+    if (IsFailed(row.validation)) {  // no score, whatever the store keeps for ranking
+      out << "<td class=\"failed\">failed</td><td class=\"failed\">failed</td>";
+    } else if (row.validation) {
       out << "<td>" << HtmlEscape(FormatMeanSem(PerfMeanSem(*row.validation))) << "</td><td>"
           << HtmlEscape(FormatMeanSem(GenMeanSem(*row.validation))) << "</td>";
     } else {
@@ -106,7 +116,12 @@ std::string ComparisonTable(const ReportData& d) {
     }
     out << "</tr>\n";
   }
-  out << "</table>\n<p class=\"note\">f_perf and f_gen as the mean ± standard error of the mean "
+  out << "</table>\n";
+  if (const FailureTally failures = ScoreTableFailures(rows); failures.failed() > 0) {
+    out << "<p class=\"note failed\"><b>Failed:</b> " << HtmlEscape(failures.Summary())
+        << ". A failed cell has no score (every attempt of its evaluation failed).</p>\n";
+  }
+  out << "<p class=\"note\">f_perf and f_gen as the mean ± standard error of the mean "
          "over the validation seeds (Eq. 1 and 2, not stability-adjusted), as the paper's tables "
          "give them. ";
   if (d.tuned_sac) {

@@ -107,6 +107,37 @@ TEST(HtmlReportTest, ComparesWithTunedSacInThePapersTableAndBesideTheParetoSet) 
   EXPECT_EQ(tuned, 2);
 }
 
+// A failed evaluation's cells say so (the store's minimum fitness is no score), and a note
+// gives the count and the first reason.
+TEST(HtmlReportTest, FailedValidationsAreMarkedFailedNotScored) {
+  TinyRunForTest run;
+  ReportData data = ReadReportData(run.store());
+  StoredTune tune;
+  tune.config = run.config();
+  EvaluationRecord perf;
+  perf.perf_mean = 0.65, perf.perf_std = 0.04, perf.seeds = 4, perf.id = 1;
+  EvaluationRecord failed;
+  failed.status = EvaluationStatus::kFailed;
+  failed.reason = "out of memory (limit 2048 MB, resident 2200 MB)";
+  failed.seeds = 4, failed.id = 2;
+  tune.result.best_perf_validation = perf;
+  tune.result.best_gen_validation = failed;
+  tune.result.complete = true;
+  data.tuned_sac = tune;
+  const std::string html = RenderHtmlReport(data, BuildCharts(data), FakeAssets());
+  EXPECT_NE(html.find("<td>SAC HPT Gen</td><td class=\"failed\">failed</td><td "
+                      "class=\"failed\">failed</td>"),
+            std::string::npos);
+  EXPECT_EQ(html.find("<td>SAC HPT Gen</td><td>0.000"), std::string::npos);
+  EXPECT_NE(html.find("<b>Failed:</b> 1 of "), std::string::npos);
+  EXPECT_NE(html.find("the first, SAC HPT Gen: out of memory (limit 2048 MB, resident 2200 MB)"),
+            std::string::npos);
+  // without failures, no note
+  data.tuned_sac->result.best_gen_validation = perf;
+  EXPECT_EQ(RenderHtmlReport(data, BuildCharts(data), FakeAssets()).find("<b>Failed:</b>"),
+            std::string::npos);
+}
+
 TEST(HtmlReportTest, EachCardOffersItsLossesAsPytorchCode) {
   TinyRunForTest run;
   const ReportData data = ReadReportData(run.store());

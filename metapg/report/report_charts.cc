@@ -33,6 +33,7 @@ ChartSpec ParetoChart(const ReportData& data) {
   for (size_t i = 0; i < data.pareto.size(); ++i) {
     const ParetoEntry& e = data.pareto[i];
     const EvaluationRecord& v = e.validation;
+    if (v.status == EvaluationStatus::kFailed) continue;  // no score to draw (its card says so)
     const std::string kind = e.warm_start ? "warm start"
                              : e.on_front ? "Pareto front"
                                           : "validated";
@@ -61,7 +62,7 @@ ChartSpec ParetoChart(const ReportData& data) {
   if (data.tuned_sac) {
     // no hash: a tuned configuration has no card to open
     const auto add = [&](const char* kind, const std::optional<EvaluationRecord>& v) {
-      if (!v) return;
+      if (!v || v->status == EvaluationStatus::kFailed) return;  // no score to draw
       rows.push_back({{"hash", ""},
                       {"kind", kind},
                       {"on_front", false},

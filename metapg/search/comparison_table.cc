@@ -13,6 +13,7 @@ double Sem(double population_std, int seeds) {
 
 std::string Cell(const std::optional<EvaluationRecord>& record, bool gen) {
   if (!record) return "not run";
+  if (IsFailed(record)) return "failed";
   return FormatMeanSem(gen ? GenMeanSem(*record) : PerfMeanSem(*record));
 }
 
@@ -22,9 +23,9 @@ std::string CsvNumber(double value) {
   return buffer;
 }
 
-// mean,sem,mean,sem for perf and gen; empty fields when not run.
+// mean,sem,mean,sem for perf and gen; empty fields when not run or failed.
 std::string CsvCells(const std::optional<EvaluationRecord>& record) {
-  if (!record) return ",,,";
+  if (!record || IsFailed(record)) return ",,,";
   const MeanSem p = PerfMeanSem(*record), g = GenMeanSem(*record);
   return CsvNumber(p.mean) + "," + CsvNumber(p.sem) + "," + CsvNumber(g.mean) + "," +
          CsvNumber(g.sem);
@@ -36,9 +37,17 @@ std::string CsvQuoted(const std::string& text) {
   return out + "\"";
 }
 
+std::string CsvStatus(const std::optional<EvaluationRecord>& record) {
+  return record ? std::string(StatusName(record->status)) : "not run";
+}
+
 nlohmann::json ScoresJson(const std::optional<EvaluationRecord>& record,
                           const std::string& settings) {
   if (!record) return nullptr;
+  if (IsFailed(record)) {
+    return {{"settings", settings},   {"f_perf", nullptr},  {"f_gen", nullptr},
+            {"seeds", record->seeds}, {"status", "failed"}, {"reason", record->reason}};
+  }
   const MeanSem p = PerfMeanSem(*record), g = GenMeanSem(*record);
   return {{"settings", settings},
           {"f_perf", {{"mean", p.mean}, {"sem", p.sem}}},
@@ -64,14 +73,22 @@ std::string ScoreTableMarkdown(const std::string& title, const std::vector<Score
     out += "| " + row.label + " | " + Cell(row.validation, false) + " | " +
            Cell(row.validation, true) + " |\n";
   }
-  return out;
+  return out + ScoreTableFailures(rows).Note();
 }
 
 std::string ScoreTableCsv(const std::vector<ScoreRow>& rows) {
-  std::string out = "algorithm,f_perf_mean,f_perf_sem,f_gen_mean,f_gen_sem\n";
-  for (const ScoreRow& row : rows)
-    out += CsvQuoted(row.label) + "," + CsvCells(row.validation) + "\n";
+  std::string out = "algorithm,f_perf_mean,f_perf_sem,f_gen_mean,f_gen_sem,status\n";
+  for (const ScoreRow& row : rows) {
+    out += CsvQuoted(row.label) + "," + CsvCells(row.validation) + "," + CsvStatus(row.validation) +
+           "\n";
+  }
   return out;
+}
+
+FailureTally ScoreTableFailures(const std::vector<ScoreRow>& rows) {
+  FailureTally tally;
+  for (const ScoreRow& row : rows) tally.Add(row.label, row.validation);
+  return tally;
 }
 
 std::string TransferTableMarkdown(const std::string& env, const std::vector<TransferRow>& rows) {
@@ -88,18 +105,19 @@ std::string TransferTableMarkdown(const std::string& env, const std::vector<Tran
     out += "- " + row.label + ": best performance `" + row.best_perf_settings +
            "`; best generalizability `" + row.best_gen_settings + "`\n";
   }
-  return out;
+  return out + TransferTableFailures(rows).Note();
 }
 
 std::string TransferTableCsv(const std::string& env, const std::vector<TransferRow>& rows) {
   std::string out =
       "env,algorithm,perf_config_f_perf_mean,perf_config_f_perf_sem,perf_config_f_gen_mean,"
       "perf_config_f_gen_sem,gen_config_f_perf_mean,gen_config_f_perf_sem,gen_config_f_gen_mean,"
-      "gen_config_f_gen_sem,perf_config,gen_config\n";
+      "gen_config_f_gen_sem,perf_config,gen_config,perf_config_status,gen_config_status\n";
   for (const TransferRow& row : rows) {
     out += CsvQuoted(env) + "," + CsvQuoted(row.label) + "," + CsvCells(row.best_perf) + "," +
            CsvCells(row.best_gen) + "," + CsvQuoted(row.best_perf_settings) + "," +
-           CsvQuoted(row.best_gen_settings) + "\n";
+           CsvQuoted(row.best_gen_settings) + "," + CsvStatus(row.best_perf) + "," +
+           CsvStatus(row.best_gen) + "\n";
   }
   return out;
 }
@@ -112,6 +130,19 @@ nlohmann::json TransferTableJson(const std::string& env, const std::vector<Trans
                     {"best_generalizability", ScoresJson(row.best_gen, row.best_gen_settings)}});
   }
   return {{"env", env}, {"rows", list}};
+}
+
+FailureTally TransferTableFailures(const std::vector<TransferRow>& rows) {
+  FailureTally tally;
+  for (const TransferRow& row : rows) {
+    tally.Add(row.label + ", best performance", row.best_perf);
+    // one configuration best at both: one evaluation in two cells
+    const bool same = row.best_perf && row.best_gen && row.best_perf->id != 0 &&
+                      row.best_perf->id == row.best_gen->id;
+    if (!same) tally.Add(row.label + ", best generalizability", row.best_gen);
+    tally.Merge(row.label + ", ", row.trials);
+  }
+  return tally;
 }
 
 }  // namespace metapg

@@ -41,10 +41,16 @@ std::string Winner(const char* title, const std::optional<size_t>& index,
   if (!index) return std::string(title) + ": not known yet\n";
   const TuneRow& row = result.rows[*index];
   std::string out = std::string(title) + ": #" + std::to_string(row.index) + " " +
-                    ConfigurationText(row.settings) + "\n  meta-training  f_perf " +
-                    Fixed(row.last()->perf) + "  f_gen " + Fixed(row.last()->gen) +
-                    " (stability-adjusted)\n";
-  if (validation) {
+                    ConfigurationText(row.settings);
+  if (row.last()->status == EvaluationStatus::kFailed) {
+    out += "\n  meta-training  failed: " + row.last()->reason + "\n";
+  } else {
+    out += "\n  meta-training  f_perf " + Fixed(row.last()->perf) + "  f_gen " +
+           Fixed(row.last()->gen) + " (stability-adjusted)\n";
+  }
+  if (IsFailed(validation)) {
+    out += "  meta-validation failed: " + validation->reason + "\n";
+  } else if (validation) {
     out += "  meta-validation f_perf " + FormatMeanSem(PerfMeanSem(*validation)) + "  f_gen " +
            FormatMeanSem(GenMeanSem(*validation)) + " (mean ± s.e.m. over " +
            std::to_string(validation->seeds) + " seeds)\n";
@@ -55,6 +61,9 @@ std::string Winner(const char* title, const std::optional<size_t>& index,
 }
 
 nlohmann::json RecordJson(const EvaluationRecord& r) {
+  if (r.status == EvaluationStatus::kFailed) {  // no scores: the stored ones are placeholders
+    return {{"status", "failed"}, {"reason", r.reason}, {"seeds", r.seeds}, {"seconds", r.seconds}};
+  }
   return {{"status", StatusName(r.status)}, {"perf", r.perf},         {"gen", r.gen},
           {"perf_mean", r.perf_mean},       {"perf_std", r.perf_std}, {"gen_mean", r.gen_mean},
           {"gen_std", r.gen_std},           {"seeds", r.seeds},       {"seconds", r.seconds}};
@@ -71,7 +80,10 @@ std::string FormatTuneTable(const TuneResult& result) {
   for (const TuneRow* row : RankedRows(result)) {
     const EvaluationRecord* r = row->last();
     char line[512];
-    if (r) {
+    if (r && r->status == EvaluationStatus::kFailed) {
+      std::snprintf(line, sizeof line, "%3zu  %4d  %-44s  %-13s  %s\n", row->index, row->reached(),
+                    "no score", "failed", ConfigurationText(row->settings).c_str());
+    } else if (r) {
       std::snprintf(line, sizeof line, "%3zu  %4d  %.4f  %.4f  %.4f±%.4f  %.4f±%.4f  %-13s  %s\n",
                     row->index, row->reached(), r->perf, r->gen, r->perf_mean, r->perf_std,
                     r->gen_mean, r->gen_std, std::string(StatusName(r->status)).c_str(),
@@ -91,7 +103,28 @@ std::string FormatTuneSummary(const TuneResult& result) {
   return Winner("best performer", result.best_perf, result.best_perf_validation, result) +
          Winner("best generalizer", result.best_gen, result.best_gen_validation, result) +
          "training done: " + std::to_string(result.seed_episodes) + " seed-episodes, " +
-         Fixed(result.seconds) + " s of seed training\n";
+         Fixed(result.seconds) + " s of seed training\n" + TuneFailures(result).Note();
+}
+
+FailureTally TuneTrialFailures(const TuneResult& result) {
+  FailureTally tally;
+  for (const TuneRow& row : result.rows) {
+    for (size_t r = 0; r < row.rungs.size(); ++r) {
+      tally.Add("trial #" + std::to_string(row.index) + " at rung " + std::to_string(r),
+                row.rungs[r]);
+    }
+  }
+  return tally;
+}
+
+FailureTally TuneFailures(const TuneResult& result) {
+  FailureTally tally = TuneTrialFailures(result);
+  tally.Add("the best performer's validation", result.best_perf_validation);
+  if (!result.best_gen_validation || !result.best_perf_validation ||
+      result.best_gen_validation->id != result.best_perf_validation->id) {
+    tally.Add("the best generalizer's validation", result.best_gen_validation);
+  }
+  return tally;
 }
 
 std::string TuneTableCsv(const TuneResult& result) {
@@ -103,7 +136,10 @@ std::string TuneTableCsv(const TuneResult& result) {
   for (const TuneRow& row : result.rows) {
     const EvaluationRecord* r = row.last();
     out += std::to_string(row.index) + "," + std::to_string(row.reached()) + ",";
-    if (r) {
+    if (r && r->status == EvaluationStatus::kFailed) {
+      const TrialBudget& b = result.budgets[static_cast<size_t>(row.reached())];
+      out += std::to_string(b.episodes) + "," + std::to_string(b.seeds) + ",failed,,,,,,";
+    } else if (r) {
       const TrialBudget& b = result.budgets[static_cast<size_t>(row.reached())];
       out += std::to_string(b.episodes) + "," + std::to_string(b.seeds) + "," +
              std::string(StatusName(r->status)) + "," + Fixed(r->perf) + "," + Fixed(r->gen) + "," +

@@ -2,7 +2,6 @@
 
 #include <signal.h>
 #include <sys/prctl.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,15 +9,18 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "metapg/config/experiment_config.h"
 #include "metapg/core/cores.h"
 #include "metapg/core/error.h"
-#include "metapg/env/quiet_mujoco_warnings.h"
 #include "metapg/search/engine_fingerprint.h"
 #include "metapg/search/evaluate_job.h"
+#include "metapg/search/memory_watchdog.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/store/experiment_store.h"
 #include "metapg/tensor/cpu_isa.h"
@@ -70,6 +72,26 @@ void WaitForConfig(ExperimentStore& store, const std::string& name) {
 
 bool Finished(ExperimentStore& store) { return store.GetMeta("state") == "finished"; }
 
+// The same command again, in this process (same pid, so a pool still knows it, and a worker of
+// its own started by a scheduler keeps its slot): the only way to give back the memory of
+// training threads that cannot be stopped. Returns only if the exec failed.
+void RestartThisProcess() {
+  std::ifstream file("/proc/self/cmdline", std::ios::binary);
+  const std::string cmdline((std::istreambuf_iterator<char>(file)),
+                            std::istreambuf_iterator<char>());
+  std::vector<char*> argv;
+  for (size_t start = 0; start < cmdline.size();) {
+    argv.push_back(const_cast<char*>(cmdline.c_str() + start));
+    start = cmdline.find('\0', start);
+    if (start == std::string::npos) break;
+    ++start;
+  }
+  if (argv.empty()) return;
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  execv("/proc/self/exe", argv.data());
+}
+
 }  // namespace
 
 void RunWorker(const WorkerOptions& options) {
@@ -87,8 +109,6 @@ void RunWorker(const WorkerOptions& options) {
     sigaction(SIGTERM, &stop, nullptr);
     sigaction(SIGINT, &stop, nullptr);
   }
-  // faults reach the store as diverged seeds; MuJoCo's own log file would only pile up
-  const QuietMujocoWarnings quiet;
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path);
   if (!options.pool) WaitForConfig(*store, name);
   RequireSameEngine(*store);
@@ -100,11 +120,6 @@ void RunWorker(const WorkerOptions& options) {
   RequirePrecisionSupported(config.training.train.learner.precision);
   const std::string host = Hostname();
   const std::string isa = EffectiveCpuIsa();
-  if (config.workers.memory_limit_mb > 0) {
-    const rlim_t bytes = static_cast<rlim_t>(config.workers.memory_limit_mb) << 20;
-    const rlimit limit{bytes, bytes};
-    setrlimit(RLIMIT_AS, &limit);
-  }
   const int workers = CountOrCores(config.workers.count);
   // the heartbeat renews the lease of whatever job the loop holds
   // and records how far its training is, for the coordinator's status line.
@@ -138,6 +153,24 @@ void RunWorker(const WorkerOptions& options) {
     }
   });
   heartbeat.detach();
+  // the memory limit is on resident memory, per seed trained at once (memory_watchdog.h)
+  MemoryWatchdog watchdog([&](int64_t limit, int64_t resident) {
+    const std::string reason = OutOfMemoryReason(limit, resident);
+    const int64_t job = current.load();
+    try {
+      if (job != 0) {
+        store->FailClaim(job, name, current_claim.load(), reason, config.workers.max_attempts);
+      }
+    } catch (const std::exception&) {
+      // the store is unreachable: the lease expires and the job is retried all the same
+    }
+    if (!options.pool) {
+      std::printf("worker %s: job %lld: %s; restarting\n", name.c_str(),
+                  static_cast<long long>(job), reason.c_str());
+    }
+    RestartThisProcess();
+    std::_Exit(1);  // a pool starts another
+  });
   int idle_polls = 0;
   for (;;) {
     if (stop_signalled) {
@@ -159,25 +192,30 @@ void RunWorker(const WorkerOptions& options) {
     current_claim = job->claim;
     current = job->id;
     try {
-      MaybeInjectFault(*job);
       // with nothing else queued, the cores of idle workers train this job's seeds too (the
       // warm start alone in generation 0, the tail of a generation); results do not change
       const JobCounts counts = store->CountJobs();
       const int threads = options.threads > 0  ? options.threads
                           : counts.queued == 0 ? 1 + std::max(0, workers - counts.running)
                                                : 1;
+      watchdog.SetLimit(JobMemoryLimitBytes(config.workers.memory_limit_mb, threads));
+      MaybeInjectFault(*job);
       EvaluationRecord record = EvaluateStoredJob(*store, config, *job, threads,
                                                   [&](double fraction) { progress = fraction; });
+      watchdog.SetLimit(0);
       record.host = host;
       record.isa = isa;
       // fenced by the claim: a worker frozen past its lease writes nothing
       store->CompleteClaim(job->id, name, job->claim, record);
     } catch (const std::bad_alloc&) {
-      store->FailClaim(
-          job->id, name, job->claim,
-          "out of memory (limit " + std::to_string(config.workers.memory_limit_mb) + " MB)",
-          config.workers.max_attempts);
+      watchdog.SetLimit(0);
+      // the machine's memory ran out, under the limit (or with none)
+      store->FailClaim(job->id, name, job->claim,
+                       "out of memory (an allocation failed at resident " +
+                           std::to_string(ResidentBytes() >> 20) + " MB)",
+                       config.workers.max_attempts);
     } catch (const std::exception& e) {
+      watchdog.SetLimit(0);
       store->FailClaim(job->id, name, job->claim, std::string("evaluation failed: ") + e.what(),
                        config.workers.max_attempts);
     }

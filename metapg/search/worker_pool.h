@@ -3,9 +3,10 @@
 // Evaluations in worker processes (DESIGN: "the store coordinates the work"). Each worker is
 // `metapg worker --store PATH --name NAME`, single-threaded, claiming jobs from the store
 // under a lease. The pool restarts a worker that dies and fails its job's attempt with the
-// reason; it kills a worker whose evaluation exceeds the time limit; the memory limit is the
-// worker's address-space limit. A failed attempt is retried up to max_attempts, then the job
-// is recorded as failed with the minimum fitness, and the run goes on.
+// reason; it kills a worker whose evaluation exceeds the time limit; a worker whose resident
+// memory passes the memory limit fails its job and restarts itself (memory_watchdog.h). A failed
+// attempt is retried up to max_attempts, then the job is recorded as failed with the minimum
+// fitness, and the run goes on.
 
 #include <sys/types.h>
 
