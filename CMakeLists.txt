@@ -69,3 +69,9 @@ endif()
 if(METAPG_BUILD_TESTS AND METAPG_FUZZ_TESTS)
   include(cmake/fuzz_tests.cmake)
 endif()
+if(METAPG_BUILD_TESTS)
+  # no test may hang CI: this one fails, naming them, if any test has no TIMEOUT
+  add_test(NAME metapg_every_test_has_a_timeout
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-test-timeouts ${CMAKE_BINARY_DIR})
+  set_tests_properties(metapg_every_test_has_a_timeout PROPERTIES TIMEOUT 60)
+endif()

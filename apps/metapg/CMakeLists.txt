@@ -11,6 +11,8 @@ if(METAPG_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/export_test.sh $<TARGET_FILE:metapg>)
   add_test(NAME metapg_precision_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/precision_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_cli_test metapg_export_test metapg_precision_test
+                       PROPERTIES TIMEOUT 300)
 endif()
 if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_evolve_test

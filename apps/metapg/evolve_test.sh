@@ -5,6 +5,7 @@
 set -u
 metapg="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
+source "$here/testdata/process_waits.sh"
 config="$here/testdata/tiny_evolution.toml"
 tmp=$(mktemp -d)
 trap 'pkill -9 -f "$tmp" 2>/dev/null; rm -rf "$tmp"' EXIT
@@ -52,8 +53,7 @@ pid=$!
 wait_for_done "$tmp/killed" 3 60 || fail "the run to be killed made no progress"
 kill -0 $pid 2>/dev/null || fail "the run to be killed had already finished"
 kill -9 $pid; wait $pid 2>/dev/null
-sleep 0.5
-pgrep -f "worker --store $tmp/killed" >/dev/null && fail "workers outlived their coordinator"
+workers_gone "$tmp/killed" || fail "workers outlived their coordinator"
 before=$(done_count "$tmp/killed")
 "$metapg" show "$tmp/killed" | grep -q "first front on training fitness" \
   || fail "show on an unfinished run printed no training front"

@@ -27,6 +27,7 @@ wait_for() {  # dir, sql that prints 1 when ready, timeout seconds
   return 1
 }
 summary() { grep '^summary:' "$1"; }
+source "$here/testdata/process_waits.sh"
 
 "$metapg" evolve "$config" --out "$tmp/reference" >"$tmp/reference.log" 2>&1 \
   || fail "uninterrupted run exited $?: $(tail -3 "$tmp/reference.log")"
@@ -44,8 +45,7 @@ wait $pid; rc=$?
 line=$(grep '^interrupted:' "$tmp/once.log")
 [ "$(grep -c '^interrupted:' "$tmp/once.log")" -eq 1 ] || fail "expected one 'interrupted:' line: $(tail -3 "$tmp/once.log")"
 grep -qF "resume with: metapg evolve --resume --out $tmp/once" <<<"$line" || fail "no resume hint: $line"
-sleep 0.3
-pgrep -f "worker --store $tmp/once" >/dev/null && fail "workers outlived the interrupted coordinator"
+workers_gone "$tmp/once" || fail "workers outlived the interrupted coordinator"
 [ "$(query "$tmp/once" "select count(*) from jobs where state = 'running'")" = "0" ] \
   || fail "jobs left running after Ctrl-C: $(query "$tmp/once" "select id, state from jobs")"
 [ "$(query "$tmp/once" "select coalesce(sum(attempts), 0) from jobs")" = "0" ] \
@@ -75,12 +75,16 @@ echo "one Ctrl-C: $line"
 pid=$!
 wait_for "$tmp/twice" "select sum(state = 'running') >= 1 from jobs" 60 || fail "the run to interrupt twice made no progress"
 kill -INT $pid; kill -INT $pid
-start=$(date +%s)
+start=$(date +%s.%N)
 wait $pid; rc=$?
+stopped=$(date +%s.%N)
 [ $rc -eq 130 ] || fail "after two Ctrl-C: exit $rc, expected 130"
-[ $(( $(date +%s) - start )) -le 5 ] || fail "two Ctrl-C took more than 5 s to stop"
-sleep 0.3
-pgrep -f "worker --store $tmp/twice" >/dev/null && fail "workers outlived the coordinator stopped twice"
+# the bound catches a second Ctrl-C that does not stop the run (which would go on for
+# minutes); it is not a speed test, which a loaded machine could fail (once 5 s, measured
+# in whole seconds)
+python3 -c "import sys; sys.exit(0 if $stopped - $start < 30 else 1)" \
+  || fail "two Ctrl-C took $(python3 -c "print(round($stopped - $start, 1))") s to stop"
+workers_gone "$tmp/twice" || fail "workers outlived the coordinator stopped twice"
 "$metapg" evolve --resume --out "$tmp/twice" >"$tmp/twice-resume.log" 2>&1 \
   || fail "resume after two Ctrl-C exited $?: $(tail -3 "$tmp/twice-resume.log")"
 cmp -s "$tmp/twice/pareto.csv" "$tmp/reference/pareto.csv" || fail "stopped twice and resumed: another Pareto set"

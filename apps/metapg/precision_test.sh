@@ -34,7 +34,7 @@ ONEDNN_MAX_CPU_ISA=AVX512_CORE "$metapg" train "${paper[@]}" --set engine.precis
 
 # evolve refuses before it creates the output directory, and a worker refuses too.
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+trap 'pkill -9 -f "$tmp" 2>/dev/null; rm -rf "$tmp"' EXIT  # no run of this test outlives it
 printf '[experiment]\nenv = "pendulum"\npreset = "quick"\n[training]\n"engine.precision" = "bf16"\n' \
   >"$tmp/bf16.toml"
 err=$(ONEDNN_MAX_CPU_ISA=AVX512_CORE "$metapg" evolve "$tmp/bf16.toml" --out "$tmp/run" 2>&1)
@@ -71,6 +71,12 @@ rc=$?
 grep -q 'needs the CPU.s AMX matrix engine' <<<"$err" || fail "worker: message '$err'"
 kill -0 $coordinator 2>/dev/null || fail "the coordinator stopped: $(cat "$tmp/coordinator.log")"
 kill -TERM $coordinator 2>/dev/null
+# never a bare wait: a coordinator that ignored SIGTERM would hang the suite
+for _ in $(seq 1 300); do kill -0 $coordinator 2>/dev/null || break; sleep 0.1; done
+if kill -0 $coordinator 2>/dev/null; then
+  fail "the coordinator did not stop on SIGTERM"
+  kill -9 $coordinator
+fi
 wait $coordinator
 running=$(python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(\"select count(*) from jobs where state='running'\").fetchone()[0])" "$tmp/shared.db" 2>&1)
 [ "$running" = "0" ] || fail "jobs left running after the refused worker: $running"

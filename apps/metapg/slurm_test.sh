@@ -78,8 +78,11 @@ daemons+=($!)
 slurmd -D -f "$SLURM_CONF" >"$tmp/log/slurmd.out" 2>&1 &
 daemons+=($!)
 up=0
-for _ in $(seq 1 100); do
+# as long as both daemons live (a loaded machine may take a while; a daemon that cannot
+# run here exits, and only that is a skip), bounded at 2 minutes
+for _ in $(seq 1 600); do
   if sinfo -h -o "%t" 2>/dev/null | grep -qE "^(idle|mix|alloc)"; then up=1; break; fi
+  kill -0 "${daemons[0]}" 2>/dev/null && kill -0 "${daemons[1]}" 2>/dev/null || break
   sleep 0.2
 done
 [ $up -eq 1 ] || skip "Slurm did not come up here: $(tail -3 "$tmp/log/slurmctld.log" "$tmp/log/slurmd.log" "$tmp/log/"*.out 2>/dev/null | tr '\n' ' ')"

@@ -6,10 +6,11 @@
 set -u
 metapg="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
+source "$here/testdata/process_waits.sh"
 config="$here/testdata/tiny_evolution.toml"
 space="$here/testdata/tiny_tune_space.toml"
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+trap 'pkill -9 -f "$tmp" 2>/dev/null; rm -rf "$tmp"' EXIT  # no run of this test outlives it
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
@@ -57,9 +58,10 @@ grep -q "meta-validation f_perf .* ± " "$tmp/two.log" || fail "no validation sc
 # kill -9 of the coordinator mid-run (its workers die with it), then resume
 "$metapg" tune --config "$config" --out "$tmp/killed" --workers 2 >"$tmp/killed.log" 2>&1 &
 pid=$!
-for _ in $(seq 1 600); do [ "$(done_count "$tmp/killed")" -ge 60 ] && break; sleep 0.1; done
+# until 60 trials are done, however long a loaded machine takes: bounded by the run itself
+while kill -0 $pid 2>/dev/null && [ "$(done_count "$tmp/killed")" -lt 60 ]; do sleep 0.1; done
 kill -9 $pid; wait $pid 2>/dev/null
-sleep 0.5
+workers_gone "$tmp/killed" || fail "workers outlived their killed coordinator"
 before=$(done_count "$tmp/killed")
 [ "$before" -ge 60 ] && [ "$before" -lt 324 ] || fail "killed after $before trials, expected mid-grid"
 "$metapg" show "$tmp/killed" | grep -q "not scored yet" || fail "show of an unfinished tune"
