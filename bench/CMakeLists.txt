@@ -31,3 +31,6 @@ target_compile_definitions(store_load_bench PRIVATE METAPG_SOURCE_DIR="${PROJECT
 # the optimizer step against the same traffic without the divider: what Adam's square root
 # and division cost on this CPU.
 metapg_bench(adam_bench DEPS metapg_nn)
+# what readers (show, report) cost a writer committing back to back: commits/s with 0, 1 and 2
+# reader processes beside it (docs/STORE.md).
+metapg_bench(store_readers_bench DEPS metapg_store)
