@@ -43,10 +43,13 @@ ExternalProject_Add(metapg_fuzzers
   BUILD_BYPRODUCTS ${fuzz_binaries}
   INSTALL_COMMAND ""
   USES_TERMINAL_BUILD ON)
+# each fuzzes for a fixed time: its limit is that time, plus the seeds' replay and startup
+# (34 s in all for 30 s on 2 cores beside a CPU hog per core), with room for a slower machine
+math(EXPR fuzz_timeout "${METAPG_FUZZ_SECONDS} * 2 + 120")
 foreach(harness ${fuzz_harnesses})
   add_test(NAME fuzz_${harness}
            COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${fuzz_build_dir}/fuzz/${harness}_fuzzer
                    ${PROJECT_SOURCE_DIR}/fuzz/corpus/${harness} ${CMAKE_BINARY_DIR}/fuzz-corpus/${harness}
                    ${METAPG_FUZZ_SECONDS})
-  set_tests_properties(fuzz_${harness} PROPERTIES TIMEOUT 600 LABELS fuzz)
+  set_tests_properties(fuzz_${harness} PROPERTIES TIMEOUT ${fuzz_timeout} LABELS fuzz)
 endforeach()

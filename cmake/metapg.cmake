@@ -11,7 +11,7 @@ endfunction()
 # binary, its headers are heavy. TIMEOUT is ctest's limit for each of its tests: about 5x the
 # slowest one's measured time on the slowest machine class it ran on (docs/TESTING.md), and
 # METAPG_DEFAULT_TEST_TIMEOUT for a binary until it is measured. No test may hang CI.
-set(METAPG_DEFAULT_TEST_TIMEOUT 900)
+set(METAPG_DEFAULT_TEST_TIMEOUT 120)
 function(metapg_test name)
   if(NOT METAPG_BUILD_TESTS)
     return()

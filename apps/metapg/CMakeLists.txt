@@ -5,6 +5,7 @@ target_include_directories(metapg PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(metapg PRIVATE metapg_core metapg_graph metapg_loss metapg_env metapg_fitness metapg_search metapg_export
   metapg_report CLI11::CLI11)
 
+# timeouts: about 5x each test's time on 2 cores beside a CPU hog per core (docs/TESTING.md)
 if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:metapg>)
   add_test(NAME metapg_export_test
@@ -12,41 +13,41 @@ if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_precision_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/precision_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_cli_test metapg_export_test metapg_precision_test
-                       PROPERTIES TIMEOUT 300)
+                       PROPERTIES TIMEOUT 120)
 endif()
 if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_evolve_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/evolve_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_evolve_test PROPERTIES TIMEOUT 600)
+  set_tests_properties(metapg_evolve_test PROPERTIES TIMEOUT 480)
   add_test(NAME metapg_interrupt_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_interrupt_test PROPERTIES TIMEOUT 300)
+  set_tests_properties(metapg_interrupt_test PROPERTIES TIMEOUT 360)
   add_test(NAME metapg_damaged_store_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/damaged_store_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_damaged_store_test PROPERTIES TIMEOUT 300)
+  set_tests_properties(metapg_damaged_store_test PROPERTIES TIMEOUT 150)
 endif()
 if(METAPG_BUILD_TESTS)
   # a PostgreSQL store with workers of their own, against a server the test starts
   add_test(NAME metapg_cluster_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_cluster_test PROPERTIES LABELS postgres TIMEOUT 600)
+  set_tests_properties(metapg_cluster_test PROPERTIES LABELS postgres TIMEOUT 300)
   # a real single-node Slurm runs scripts/slurm/metapg-workers.sbatch; exit 77 (skipped, with
   # the reason) where slurmctld or slurmd cannot start
   add_test(NAME metapg_slurm_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_slurm_test PROPERTIES LABELS "postgres;slurm" TIMEOUT 600
+  set_tests_properties(metapg_slurm_test PROPERTIES LABELS "postgres;slurm" TIMEOUT 300
                        SKIP_RETURN_CODE 77)
   add_test(NAME metapg_evolve_set_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/evolve_set_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_evolve_set_test PROPERTIES TIMEOUT 30)
+  set_tests_properties(metapg_evolve_set_test PROPERTIES TIMEOUT 120)
   add_test(NAME metapg_tune_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_tune_test PROPERTIES TIMEOUT 600)
+  set_tests_properties(metapg_tune_test PROPERTIES TIMEOUT 900)
 endif()
 if(METAPG_BUILD_TESTS)
   # issue 26: the same results with 1 and 2 workers on Cartpole (evolve, tune, transfer), and
-  # failed evaluations marked failed with exit 4 (about 75 s on 2 loaded cores)
+  # failed evaluations marked failed with exit 4 (205 s on 2 cores beside a CPU hog per core)
   add_test(NAME metapg_worker_count_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/worker_count_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_worker_count_test PROPERTIES TIMEOUT 400)
+  set_tests_properties(metapg_worker_count_test PROPERTIES TIMEOUT 1000)
 endif()

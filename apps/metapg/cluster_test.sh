@@ -115,9 +115,17 @@ else  # b3 moved to its next job between the query and the signal (rare): no att
 fi
 start_worker chaos b5
 
-wait_until 120 holds_a_job chaos b2 || fail "worker b2 never held a job"
-frozen=$(sql "select id from chaos.jobs where state = 'running' and lease_owner = 'b2'")
-kill -STOP "$pid_b2"
+# freeze b2 while it holds a job, and only then read which: read first, and a loaded machine
+# may let it finish that job before the signal lands (seen under a CPU hog)
+frozen=""
+for _ in $(seq 1 20); do
+  wait_until 120 holds_a_job chaos b2 || break
+  kill -STOP "$pid_b2"
+  frozen=$(sql "select id from chaos.jobs where state = 'running' and lease_owner = 'b2'")
+  [ -n "$frozen" ] && break
+  kill -CONT "$pid_b2"  # it finished the job just before the signal: try the next one
+done
+[ -n "$frozen" ] || fail "worker b2 never held a job to freeze"
 # past its 4 s lease the coordinator requeues the job and another worker takes it: wait
 # for that to be seen, not for a guessed time that a loaded machine may not keep
 left_b2() { [ "$(sql "select coalesce(lease_owner, '') <> 'b2' or state <> 'running' from chaos.jobs where id = ${frozen:-0}")" = t ]; }

@@ -3,7 +3,7 @@ metapg_library(metapg_config
   SOURCES config_fields.cc experiment_config.cc toml_location.cc warmup_check.cc
   DEPS metapg_fitness tomlplusplus::tomlplusplus)
 
-metapg_test(metapg_config_test
+metapg_test(metapg_config_test TIMEOUT 120
   SOURCES experiment_config_test.cc warmup_check_test.cc
   DEPS metapg_config)
 if(TARGET metapg_config_test)

@@ -48,7 +48,7 @@ metapg_library(metapg_env
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cc
   DEPS metapg_core mujoco::mujoco tomlplusplus::tomlplusplus)
 
-metapg_test(metapg_env_test
+metapg_test(metapg_env_test TIMEOUT 120
   SOURCES
     cartpole_test.cc
     conformance_test.cc

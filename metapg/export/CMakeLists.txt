@@ -4,7 +4,7 @@ metapg_library(metapg_export SOURCES pytorch_export.cc DEPS metapg_graph)
 if(METAPG_BUILD_TESTS)
   find_program(METAPG_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 endif()
-metapg_test(metapg_export_test SOURCES pytorch_export_test.cc
+metapg_test(metapg_export_test TIMEOUT 120 SOURCES pytorch_export_test.cc
   DEPS metapg_export metapg_loss metapg_search)
 if(METAPG_BUILD_TESTS)
   target_compile_definitions(metapg_export_test PRIVATE

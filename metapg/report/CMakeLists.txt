@@ -19,12 +19,12 @@ add_dependencies(metapg_report metapg_git_version)
 target_include_directories(metapg_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_source_files_properties(html_report.cc PROPERTIES
   COMPILE_DEFINITIONS "METAPG_REPORT_WEB_DIR_DEFAULT=\"${CMAKE_CURRENT_SOURCE_DIR}/web\"")
-metapg_test(metapg_report_test SOURCES graph_svg_test.cc report_data_test.cc html_report_test.cc
+metapg_test(metapg_report_test TIMEOUT 120 SOURCES graph_svg_test.cc report_data_test.cc html_report_test.cc
   DEPS metapg_report)
 
 if(METAPG_BUILD_TESTS)
   # a real browser: headless Chromium opens the report of a tiny run from disk
   add_test(NAME metapg_report_browser_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_report_browser_test PROPERTIES LABELS browser TIMEOUT 300)
+  set_tests_properties(metapg_report_browser_test PROPERTIES LABELS browser TIMEOUT 180)
 endif()

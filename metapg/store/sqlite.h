@@ -38,8 +38,11 @@ class SqliteError : public InternalError {
 class StoreBusyError : public InputError {
  public:
   StoreBusyError(const std::string& path, int waited_ms)
-      : InputError("store " + path + " is busy: another process held its write lock " +
-                   (waited_ms > 0 ? "for more than " + std::to_string(waited_ms) + " ms" : "") +
+      : InputError("store " + path + " is busy: another process held its write lock" +
+                   (waited_ms <= 0 ? std::string()
+                    : waited_ms % 1000 == 0
+                        ? " for more than " + std::to_string(waited_ms / 1000) + " s"
+                        : " for more than " + std::to_string(waited_ms) + " ms") +
                    " (another metapg writing to it, or a sqlite3 shell with an open "
                    "transaction?); nothing was changed, try again once it is done") {}
 };
