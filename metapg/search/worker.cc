@@ -1,5 +1,6 @@
 #include "metapg/search/worker.h"
 
+#include <malloc.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <unistd.h>
@@ -220,6 +221,9 @@ void RunWorker(const WorkerOptions& options) {
                        config.workers.max_attempts);
     }
     current = 0;
+    // the next job starts from the memory in use, not from what this one freed and the
+    // allocator kept: its limit is then about that job alone
+    malloc_trim(0);
   }
 }
 
