@@ -14,6 +14,7 @@
 #include <memory>
 #include <thread>
 
+#include "metapg/core/child_process_for_test.h"
 #include "metapg/store/experiment_store.h"
 #include "metapg/store/store_backends_for_test.h"
 #include "metapg/store/temp_dir_for_test.h"
@@ -119,40 +120,30 @@ TEST_P(StoreConcurrencyTest, ProcessesNeverClaimTheSameJob) {
   // draining it before the last one exists
   int start[2];
   ASSERT_EQ(pipe(start), 0);
-  std::vector<pid_t> children;
+  // killed and reaped by the guards on any way out of the test (a failed ASSERT included)
+  std::vector<std::unique_ptr<ChildProcessForTest>> children;
   for (int p = 0; p < kProcesses; ++p) {
-    const pid_t pid = fork();
-    if (pid < 0) close(start[1]);  // the children forked so far must not wait for ever
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      // the child writes the ids it claimed, one a line, and leaves without destructors.
-      int code = 0;
-      try {
-        close(start[1]);
-        std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
-        char byte;
-        while (read(start[0], &byte, 1) < 0 && errno == EINTR) {
-        }
-        // a job that takes no time lets the first claimant drain the queue in one burst
-        // while the others sleep in SQLite's busy handler (seen in 5 of 20 runs): 1 ms a job
-        // leaves the write lock free most of the time, as real training does
-        std::vector<int64_t> claimed =
-            Work(*store, "proc" + std::to_string(p), std::chrono::milliseconds(1));
-        std::ofstream out(dir.File("claimed" + std::to_string(p)));
-        for (int64_t id : claimed) out << id << "\n";
-        code = out.good() ? 0 : 2;
-      } catch (...) {
-        code = 1;
+    // the child writes the ids it claimed, one a line; it exits 1 if anything throws
+    children.push_back(std::make_unique<ChildProcessForTest>([&, p] {
+      close(start[1]);
+      std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(path);
+      char byte;
+      while (read(start[0], &byte, 1) < 0 && errno == EINTR) {
       }
-      _exit(code);
-    }
-    children.push_back(pid);
+      // a job that takes no time lets the first claimant drain the queue in one burst
+      // while the others sleep in SQLite's busy handler (seen in 5 of 20 runs): 1 ms a job
+      // leaves the write lock free most of the time, as real training does
+      std::vector<int64_t> claimed =
+          Work(*store, "proc" + std::to_string(p), std::chrono::milliseconds(1));
+      std::ofstream out(dir.File("claimed" + std::to_string(p)));
+      for (int64_t id : claimed) out << id << "\n";
+      if (!out.good()) _exit(2);
+    }));
   }
   close(start[1]);  // go
   close(start[0]);
-  for (pid_t pid : children) {
-    int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  for (const auto& child : children) {
+    const int status = child->Wait();
     ASSERT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 0);
   }
