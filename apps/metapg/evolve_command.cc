@@ -24,6 +24,7 @@
 #include "metapg/search/engine_fingerprint.h"
 #include "metapg/search/evolution.h"
 #include "metapg/search/evolution_eta.h"
+#include "metapg/search/failed_evaluations.h"
 #include "metapg/search/interrupt.h"
 #include "metapg/search/results_output.h"
 #include "metapg/search/run_tables.h"
@@ -289,6 +290,9 @@ void Evolve(const EvolveArgs& args) {
     std::printf("report: %s (open it in a browser; it needs no server or network)\n",
                 DefaultReportPath(out).c_str());
   }
+  // every file written and the run finished: a failed meta-validation is exit 4, one line
+  // (failed meta-training is a low score the search ranked, not counted)
+  ThrowIfFailed(ParetoTableFailures(results), "evolve " + out);
 }
 
 struct ShowArgs {
@@ -343,6 +347,7 @@ void Show(const ShowArgs& args) {
     std::printf("%s", FormatParetoTable(results, {.all = all, .dir = dir}).c_str());
   }
   std::printf("%s", FormatRunSummary(evolution.Summarize()).c_str());
+  ThrowIfFailed(ParetoTableFailures(results), dir);  // after the table: exit 4, one line
 }
 
 }  // namespace

@@ -83,8 +83,12 @@ sac=$("$metapg" graph check sac | sed -n 's/^hash //p')
 sed 's/evaluation_timeout_seconds = 20/evaluation_timeout_seconds = 3/' "$config" >"$tmp/short_timeout.toml"
 for fault in segfault hang alloc; do
   METAPG_TEST_FAULT=$fault METAPG_TEST_FAULT_HASH=$sac \
-    "$metapg" evolve "$tmp/short_timeout.toml" --out "$tmp/$fault" --workers 2 >"$tmp/$fault.log" 2>&1 \
-    || fail "$fault: run exited non-zero: $(tail -3 "$tmp/$fault.log")"
+    "$metapg" evolve "$tmp/short_timeout.toml" --out "$tmp/$fault" --workers 2 >"$tmp/$fault.log" 2>&1
+  rc=$?
+  # the warm start's validation fails too: the run finishes, then says so in one line, exit 4
+  [ $rc -eq 4 ] || fail "$fault: run exited $rc, expected 4: $(tail -3 "$tmp/$fault.log")"
+  grep -q "^error: evolve $tmp/$fault: 1 of [0-9]* evaluations failed; the first, rank [0-9]* ($sac): " \
+    <<<"$(tail -1 "$tmp/$fault.log")" || fail "$fault: last line $(tail -1 "$tmp/$fault.log")"
   status=$(python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(\"select status, reason from evaluations where functional_hash=? and phase='train'\", (sys.argv[2],)).fetchone())" "$tmp/$fault/experiment.db" "$sac")
   grep -q "failed" <<<"$status" || fail "$fault: the faulty evaluation was not recorded as failed: $status"
   [ -f "$tmp/$fault/pareto.json" ] || fail "$fault: the run did not finish"

@@ -8,6 +8,7 @@
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
 #include "metapg/report/html_report.h"
+#include "metapg/search/failed_evaluations.h"
 #include "metapg/store/experiment_store.h"
 
 namespace metapg::cli {
@@ -33,8 +34,9 @@ void Report(const ReportArgs& args) {
   const WebAssets assets = LoadWebAssets(WebDir());  // before reading: a missing bundle fails fast
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
   const std::string out = args.out.empty() ? DefaultReportPath(args.dir) : args.out;
-  WriteHtmlReport(*store, out, assets, args.tune);
+  const FailureTally failures = WriteHtmlReport(*store, out, assets, args.tune);
   std::printf("wrote %s\n", out.c_str());
+  ThrowIfFailed(failures, "report " + out);  // written; its failed cells: exit 4, one line
 }
 
 }  // namespace

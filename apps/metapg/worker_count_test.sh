@@ -3,8 +3,9 @@
 # On a MuJoCo task (Cartpole, tiny networks and 50-step episodes): evolve, tune and transfer
 # give the same results with 1 and 2 workers, under a memory limit that a lone job's threads
 # pass in memory though not in address space (testdata/tiny_cartpole.toml); evaluations that
-# fail (a limit of 1 MB) are shown as failed in tune, transfer and show --tables, which end
-# with exit 4 and one line saying so; MuJoCo prints nothing and leaves no MUJOCO_LOG.TXT.
+# fail (a limit of 1 MB) are shown as failed in tune, transfer, evolve, show, show --tables and
+# report, which end with exit 4 and one line saying so (evolve and report after writing their
+# files); MuJoCo prints nothing and leaves no MUJOCO_LOG.TXT.
 # Run as `worker_count_test.sh path/to/metapg`.
 set -u
 metapg="$1"
@@ -104,7 +105,41 @@ assert row['status'] == 'failed' and row['f_perf'] is None and 'out of memory' i
   "$tmp/transfer_oom/transfer.json" || fail "transfer.json gives a failed cell a score"
 
 sed 's/^memory_limit_mb = .*/memory_limit_mb = 1/' "$pendulum" >"$tmp/pendulum_oom.toml"
-"$metapg" evolve "$tmp/pendulum_oom.toml" --out "$tmp/evolve_oom" --workers 2 >"$tmp/evolve_oom.log" 2>&1
+"$metapg" evolve "$tmp/pendulum_oom.toml" --out "$tmp/evolve_oom" --workers 2 >"$tmp/evolve_oom.out" 2>"$tmp/evolve_oom.err"
+rc=$?
+# the run finishes and writes every file, then says in one line that its validations failed
+[ $rc -eq 4 ] || fail "evolve with failed validations exited $rc, expected 4: $(tail -3 "$tmp/evolve_oom.err")"
+oom_line="[0-9]+ of [0-9]+ evaluations failed; the first, rank 1 \([0-9a-f]+\): out of memory \(limit [0-9]+ MB, resident [0-9]+ MB\)$"
+grep -Eq "^error: evolve $tmp/evolve_oom: $oom_line" <<<"$(tail -1 "$tmp/evolve_oom.err")" \
+  || fail "evolve's last line: $(tail -1 "$tmp/evolve_oom.err")"
+for f in pareto.csv pareto.json report.html; do
+  [ -s "$tmp/evolve_oom/$f" ] || fail "evolve with failed validations wrote no $f"
+done
+grep -q "^Failed: " "$tmp/evolve_oom.out" || fail "evolve's table has no failures note: $(tail -8 "$tmp/evolve_oom.out")"
+python3 -c "
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert rows and all(r['valid_status'] == 'failed' and r['valid_perf'] == '' and r['train_perf'] == '' for r in rows), rows
+for e in json.load(open(sys.argv[2])):
+    v = e['validation']
+    assert v['status'] == 'failed' and v['perf'] is None and 'out of memory' in v['reason'], v" \
+  "$tmp/evolve_oom/pareto.csv" "$tmp/evolve_oom/pareto.json" || fail "pareto.csv/json give a failed validation a score"
+"$metapg" show "$tmp/evolve_oom" >"$tmp/show_oom.out" 2>"$tmp/show_oom.err"
+rc=$?
+[ $rc -eq 4 ] || fail "show of failed validations exited $rc, expected 4"
+[ "$(wc -l <"$tmp/show_oom.err")" = 1 ] || fail "show's stderr: $(cat "$tmp/show_oom.err")"
+grep -Eq "^error: $tmp/evolve_oom: $oom_line" "$tmp/show_oom.err" || fail "show's line: $(cat "$tmp/show_oom.err")"
+grep -Eq "^1 .* failed +failed +failed +failed +<- warm start" "$tmp/show_oom.out" \
+  || fail "show does not mark the failed warm start: $(cat "$tmp/show_oom.out")"
+grep -q "0\.000 (" "$tmp/show_oom.out" && fail "show printed a failure as a score: $(cat "$tmp/show_oom.out")"
+"$metapg" report "$tmp/evolve_oom" >"$tmp/report_oom.out" 2>"$tmp/report_oom.err"
+rc=$?
+[ $rc -eq 4 ] || fail "report with failed cells exited $rc, expected 4: $(cat "$tmp/report_oom.err")"
+[ "$(wc -l <"$tmp/report_oom.err")" = 1 ] || fail "report's stderr: $(cat "$tmp/report_oom.err")"
+grep -q "^error: report $tmp/evolve_oom/report.html: [0-9]* of [0-9]* evaluations failed; the first, " \
+  "$tmp/report_oom.err" || fail "report's line: $(cat "$tmp/report_oom.err")"
+grep -q "^wrote $tmp/evolve_oom/report.html$" "$tmp/report_oom.out" || fail "report: $(cat "$tmp/report_oom.out")"
+grep -q '<p class="note failed">' "$tmp/evolve_oom/report.html" || fail "the report has no failures note"
 "$metapg" show "$tmp/evolve_oom" --tables >"$tmp/tables_oom.out" 2>"$tmp/tables_oom.err"
 rc=$?
 [ $rc -eq 4 ] || fail "show --tables with failed cells exited $rc: $(cat "$tmp/tables_oom.err")"

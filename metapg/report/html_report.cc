@@ -292,8 +292,8 @@ std::string RenderHtmlReport(const ReportData& d, const std::vector<ChartSpec>& 
   return out.str();
 }
 
-void WriteHtmlReport(ExperimentStore& store, const std::string& out_path, const WebAssets& assets,
-                     const std::string& tuned_sac_dir) {
+FailureTally WriteHtmlReport(ExperimentStore& store, const std::string& out_path,
+                             const WebAssets& assets, const std::string& tuned_sac_dir) {
   ReportData data = ReadReportData(store);
   if (!tuned_sac_dir.empty()) {
     data.tuned_sac = ReadTuneDir(tuned_sac_dir);
@@ -315,6 +315,7 @@ void WriteHtmlReport(ExperimentStore& store, const std::string& out_path, const 
     fs::remove(temporary, error);
     throw InputError(out_path + ": cannot write the report");
   }
+  return ScoreTableFailures(RunComparisonRows(data.pareto, data.tuned_sac));
 }
 
 }  // namespace metapg

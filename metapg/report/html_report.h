@@ -10,6 +10,7 @@
 #include "metapg/report/algorithm_card.h"
 #include "metapg/report/report_charts.h"
 #include "metapg/report/report_data.h"
+#include "metapg/search/failed_evaluations.h"
 #include "metapg/store/experiment_store.h"
 
 namespace metapg {
@@ -33,8 +34,9 @@ std::string RenderHtmlReport(const ReportData& data, const std::vector<ChartSpec
 
 // Reads the store (and, when `tuned_sac_dir` is given, that tune of SAC to compare with),
 // renders and writes `out_path` atomically (a temporary file beside it, then a rename): a
-// reader never sees half a report.
-void WriteHtmlReport(ExperimentStore& store, const std::string& out_path, const WebAssets& assets,
-                     const std::string& tuned_sac_dir = "");
+// reader never sees half a report. Returns the failed evaluations its comparison table marks
+// (`metapg report` then exits 4, as `metapg show DIR --tables` does).
+FailureTally WriteHtmlReport(ExperimentStore& store, const std::string& out_path,
+                             const WebAssets& assets, const std::string& tuned_sac_dir = "");
 
 }  // namespace metapg

@@ -12,6 +12,7 @@
 #include "metapg/graph/equation_printer.h"
 #include "metapg/graph/graph_file.h"
 #include "metapg/moo/non_dominated_sort.h"
+#include "metapg/search/failed_evaluations.h"
 #include "metapg/search/stored_data.h"
 
 namespace metapg {
@@ -19,7 +20,15 @@ namespace {
 
 using nlohmann::json;
 
+bool Failed(const EvaluationRecord& r) { return r.status == EvaluationStatus::kFailed; }
+
 json Scores(const EvaluationRecord& r) {
+  if (Failed(r)) {  // no scores: the stored ones are placeholders the search ranks last
+    return {{"perf", nullptr},     {"gen", nullptr},      {"perf_mean", nullptr},
+            {"perf_std", nullptr}, {"gen_mean", nullptr}, {"gen_std", nullptr},
+            {"seeds", r.seeds},    {"status", "failed"},  {"reason", r.reason},
+            {"seconds", r.seconds}};
+  }
   return {{"perf", r.perf},           {"gen", r.gen},
           {"perf_mean", r.perf_mean}, {"perf_std", r.perf_std},
           {"gen_mean", r.gen_mean},   {"gen_std", r.gen_std},
@@ -31,6 +40,28 @@ void WriteFile(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
   if (!out) throw InputError(path.string() + ": cannot write");
   out << text;
+}
+
+// perf,gen,perf_mean,perf_std,gen_mean,gen_std; empty fields when the evaluation failed.
+std::string CsvScores(const EvaluationRecord& r) {
+  if (Failed(r)) return ",,,,,";
+  char cells[256];
+  std::snprintf(cells, sizeof cells, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r.perf, r.gen, r.perf_mean,
+                r.perf_std, r.gen_mean, r.gen_std);
+  return cells;
+}
+
+// A table cell: "adjusted (mean±std)", or "failed" (no score).
+std::string Cell(const EvaluationRecord& r, bool gen) {
+  if (Failed(r)) return "failed";
+  char c[64];
+  std::snprintf(c, sizeof c, "%.3f (%.3f±%.3f)", gen ? r.gen : r.perf,
+                gen ? r.gen_mean : r.perf_mean, gen ? r.gen_std : r.perf_std);
+  return c;
+}
+
+std::string RowLabel(const ParetoEntry& e, int rank) {
+  return "rank " + std::to_string(rank) + " (" + e.functional_hash + ")";
 }
 
 std::string Name(const ParetoEntry& e, int rank) {
@@ -49,7 +80,7 @@ void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entrie
   std::ostringstream csv;
   csv << "rank,functional_hash,warm_start,pareto,valid_perf,valid_gen,valid_perf_mean,"
          "valid_perf_std,valid_gen_mean,valid_gen_std,train_perf,train_gen,train_perf_mean,"
-         "train_perf_std,train_gen_mean,train_gen_std,train_status,graph_file\n";
+         "train_perf_std,train_gen_mean,train_gen_std,train_status,graph_file,valid_status\n";
   int rank = 0;
   for (const ParetoEntry& e : entries) {
     ++rank;
@@ -70,15 +101,10 @@ void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entrie
                     {"equations", PrintEquations(graph)},
                     {"validation", Scores(e.validation)},
                     {"training", Scores(e.train)}});
-    char line[512];
-    std::snprintf(line, sizeof line,
-                  "%d,%s,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%s\n",
-                  rank, e.functional_hash.c_str(), e.warm_start, e.on_front, e.validation.perf,
-                  e.validation.gen, e.validation.perf_mean, e.validation.perf_std,
-                  e.validation.gen_mean, e.validation.gen_std, e.train.perf, e.train.gen,
-                  e.train.perf_mean, e.train.perf_std, e.train.gen_mean, e.train.gen_std,
-                  std::string(StatusName(e.train.status)).c_str(), file.c_str());
-    csv << line;
+    // valid_status last: the columns before it are where earlier readers expect them
+    csv << rank << "," << e.functional_hash << "," << e.warm_start << "," << e.on_front << ","
+        << CsvScores(e.validation) << "," << CsvScores(e.train) << "," << StatusName(e.train.status)
+        << "," << file << "," << StatusName(e.validation.status) << "\n";
   }
   WriteFile(root / "pareto.json", list.dump(1) + "\n");
   WriteFile(root / "pareto.csv", csv.str());
@@ -98,17 +124,10 @@ std::string FormatParetoTable(const std::vector<ParetoEntry>& entries,
       ++hidden;
       continue;
     }
-    auto cell = [](double adjusted, double mean, double std) {
-      char c[64];
-      std::snprintf(c, sizeof c, "%.3f (%.3f±%.3f)", adjusted, mean, std);
-      return std::string(c);
-    };
     std::snprintf(line, sizeof line, "%-4d %-6s %-16s %-22s %-22s %-22s %-22s%s\n", rank,
                   e.on_front ? "*" : "", e.functional_hash.c_str(),
-                  cell(e.validation.perf, e.validation.perf_mean, e.validation.perf_std).c_str(),
-                  cell(e.validation.gen, e.validation.gen_mean, e.validation.gen_std).c_str(),
-                  cell(e.train.perf, e.train.perf_mean, e.train.perf_std).c_str(),
-                  cell(e.train.gen, e.train.gen_mean, e.train.gen_std).c_str(),
+                  Cell(e.validation, false).c_str(), Cell(e.validation, true).c_str(),
+                  Cell(e.train, false).c_str(), Cell(e.train, true).c_str(),
                   e.warm_start ? "  <- warm start" : "");
     out << line;
   }
@@ -118,7 +137,19 @@ std::string FormatParetoTable(const std::vector<ParetoEntry>& entries,
         << " meta-validated algorithms: `metapg show " << dir << " --all` lists every one, as does "
         << dir << "/pareto.csv\n";
   }
+  out << ParetoTableFailures(entries).Note();
+  FailureTally training;  // said, not counted: the search ranked these last, as low scores
+  rank = 0;
+  for (const ParetoEntry& e : entries) training.Add(RowLabel(e, ++rank), e.train);
+  if (training.failed() > 0) out << "Meta-training: " << training.Summary() << ".\n";
   return out.str();
+}
+
+FailureTally ParetoTableFailures(const std::vector<ParetoEntry>& entries) {
+  FailureTally tally;
+  int rank = 0;
+  for (const ParetoEntry& e : entries) tally.Add(RowLabel(e, ++rank), e.validation);
+  return tally;
 }
 
 std::string FormatRunSummary(const RunSummary& s) {
@@ -146,9 +177,9 @@ std::string FormatTrainingFront(ExperimentStore& store) {
   const NonDominatedSorting sorted = NonDominatedSort(points);
   for (size_t i : sorted.fronts[0]) {
     const EvaluationRecord& e = all[i];
-    std::snprintf(line, sizeof line, "%-16s %.3f (%.3f±%.3f)   %.3f (%.3f±%.3f)   %s\n",
-                  e.functional_hash.c_str(), e.perf, e.perf_mean, e.perf_std, e.gen, e.gen_mean,
-                  e.gen_std, std::string(StatusName(e.status)).c_str());
+    std::snprintf(line, sizeof line, "%-16s %s   %s   %s\n", e.functional_hash.c_str(),
+                  Cell(e, false).c_str(), Cell(e, true).c_str(),
+                  std::string(StatusName(e.status)).c_str());
     out << line;
   }
   return out.str();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "metapg/search/evolution.h"
+#include "metapg/search/failed_evaluations.h"
 #include "metapg/store/experiment_store.h"
 
 namespace metapg {
@@ -25,9 +26,18 @@ struct ParetoTableOptions {
 // The table `metapg evolve` prints at the end and `metapg show` prints any time: rows in
 // rank order (validation performance), the front marked; without `all`, rows beyond the
 // front, the warm start and the next few are left out, and a last line says how many and
-// how to see them.
+// how to see them. A failed evaluation's cells read "failed", never a number; a note under
+// the table gives how many meta-validations failed and the first reason (and a line the same
+// for meta-training, whose failures are low scores the search ranked, not results).
+// pareto.csv leaves a failed evaluation's numbers empty (valid_status, the last column, and
+// train_status say "failed"); pareto.json gives it null scores with its status and reason.
 std::string FormatParetoTable(const std::vector<ParetoEntry>& entries,
                               const ParetoTableOptions& options = {});
+
+// The failed meta-validations among `entries`, every one whether the table shows it or not:
+// what `metapg evolve` and `metapg show DIR` end with exit 4 for. Failed meta-training is not
+// counted: the search ranks such a candidate last, and the run's results are its validations.
+FailureTally ParetoTableFailures(const std::vector<ParetoEntry>& entries);
 
 // One line of what the whole experiment did, from the store (RunSummary): the same for a run
 // that was interrupted and resumed as for one that was not.
