@@ -3,7 +3,6 @@
 // any machine that reaches a shared store).
 // metapg show: the Pareto table of a finished or running experiment.
 
-#include <malloc.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -138,10 +137,6 @@ class ReportRefresher {
     try {
       if (!assets_) assets_ = LoadWebAssets(WebDir());
       WriteHtmlReport(store_, DefaultReportPath(out_), *assets_);
-      // the report reads and renders the whole run (bench/soak: ~50 MB of heap at 2,500
-      // evaluations, growing with the run): give that back to the system now, or the
-      // coordinator keeps its largest report's size for the rest of the run
-      malloc_trim(0);
       return true;
     } catch (const std::exception& e) {  // the report is a view: it never stops the run
       std::fprintf(stderr, "\nwarning: no report: %s\n", e.what());
