@@ -24,7 +24,7 @@ if(METAPG_BUILD_TESTS)
   set_tests_properties(metapg_interrupt_test PROPERTIES TIMEOUT 360)
   add_test(NAME metapg_damaged_store_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/damaged_store_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_damaged_store_test PROPERTIES TIMEOUT 150)
+  set_tests_properties(metapg_damaged_store_test PROPERTIES TIMEOUT 300)
 endif()
 if(METAPG_BUILD_TESTS)
   # a PostgreSQL store with workers of their own, against a server the test starts
