@@ -18,6 +18,7 @@
 
 #include "metapg/core/child_process_for_test.h"
 #include "metapg/store/experiment_store.h"
+#include "metapg/store/small_run_for_test.h"
 
 namespace {
 
@@ -36,36 +37,15 @@ struct Store {
     if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp");
     dir = pattern;
     path = dir + "/run.db";
-    auto store = ExperimentStore::Open(path);
-    std::vector<int64_t> population;
-    for (int i = 0; i < 64; ++i) {
-      const std::string hash = "h" + std::to_string(i);
-      population.push_back(store->PutGraph("{\"g\":" + std::to_string(i) + "}", hash, true, ""));
-      store->EnqueueJob(hash, EvaluationPhase::kTrain, population.back());
-    }
-    for (int i = 0; i < 63; ++i) {
-      const std::optional<Job> job = store->ClaimJob("w", 600);
-      EvaluationRecord record;
-      record.functional_hash = job->functional_hash;
-      store->CompleteJob(job->id, "w", record);
-    }
-    held_job = store->ClaimJob("heartbeat", 600)->id;
-    store->SaveGeneration(0, 0, population, "{}");
+    metapg::FillSmallRun(path, /*graphs=*/64, /*evaluated=*/63);
+    held_job = ExperimentStore::Open(path)->ClaimJob("heartbeat", 600)->id;
   }
   ~Store() { std::filesystem::remove_all(dir); }
 };
 
 // A reader process: open, read the front and the counts, close; again, until killed.
 [[noreturn]] void ReadForever(const std::string& path) {
-  for (;;) {
-    auto store = ExperimentStore::Open(path);
-    const auto generation = store->LoadGeneration(0, *store->LastGeneration(0));
-    for (const int64_t id : generation->population) {
-      store->FindEvaluation(store->GraphHash(id), EvaluationPhase::kTrain);
-    }
-    store->CountJobs();
-    store->RunningJobProgress();
-  }
+  for (;;) metapg::ReadFront(*ExperimentStore::Open(path));
 }
 
 void BM_WriterCommits(benchmark::State& state) {

@@ -15,6 +15,7 @@
 #include "metapg/core/child_process_for_test.h"
 #include "metapg/store/experiment_store.h"
 #include "metapg/store/postgres.h"
+#include "metapg/store/small_run_for_test.h"
 #include "metapg/store/sqlite.h"
 #include "metapg/store/store_backends_for_test.h"
 #include "metapg/store/store_rows.h"
@@ -28,43 +29,6 @@ class StoreReadersTest : public ::testing::TestWithParam<std::string> {
   std::string NewStore() { return NewStoreLocation(GetParam(), dir_); }
   TempDirForTest dir_;
 };
-
-// A small run: graphs, finished evaluations, a queued job and one generation.
-void FillSmallRun(const std::string& location) {
-  auto store = ExperimentStore::Open(location);
-  store->SetMeta("config", "x = 1");
-  std::vector<int64_t> population;
-  for (int i = 0; i < 8; ++i) {
-    const std::string hash = "h" + std::to_string(i);
-    population.push_back(store->PutGraph("{\"g\":" + std::to_string(i) + "}", hash, true, ""));
-    store->EnqueueJob(hash, EvaluationPhase::kTrain, population.back());
-  }
-  for (int i = 0; i < 6; ++i) {
-    const std::optional<Job> job = store->ClaimJob("w", 600);
-    EvaluationRecord record;
-    record.functional_hash = job->functional_hash;
-    record.perf = i;
-    store->CompleteJob(job->id, "w", record);
-  }
-  store->SaveGeneration(0, 0, population, "{}");
-}
-
-// What `metapg show` and the report read of a run: the front and the counts.
-size_t ReadFront(ExperimentStore& store) {
-  const std::optional<int> last = store.LastGeneration(0);
-  METAPG_CHECK(last.has_value()) << "no generation";
-  const std::optional<ExperimentStore::Generation> generation = store.LoadGeneration(0, *last);
-  METAPG_CHECK(generation.has_value()) << "generation " << *last << " vanished";
-  size_t evaluated = 0;
-  for (const int64_t id : generation->population) {
-    if (store.FindEvaluation(store.GraphHash(id), EvaluationPhase::kTrain)) ++evaluated;
-  }
-  store.GetMeta("config");
-  store.CountJobs();
-  store.CountEvaluations(EvaluationPhase::kTrain);
-  store.RunningJobProgress();
-  return evaluated;
-}
 
 // Holds the store's write lock until killed: an open write transaction on SQLite; on
 // PostgreSQL, every table locked against writers and the schema's advisory lock held.
@@ -91,7 +55,7 @@ void HoldWriteLock(const std::string& backend, const std::string& location, int 
 
 TEST_P(StoreReadersTest, OpeningAndReadingNeverWaitsForAWriterHoldingTheLock) {
   const std::string location = NewStore();
-  FillSmallRun(location);
+  FillSmallRun(location, /*graphs=*/8, /*evaluated=*/6);
   int ready[2];
   ASSERT_EQ(pipe(ready), 0);
   // the lock is held for as long as the child lives, at most its time limit
@@ -140,7 +104,7 @@ TEST_P(StoreReadersTest, OpeningAndReadingNeverWaitsForAWriterHoldingTheLock) {
 
 TEST_P(StoreReadersTest, AThousandReadsBesideABusyWriterAllSucceed) {
   const std::string location = NewStore();
-  FillSmallRun(location);
+  FillSmallRun(location, /*graphs=*/8, /*evaluated=*/6);
   ChildProcessForTest writer([&] { WriteBackToBack(location); }, {.time_limit_seconds = 300});
   int failures = 0;
   std::string first_failure;
