@@ -50,6 +50,7 @@ metapg_library(metapg_env
 
 metapg_test(metapg_env_test TIMEOUT 120
   SOURCES
+    batched_env_test.cc
     cartpole_test.cc
     conformance_test.cc
     env_spec_test.cc

@@ -7,8 +7,17 @@
 //
 // Contract, per instance: Reset, then up to episode_length() Steps, at which point the step
 // reports `truncated` and the caller must Reset before stepping it again (stepping past the
-// end throws InternalError). Actions are in [-1, 1] and are mapped to the environment's
-// actuator range; values outside are clipped, NaN/Inf is applied as 0 and reported as a fault.
+// end throws InternalError). A task with spec().can_terminate may end an episode earlier: the
+// step reports `terminated` (obs is then a terminal state) and the caller must Reset before
+// stepping the instance again (stepping it throws InternalError). A step can be both
+// terminated and truncated, as in Gymnasium; terminated is what decides bootstrapping, a
+// truncation never does.
+//
+// Actions. Continuous tasks: action_dim values in [-1, 1], mapped to the environment's
+// actuator range; values outside are clipped, NaN/Inf is applied as 0 and reported as
+// kFaultNonFiniteAction. Discrete tasks: one float per instance, the action index 0..n-1;
+// NaN/Inf is applied as action 0 and reported as kFaultNonFiniteAction, a finite value that
+// is not an integer in [0, n) is applied as action 0 and reported as kFaultBadActionIndex.
 
 #include <cmath>
 #include <cstdint>
@@ -34,6 +43,8 @@ enum EnvFault : uint8_t {
   kFaultBadQacc = 1 << 4,
   // any other MuJoCo warning: singular inertia, contact or constraint buffer full, bad ctrl.
   kFaultSimWarning = 1 << 5,
+  // discrete task: a finite action that is not an integer index in [0, n); applied as 0.
+  kFaultBadActionIndex = 1 << 6,
 };
 
 // "bad_qacc|non_finite_state", or "none".
@@ -60,6 +71,9 @@ struct StepOutput {
   float* rewards = nullptr;      // [n]
   uint8_t* faults = nullptr;     // [n]: EnvFault bits, 0 when the step was clean
   uint8_t* truncated = nullptr;  // [n]: 1 when this step was the episode's last
+  // [n]: 1 when obs is a terminal state. Required by a task with can_terminate (a null
+  // pointer is an InternalError); a task that never terminates writes 0 when it is given.
+  uint8_t* terminated = nullptr;
 };
 
 class BatchedEnv {
@@ -78,6 +92,8 @@ class BatchedEnv {
   const EnvParams& params(int instance) const { return params_.at(instance); }
   // steps taken in the instance's current episode; -1 before its first Reset.
   int elapsed_steps(int instance) const { return elapsed_.at(instance); }
+  // whether the instance's current episode ended in a terminal state.
+  bool is_terminated(int instance) const { return terminated_.at(instance) != 0; }
 
   // Starts a new episode of one instance; writes its first observation to obs[0, obs_dim).
   virtual void Reset(int instance, float* obs) = 0;
@@ -95,13 +111,25 @@ class BatchedEnv {
   BatchedEnv(EnvSpec spec, std::vector<EnvInstanceConfig> instances, int episode_length);
 
   Rng& rng(int instance) { return rngs_[instance]; }
-  // Throws InternalError unless every instance has been reset and has steps left; called
-  // before a batch is stepped, so a failed check leaves every instance untouched.
-  void CheckSteppable() const;
-  void MarkReset(int instance) { elapsed_[instance] = 0; }
+  // Throws InternalError unless every instance has been reset, has not terminated and has
+  // steps left, and unless `out` has the buffers this task writes (terminated when the task
+  // can terminate); called before a batch is stepped, so a failed check leaves every instance
+  // untouched.
+  void CheckSteppable(const StepOutput& out) const;
+  void MarkReset(int instance) {
+    elapsed_[instance] = 0;
+    terminated_[instance] = 0;
+  }
   // Counts one step; returns 1 when it was the episode's last.
   uint8_t CountStep(int instance) {
     return static_cast<uint8_t>(++elapsed_[instance] == episode_length_);
+  }
+  // Records whether the step just taken ended in a terminal state and writes it to
+  // out.terminated when given (CheckSteppable has made sure it is, for a task that can
+  // terminate).
+  void ReportTermination(int instance, bool terminal, const StepOutput& out) {
+    terminated_[instance] = terminal ? 1 : 0;
+    if (out.terminated != nullptr) out.terminated[instance] = terminated_[instance];
   }
 
  private:
@@ -110,6 +138,7 @@ class BatchedEnv {
   std::vector<EnvParams> params_;
   std::vector<Rng> rngs_;
   std::vector<int> elapsed_;
+  std::vector<uint8_t> terminated_;
 };
 
 // Clips one action component to [-1, 1]; NaN/Inf becomes 0 and sets kFaultNonFiniteAction.
@@ -119,6 +148,21 @@ inline double SanitizeAction(float action, uint8_t& faults) {
     return 0.0;
   }
   return action < -1.0f ? -1.0 : (action > 1.0f ? 1.0 : static_cast<double>(action));
+}
+
+// The action index a discrete task applies for one buffer value: an integer in [0, n) is
+// itself; NaN/Inf gives 0 and sets kFaultNonFiniteAction; any other value gives 0 and sets
+// kFaultBadActionIndex.
+inline int SanitizeDiscreteAction(float action, int num_actions, uint8_t& faults) {
+  if (!std::isfinite(action)) {
+    faults |= kFaultNonFiniteAction;
+    return 0;
+  }
+  if (action < 0.0f || action >= static_cast<float>(num_actions) || action != std::floor(action)) {
+    faults |= kFaultBadActionIndex;
+    return 0;
+  }
+  return static_cast<int>(action);
 }
 
 }  // namespace metapg

@@ -25,9 +25,12 @@ struct Rollout {
         actions(static_cast<size_t>(n) * env.action_dim()),
         rewards(n),
         faults(n),
-        truncated(n) {}
+        truncated(n),
+        // not 0 or 1, so a task that leaves it unwritten is caught.
+        terminated(n, 7) {}
   void Step() {
-    env.Step(actions.data(), {obs.data(), rewards.data(), faults.data(), truncated.data()});
+    env.Step(actions.data(),
+             {obs.data(), rewards.data(), faults.data(), truncated.data(), terminated.data()});
   }
   void RandomActions(Rng& rng, double scale = 1.0) {
     for (float& a : actions) a = static_cast<float>(scale * rng.Uniform(-1.0, 1.0));
@@ -35,7 +38,7 @@ struct Rollout {
   BatchedEnv& env;
   int n;
   std::vector<float> obs, actions, rewards;
-  std::vector<uint8_t> faults, truncated;
+  std::vector<uint8_t> faults, truncated, terminated;
 };
 
 // observations and rewards of `steps` random steps from a reset.
@@ -191,6 +194,7 @@ TEST_P(ConformanceTest, EpisodeTruncatesAtItsLengthAndMustBeReset) {
     r.RandomActions(rng);
     r.Step();
     ASSERT_EQ(r.truncated[0], t == env->episode_length() ? 1 : 0) << "step " << t;
+    if (!entry().spec.can_terminate) ASSERT_EQ(r.terminated[0], 0) << "step " << t;
     ASSERT_EQ(r.faults[0], kFaultNone) << "step " << t << ": " << DescribeFaults(r.faults[0]);
   }
   EXPECT_EQ(env->elapsed_steps(0), env->episode_length());

@@ -30,13 +30,29 @@ struct ReturnBounds {
   double max = 1.0;
 };
 
+// How a task's actions are read from the BatchedEnv action buffer.
+enum class ActionSpace {
+  // action_dim floats per instance in [-1, 1], mapped to the actuator range.
+  kContinuous,
+  // one float per instance (action_dim is 1) holding the action index 0..num_actions-1.
+  kDiscrete,
+};
+
 struct EnvSpec {
   std::string name;
   std::string description;
   int obs_dim = 0;
+  // floats per instance in the action buffer: 1 for a discrete task.
   int action_dim = 0;
-  // steps per episode. Episodes end only by this truncation: none of these tasks terminates.
+  ActionSpace action_space = ActionSpace::kContinuous;
+  // discrete only: the number of actions n; 0 for a continuous task.
+  int num_actions = 0;
+  // steps per episode: the time limit, after which a step reports `truncated`. A task with
+  // can_terminate may also end earlier, by its own rule (a terminal state).
   int episode_length = 0;
+  // true when episodes can end by the task's rule, not only by the time limit. The paper's
+  // tasks never terminate.
+  bool can_terminate = false;
   // simulated seconds per environment step.
   double control_timestep = 0.0;
   ReturnBounds return_bounds;

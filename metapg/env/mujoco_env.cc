@@ -80,7 +80,7 @@ void MujocoEnv::Step(const float* actions, const StepOutput& out) {
   const int nu = action_dim();
   const int od = obs_dim();
   const int substeps = task_->substeps();
-  CheckSteppable();
+  CheckSteppable(out);
   for (int i = 0; i < num_instances(); ++i) {
     const mjModel* model = instance_model_[i];
     mjData* data = data_[i].get();
@@ -102,6 +102,7 @@ void MujocoEnv::Step(const float* actions, const StepOutput& out) {
     out.rewards[i] = static_cast<float>(reward);
     out.faults[i] = faults;
     out.truncated[i] = CountStep(i);
+    ReportTermination(i, false, out);
   }
 }
 

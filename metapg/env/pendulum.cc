@@ -88,7 +88,7 @@ void PendulumEnv::Reset(int instance, float* obs) {
 }
 
 void PendulumEnv::Step(const float* actions, const StepOutput& out) {
-  CheckSteppable();
+  CheckSteppable(out);
   for (int i = 0; i < num_instances(); ++i) {
     uint8_t faults = kFaultNone;
     const double torque = kMaxTorque * SanitizeAction(actions[i], faults);
@@ -103,6 +103,7 @@ void PendulumEnv::Step(const float* actions, const StepOutput& out) {
     }
     out.faults[i] = faults;
     out.truncated[i] = CountStep(i);
+    ReportTermination(i, false, out);
   }
 }
 
