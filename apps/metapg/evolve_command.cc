@@ -155,7 +155,8 @@ class ReportRefresher {
 
 // Local workers train on this machine, so one that cannot run the experiment's precision
 // refuses before any work. A coordinator only (a shared store, no local workers) trains
-// nothing: a login node without AMX can coordinate a bf16 experiment whose workers have it.
+// nothing: a login node without native bf16 can coordinate a bf16 experiment whose workers
+// have it.
 void RequirePrecisionForLocalWorkers(ExperimentConfig config, int workers_arg, bool shared) {
   if (workers_arg >= 0) config.workers.count = workers_arg;
   const Precision precision = config.training.train.learner.precision;
@@ -163,8 +164,8 @@ void RequirePrecisionForLocalWorkers(ExperimentConfig config, int workers_arg, b
     RequirePrecisionSupported(precision);
   } else if (!PrecisionUnsupportedReason(precision).empty()) {
     std::printf(
-        "note: this machine could not train engine.precision = \"%s\" (no AMX kernel "
-        "in oneDNN here); coordinating only, it trains nothing: the workers must have "
+        "note: this machine could not train engine.precision = \"%s\" (no native "
+        "kernel for it in oneDNN here); coordinating only, it trains nothing: the workers must have "
         "it\n",
         ToString(precision).c_str());
   }

@@ -29,7 +29,7 @@ class ReducedPrecisionForTest {
   bool runs() const { return runs_; }
 
  private:
-  std::optional<ScopedBf16WithoutMatrixEngineForTesting> allow_;
+  std::optional<ScopedBf16OnAnyKernelForTesting> allow_;
   bool runs_ = true;
 };
 

@@ -29,12 +29,9 @@ std::string ToString(Precision precision) {
 
 namespace {
 
-// The kernel oneDNN picks for a small bf16 matmul: the one check that folds in the CPU,
-// ONEDNN_MAX_CPU_ISA and the kernel's grant of AMX tile state (without which oneDNN silently
-// falls back to non-AMX kernels).
-std::string Bf16MatmulKernel() {
+std::string QueryBf16MatmulKernel() {
   dnnl_engine_t engine = nullptr;
-  if (dnnl_engine_create(&engine, dnnl_cpu, 0) != dnnl_success) return "no oneDNN CPU engine";
+  if (dnnl_engine_create(&engine, dnnl_cpu, 0) != dnnl_success) return "none";
   const dnnl_dims_t dims = {32, 32};
   dnnl_memory_desc_t a, b, c;
   dnnl_memory_desc_init_by_tag(&a, 2, dims, dnnl_bf16, dnnl_ab);
@@ -56,29 +53,73 @@ std::string Bf16MatmulKernel() {
   return kernel;
 }
 
-int bf16_without_matrix_engine_scopes = 0;
+bool Contains(std::string_view text, std::string_view part) {
+  return text.find(part) != std::string_view::npos;
+}
+
+int bf16_on_any_kernel_scopes = 0;
 
 }  // namespace
 
+Bf16KernelClass ClassifyBf16Kernel(std::string_view implementation) {
+  if (implementation.empty() || implementation == "none") return Bf16KernelClass::kNone;
+  if (Contains(implementation, "amx")) return Bf16KernelClass::kMatrixEngine;
+  // a brgemm kernel for an ISA that has AVX512_BF16 (avx512_core_fp16 and AVX10 include it).
+  // gemm:jit names no ISA, and on AVX512_BF16 CPUs oneDNN 2.6 picks brgemm, so it is taken
+  // as the emulation it is on Skylake-SP.
+  if (implementation.substr(0, 4) == "brg:" &&
+      (Contains(implementation, "avx512_core_bf16") ||
+       Contains(implementation, "avx512_core_fp16") || Contains(implementation, "avx10"))) {
+    return Bf16KernelClass::kNativeDotProduct;
+  }
+  return Bf16KernelClass::kEmulated;
+}
+
+const std::string& Bf16MatmulKernelHere() {
+  static const std::string kernel = QueryBf16MatmulKernel();
+  return kernel;
+}
+
+std::string PrecisionRefusal(Precision precision, std::string_view kernel,
+                             std::string_view isa_cap) {
+  if (precision == Precision::kF32) return "";
+  const Bf16KernelClass kind = ClassifyBf16Kernel(kernel);
+  if (kind == Bf16KernelClass::kMatrixEngine) return "";
+  if (precision == Precision::kBf16 && kind == Bf16KernelClass::kNativeDotProduct) return "";
+  const bool triple = precision == Precision::kBf16x3;
+  std::string reason = "engine.precision = \"" + ToString(precision) + "\" needs " +
+                       (triple ? "the CPU's AMX matrix engine (amx_bf16, amx_tile)"
+                               : "a CPU that multiplies bf16 natively (avx512_bf16, or AMX)");
+  // what runs here instead: bf16 where the kernel is native, else f32
+  const bool native = kind == Bf16KernelClass::kNativeDotProduct;
+  if (native) {
+    // measured on AMD Zen 5 (docs/PERFORMANCE.md): bf16x3 0.55x f32's updates/s, bf16 1.4x
+    reason += ", and oneDNN picks '" + std::string(kernel) +
+              "' here (AVX512_BF16 without AMX), where the three bf16 passes are slower than "
+              "f32 (0.55x on AMD Zen 5)";
+  } else if (kind == Bf16KernelClass::kNone) {
+    reason += ", and oneDNN has no bf16 matmul here";
+  } else {
+    reason += ", and oneDNN picks '" + std::string(kernel) +
+              "' for bf16 products here, which emulates them (slower than f32)";
+  }
+  if (!isa_cap.empty()) reason += " (ONEDNN_MAX_CPU_ISA=" + std::string(isa_cap) + ")";
+  const std::string choice = native ? "bf16" : "f32";
+  // one text for every command that trains (the worker, which takes no --set, too)
+  return reason + "; set engine.precision = \"" + choice +
+         "\" (in [training], or --set engine.precision=" + choice +
+         " with evolve, train, tune or transfer), or run it on a machine with " +
+         (triple ? "AMX" : "AVX512_BF16 or AMX");
+}
+
 std::string PrecisionUnsupportedReason(Precision precision) {
   if (precision == Precision::kF32) return "";
-  // Without AMX, oneDNN's bf16 matmuls run on AVX-512 or reference kernels that are slower
-  // than float32 (gemm:jit on an AVX-512 Skylake without AVX512_BF16: ~3x dnnl_sgemm's time
-  // at 64x256x256), so the setting would only change the numbers: refuse instead.
-  static const std::string kernel = Bf16MatmulKernel();
-  if (kernel.find("amx") != std::string::npos) return "";
-  if (bf16_without_matrix_engine_scopes > 0 && kernel != "none") return "";
-  std::string reason = "engine.precision = \"" + ToString(precision) +
-                       "\" needs the CPU's AMX matrix engine (amx_bf16, amx_tile), and oneDNN "
-                       "picks '" +
-                       kernel + "' for bf16 products here";
-  if (std::getenv("ONEDNN_MAX_CPU_ISA") != nullptr) {
-    reason += " (ONEDNN_MAX_CPU_ISA=" + std::string(std::getenv("ONEDNN_MAX_CPU_ISA")) + ")";
+  const std::string& kernel = Bf16MatmulKernelHere();
+  if (bf16_on_any_kernel_scopes > 0 && ClassifyBf16Kernel(kernel) != Bf16KernelClass::kNone) {
+    return "";
   }
-  // one text for every command that trains (the worker, which takes no --set, too)
-  return reason +
-         "; set engine.precision = \"f32\" (in [training], or --set engine.precision=f32 with "
-         "evolve, train, tune or transfer), or run it on a machine with AMX";
+  const char* cap = std::getenv("ONEDNN_MAX_CPU_ISA");
+  return PrecisionRefusal(precision, kernel, cap == nullptr ? "" : cap);
 }
 
 void RequirePrecisionSupported(Precision precision) {
@@ -86,12 +127,8 @@ void RequirePrecisionSupported(Precision precision) {
   if (!reason.empty()) throw InputError(reason);
 }
 
-ScopedBf16WithoutMatrixEngineForTesting::ScopedBf16WithoutMatrixEngineForTesting() {
-  ++bf16_without_matrix_engine_scopes;
-}
+ScopedBf16OnAnyKernelForTesting::ScopedBf16OnAnyKernelForTesting() { ++bf16_on_any_kernel_scopes; }
 
-ScopedBf16WithoutMatrixEngineForTesting::~ScopedBf16WithoutMatrixEngineForTesting() {
-  --bf16_without_matrix_engine_scopes;
-}
+ScopedBf16OnAnyKernelForTesting::~ScopedBf16OnAnyKernelForTesting() { --bf16_on_any_kernel_scopes; }
 
 }  // namespace metapg
