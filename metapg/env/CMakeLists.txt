@@ -1,4 +1,5 @@
-# env module: batched environments (Pendulum, RWRL Cartpole and Walker on MuJoCo),
+# env module: batched environments (Pendulum, RWRL Cartpole and Walker on MuJoCo, Gymnasium's
+# discrete CartPole-v1, Acrobot-v1 and MountainCar-v0),
 # perturbation families and the registry.
 
 # Debian's libmujoco-dev 2.2.2 exports an include path of qhull's that the package does not
@@ -30,14 +31,17 @@ add_custom_command(
 
 metapg_library(metapg_env
   SOURCES
+    acrobot_v1.cc
     assets.cc
     batched_env.cc
     cartpole.cc
+    cartpole_v1.cc
     env_spec.cc
     joint_randomizer.cc
     mjcf_edit.cc
     mujoco_env.cc
     mujoco_errors.cc
+    mountaincar_v0.cc
     mujoco_model.cc
     pendulum.cc
     perturbation.cc
@@ -50,11 +54,14 @@ metapg_library(metapg_env
 
 metapg_test(metapg_env_test TIMEOUT 120
   SOURCES
+    acrobot_v1_test.cc
     batched_env_test.cc
     cartpole_test.cc
+    cartpole_v1_test.cc
     conformance_test.cc
     env_spec_test.cc
     mjcf_edit_test.cc
+    mountaincar_v0_test.cc
     mujoco_env_test.cc
     mujoco_errors_test.cc
     pendulum_test.cc

@@ -10,6 +10,14 @@ std::vector<double> Tenths(int first, int last) {
   return values;
 }
 
+std::vector<double> LogSymmetricSweep(double center, const std::vector<double>& factors) {
+  std::vector<double> values;
+  for (auto it = factors.rbegin(); it != factors.rend(); ++it) values.push_back(center / *it);
+  values.push_back(center);
+  for (double f : factors) values.push_back(center * f);
+  return values;
+}
+
 void ValidateFamily(const EnvSpec& spec, const PerturbationFamily& family) {
   ResolveParams(spec, family.train);
   for (const ParamSweep& sweep : family.sweeps) {

@@ -29,6 +29,11 @@ struct PerturbationFamily {
 // accumulates (0.3 is 3/10, not 0.1+0.1+0.1).
 std::vector<double> Tenths(int first, int last);
 
+// A sweep symmetric on a log scale around `center`: center / f for each factor from the
+// largest down, center, then center * f from the smallest up. {2, 4} gives center x {1/4,
+// 1/2, 1, 2, 4}. Factors must be > 1, in increasing order.
+std::vector<double> LogSymmetricSweep(double center, const std::vector<double>& factors);
+
 // Throws InputError naming the sweep when a parameter is unknown, a sweep is empty or a value
 // is outside the parameter's range.
 void ValidateFamily(const EnvSpec& spec, const PerturbationFamily& family);

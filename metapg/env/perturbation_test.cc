@@ -11,6 +11,15 @@
 namespace metapg {
 namespace {
 
+TEST(PerturbationTest, LogSymmetricSweepPairsEachFactorWithItsReciprocal) {
+  const std::vector<double> v = LogSymmetricSweep(0.5, {1.5, 2.0, 4.0});
+  const std::vector<double> expected = {0.5 / 4, 0.5 / 2, 0.5 / 1.5, 0.5, 0.75, 1.0, 2.0};
+  EXPECT_EQ(v, expected);
+  for (size_t k = 0; k < v.size(); ++k) {
+    EXPECT_NEAR(v[k] * v[v.size() - 1 - k], 0.25, 1e-15) << k;  // geometric mean = center
+  }
+}
+
 TEST(PerturbationTest, TenthsAreExactQuotients) {
   const std::vector<double> v = Tenths(1, 30);
   ASSERT_EQ(v.size(), 30u);

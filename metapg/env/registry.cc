@@ -1,7 +1,10 @@
 #include "metapg/env/registry.h"
 
 #include "metapg/core/error.h"
+#include "metapg/env/acrobot_v1.h"
 #include "metapg/env/cartpole.h"
+#include "metapg/env/cartpole_v1.h"
+#include "metapg/env/mountaincar_v0.h"
 #include "metapg/env/pendulum.h"
 #include "metapg/env/walker.h"
 
@@ -16,6 +19,9 @@ std::vector<EnvRegistration> BuildRegistry() {
       {.spec = CartpoleBalanceSpec(), .make = &MakeCartpoleBalance, .family = CartpoleFamily()},
       {.spec = WalkerWalkSpec(), .make = &MakeWalkerWalk, .family = WalkerFamily()},
       {.spec = WalkerStandSpec(), .make = &MakeWalkerStand, .family = WalkerFamily()},
+      {.spec = CartpoleV1Spec(), .make = &MakeCartpoleV1, .family = CartpoleV1Family()},
+      {.spec = AcrobotV1Spec(), .make = &MakeAcrobotV1, .family = AcrobotV1Family()},
+      {.spec = MountainCarV0Spec(), .make = &MakeMountainCarV0, .family = MountainCarV0Family()},
   };
   for (const EnvRegistration& entry : table) ValidateFamily(entry.spec, entry.family);
   return table;
