@@ -1,12 +1,12 @@
 // One SAC gradient update (forward, backward, Adam on policy and both critics, Polyak on both
 // targets), graph-driven through metapg/rl's Learner in each engine.precision (f32, bf16x3,
-// bf16; the reduced ones where oneDNN has AMX), against the same update written in LibTorch
-// (float, autograd, torch::optim::Adam, in-place Polyak) in the same process. Also two
-// learners side by side on two threads, and the update against its own matrix products
-// replayed alone (on an engine of the same precision). Figures are updates/s, the ratio to
-// f32 in the same run, achieved GFLOP/s of the update's matrix products (nominal: counted
-// without the row packing of MlpBackward), and that against the single-thread dnnl_sgemm
-// peak measured first. UPDATE_BENCH_SHAPES=1 adds a table of every product shape of an
+// bf16; the reduced ones where the precision rule grants them: AMX, or bf16 on AVX512_BF16),
+// against the same update written in LibTorch (float, autograd, torch::optim::Adam, in-place
+// Polyak) in the same process. Also two learners side by side on two threads, and the update
+// against its own matrix products replayed alone (on an engine of the same precision). Figures are
+// updates/s, the ratio to f32 in the same run, achieved GFLOP/s of the update's matrix products
+// (nominal: counted without the row packing of MlpBackward), and that against the single-thread
+// dnnl_sgemm peak measured first. UPDATE_BENCH_SHAPES=1 adds a table of every product shape of an
 // update at the paper's sizes, timed on dnnl_sgemm and on the matrix engine.
 //
 //   OMP_NUM_THREADS=1 UPDATE_BENCH_SHAPES=1 build/bench/update_bench --benchmark_min_time=1
@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/loss/torch_sac_reference.h"
+#include "metapg/nn/tanh_gaussian_vector.h"
 #include "metapg/rl/learner.h"
 #include "metapg/tensor/gemm.h"
 #include "metapg/tensor/precision.h"
@@ -130,6 +132,41 @@ void BenchOurs(benchmark::State& state, const Preset& p, Precision precision, do
     state.counters["primitives"] = benchmark::Counter(learner.product_engine()->primitive_count(),
                                                       benchmark::Counter::kAvgThreads);
   }
+}
+
+// A change to the update measured against its baseline in the same loop, interleaved so that
+// load from other processes hits both alike: two identical learners, one updating with the
+// change and one without (`baseline` installs the "without" for its scope). Reports the
+// change's updates/s and its ratio to the baseline's.
+template <typename Baseline>
+void BenchAgainstBaseline(benchmark::State& state, const Preset& p, Precision precision) {
+  UseOneThreadInThisThread();
+  Rng rng_a(1), rng_b(1);
+  Learner with(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_a);
+  Learner without(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_b);
+  const Batches b(p, 2);
+  StreamNoise noise_a(3), noise_b(3);
+  using Clock = std::chrono::steady_clock;
+  double with_s = 0.0, without_s = 0.0;
+  int i = 0;
+  for (auto _ : state) {
+    const int k = i++ % Batches::kCount;
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(
+        with.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_a));
+    const auto t1 = Clock::now();
+    {
+      Baseline baseline;
+      benchmark::DoNotOptimize(
+          without.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_b));
+    }
+    const auto t2 = Clock::now();
+    with_s += std::chrono::duration<double>(t1 - t0).count();
+    without_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  state.counters["with_up/s"] = i / with_s;
+  state.counters["without_up/s"] = i / without_s;
+  state.counters["speedup"] = without_s / with_s;
 }
 
 // The graph-driven update against its own matrix products alone, interleaved in one loop so
@@ -285,11 +322,12 @@ std::string Name(const Preset& p, const char* who, Precision precision) {
 // UsesMatrixEngine says), interleaved round by round, median of the rounds. This is the
 // measurement behind UsesMatrixEngine's rule.
 void PrintShapeTable(const Preset& p) {
-  const bool amx = PrecisionUnsupportedReason(Precision::kBf16).empty();
+  const bool native = PrecisionUnsupportedReason(Precision::kBf16).empty();
+  const bool x3_runs = PrecisionUnsupportedReason(Precision::kBf16x3).empty();
   Rng rng(1);
   // the shapes of a reduced-precision update (no row packing), the ones the rule decides on.
   Learner learner(WarmStart("sac", 60, 1), p.obs, p.action,
-                  OptionsFor(p, amx ? Precision::kBf16 : Precision::kF32), rng);
+                  OptionsFor(p, native ? Precision::kBf16 : Precision::kF32), rng);
   const Batches b(p, 2);
   StreamNoise noise(3);
   std::vector<GemmCall> calls;
@@ -319,8 +357,8 @@ void PrintShapeTable(const Preset& p) {
   std::printf("\n%s: the update's products by shape (µs each, median of 15 rounds)\n", p.name);
   std::printf("%5s %5s %5s %3s %3s %4s %5s %9s %9s %9s %8s\n", "m", "n", "k", "tA", "tB", "beta",
               "calls", "f32", "bf16x3", "bf16", "engine");
-  ProductEngine bf16x3(amx ? Precision::kBf16x3 : Precision::kF32);
-  ProductEngine bf16(amx ? Precision::kBf16 : Precision::kF32);
+  ProductEngine bf16x3(x3_runs ? Precision::kBf16x3 : Precision::kF32);
+  ProductEngine bf16(native ? Precision::kBf16 : Precision::kF32);
   for (const Shape& s : shapes) {
     const GemmCall& c = s.call;
     const size_t a_size = static_cast<size_t>(c.transpose_a ? c.k : c.m) * c.lda;
@@ -344,8 +382,8 @@ void PrintShapeTable(const Preset& p) {
     std::vector<double> f32, x3, b16;
     for (int round = 0; round < 15; ++round) {
       f32.push_back(time_one(nullptr));
-      if (amx && c.k > 0) {
-        x3.push_back(time_one(&bf16x3));
+      if (native && c.k > 0) {
+        if (x3_runs) x3.push_back(time_one(&bf16x3));
         b16.push_back(time_one(&bf16));
       }
     }
@@ -356,7 +394,7 @@ void PrintShapeTable(const Preset& p) {
     };
     std::printf("%5d %5d %5d %3d %3d %4.0f %5d %9.2f %9.2f %9.2f %8s\n", c.m, c.n, c.k,
                 c.transpose_a, c.transpose_b, c.beta, s.count, median(f32), median(x3), median(b16),
-                bf16.UsesMatrixEngine(c.m, c.n, c.k, 1.0f) ? "AMX" : "sgemm");
+                bf16.UsesMatrixEngine(c.m, c.n, c.k, 1.0f) ? "bf16" : "sgemm");
   }
 }
 
@@ -365,15 +403,28 @@ int Main(int argc, char** argv) {
   torch::set_num_threads(1);
   const double peak = bench::MeasureSgemmPeakGflops();
   std::printf("single-thread sgemm peak (1024^3, best of 10): %.1f GFLOP/s\n", peak);
-  // the reduced precisions run where the matrix engine is; elsewhere they are refused.
+  std::printf("bf16 matmul kernel: %s\n", Bf16MatmulKernelHere().c_str());
+  // the reduced precisions run where the rule grants them (PrecisionRefusal); elsewhere they
+  // are skipped, or with UPDATE_BENCH_REFUSED=1 measured anyway on whatever bf16 kernel oneDNN
+  // has, to show why the rule refuses them.
+  static std::optional<ScopedBf16OnAnyKernelForTesting> measure_refused;
   std::vector<Precision> precisions;
   for (Precision precision : kPrecisions) {
-    if (PrecisionUnsupportedReason(precision).empty()) {
+    const std::string refusal = PrecisionUnsupportedReason(precision);
+    if (refusal.empty()) {
       precisions.push_back(precision);
-    } else {
-      std::printf("%s: skipped, %s\n", ToString(precision).c_str(),
-                  PrecisionUnsupportedReason(precision).c_str());
+      continue;
     }
+    if (std::getenv("UPDATE_BENCH_REFUSED") != nullptr) {
+      if (!measure_refused) measure_refused.emplace();
+      if (PrecisionUnsupportedReason(precision).empty()) {
+        std::printf("%s: refused to users here, measured anyway: %s\n", ToString(precision).c_str(),
+                    refusal.c_str());
+        precisions.push_back(precision);
+        continue;
+      }
+    }
+    std::printf("%s: skipped, %s\n", ToString(precision).c_str(), refusal.c_str());
   }
   for (const Preset& p : kPresets) {
     for (Precision precision : precisions) {
@@ -390,6 +441,15 @@ int Main(int argc, char** argv) {
           Name(p, "ours_vs_products", precision).c_str(),
           [p, precision](benchmark::State& s) { BenchOursAgainstProducts(s, p, precision); })
           ->UseRealTime();
+      if (precision != Precision::kF32) {
+        // the float vector head of reduced-precision updates against the double one
+        benchmark::RegisterBenchmark(
+            Name(p, "vector_head_vs_double", precision).c_str(),
+            [p, precision](benchmark::State& s) {
+              BenchAgainstBaseline<vector_head::ScopedDoubleHeadForBenchmark>(s, p, precision);
+            })
+            ->UseRealTime();
+      }
       benchmark::RegisterBenchmark(
           Name(p, "ours_2threads", precision).c_str(),
           [p, precision, peak](benchmark::State& s) { BenchOurs(s, p, precision, peak); })
