@@ -45,5 +45,50 @@ grep -q "^invalid: the policy loss" <<<"$out" || fail "frozen graph: message '$o
 "$metapg" graph show >/dev/null 2>&1 && fail "graph show without a graph succeeded"
 "$metapg" graph frobnicate >/dev/null 2>&1 && fail "unknown subcommand succeeded"
 
+# env list: each task's action space and whether it terminates.
+out=$("$metapg" env list) || fail "env list exited $?"
+grep -A2 '^cartpole_v1$' <<<"$out" | grep -qF 'obs 4, actions discrete 2, 500 steps of 0.02 s, terminates, returns [0, 500]' ||
+  fail "env list: cartpole_v1 line: $out"
+grep -A2 '^acrobot_v1$' <<<"$out" | grep -qF 'obs 6, actions discrete 3, 500 steps of 0.2 s, terminates, returns [-500, 0]' ||
+  fail "env list: acrobot_v1 line: $out"
+grep -A2 '^mountaincar_v0$' <<<"$out" | grep -qF 'obs 2, actions discrete 3, 200 steps of 1 s, terminates, returns [-200, 0]' ||
+  fail "env list: mountaincar_v0 line: $out"
+grep -A2 '^pendulum$' <<<"$out" | grep -qF 'obs 3, actions continuous 1, 2000 steps of 0.05 s, never terminates' ||
+  fail "env list: pendulum line: $out"
+
+# env rollout: action 0 drops CartPole's pole, so every episode terminates early and its
+# return (+1 a step) is its length.
+out=$("$metapg" env rollout cartpole_v1 --episodes 3 --seed 1) || fail "rollout cartpole_v1 exited $?"
+[ "$(grep -c '^episode' <<<"$out")" -eq 3 ] || fail "rollout cartpole_v1: not 3 episodes: $out"
+while read -r ret steps; do
+  [ "$ret" = "$steps.000" ] && [ "$steps" -lt 500 ] || fail "rollout cartpole_v1 zero: return $ret, $steps steps"
+done < <(sed -n 's/^episode [0-9]*: return \([-0-9.]*\)  steps \([0-9]*\) (terminated)  faults none$/\1 \2/p' <<<"$out")
+[ "$(grep -c '(terminated)  faults none$' <<<"$out")" -eq 3 ] || fail "rollout cartpole_v1 zero: $out"
+# random actions are valid indices (no fault); MountainCar never reaches the flag by chance.
+out=$("$metapg" env rollout mountaincar_v0 --policy random --episodes 2) || fail "rollout mountaincar_v0 exited $?"
+[ "$(grep -c 'return -200.000  steps 200  faults none$' <<<"$out")" -eq 2 ] || fail "rollout mountaincar_v0 random: $out"
+out=$("$metapg" env rollout acrobot_v1 --policy random --episodes 2 --episode-length 50) || fail "rollout acrobot_v1 exited $?"
+[ "$(grep -c 'return -50.000  steps 50  faults none$' <<<"$out")" -eq 2 ] || fail "rollout acrobot_v1 random: $out"
+# two seeds give different random CartPole episodes, one seed the same.
+# (16 episodes: the short ones end, restart and end again while the long ones go on.)
+a=$("$metapg" env rollout cartpole_v1 --policy random --episodes 16 --seed 3) || fail "rollout cartpole_v1 random exited $?"
+b=$("$metapg" env rollout cartpole_v1 --policy random --episodes 16 --seed 3) || fail "rollout cartpole_v1 random exited $?"
+c=$("$metapg" env rollout cartpole_v1 --policy random --episodes 16 --seed 4) || fail "rollout cartpole_v1 random exited $?"
+[ "$(grep -c '(terminated)  faults none$' <<<"$a")" -eq 16 ] || fail "rollout cartpole_v1 random: $a"
+a=$(grep '^episode' <<<"$a"); b=$(grep '^episode' <<<"$b"); c=$(grep '^episode' <<<"$c")
+[ "$a" = "$b" ] || fail "rollout cartpole_v1 random: seed 3 gave two results"
+[ "$a" != "$c" ] || fail "rollout cartpole_v1 random: seeds 3 and 4 gave the same episodes"
+
+# training a discrete task is refused at start, by train and by an experiment config.
+refusal="env 'cartpole_v1' has discrete actions; training them needs the categorical policy, not built yet"
+err=$("$metapg" train --env cartpole_v1 --preset quick 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "train cartpole_v1: exit $rc, expected 2"
+grep -qF "$refusal" <<<"$err" || fail "train cartpole_v1: message '$err'"
+printf '[experiment]\nenv = "cartpole_v1"\npreset = "quick"\n' >"$tmp/discrete.toml"
+err=$("$metapg" evolve "$tmp/discrete.toml" --out "$tmp/discrete_run" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "evolve cartpole_v1: exit $rc, expected 2"
+grep -qF "$refusal" <<<"$err" || fail "evolve cartpole_v1: message '$err'"
+[ ! -e "$tmp/discrete_run" ] || fail "evolve cartpole_v1: wrote $tmp/discrete_run before refusing"
+
 if [ $failures -eq 0 ]; then echo "cli_test: all checks passed"; fi
 exit $failures

@@ -30,8 +30,12 @@ void PrintList() {
   for (const EnvRegistration& entry : EnvRegistry()) {
     const EnvSpec& s = entry.spec;
     std::printf("%s\n  %s\n", s.name.c_str(), s.description.c_str());
-    std::printf("  obs %d, action %d, %d steps of %g s, returns [%g, %g]\n", s.obs_dim,
-                s.action_dim, s.episode_length, s.control_timestep, s.return_bounds.min,
+    const std::string actions = s.action_space == ActionSpace::kDiscrete
+                                    ? "discrete " + std::to_string(s.num_actions)
+                                    : "continuous " + std::to_string(s.action_dim);
+    std::printf("  obs %d, actions %s, %d steps of %g s, %s, returns [%g, %g]\n", s.obs_dim,
+                actions.c_str(), s.episode_length, s.control_timestep,
+                s.can_terminate ? "terminates" : "never terminates", s.return_bounds.min,
                 s.return_bounds.max);
     for (const ParamSpec& p : s.params) {
       std::printf("  param %s = %g (accepted [%g, %g]): %s\n", p.name.c_str(), p.default_value,
@@ -75,36 +79,59 @@ void RunRollout(const RolloutOptions& options) {
   }
   // every episode is one instance of a batch stepped in lockstep, as evaluation runs them.
   auto env = MakeBatchedEnv(options.name, instances, {.episode_length = options.episode_length});
+  const EnvSpec& spec = env->spec();
+  const bool discrete = spec.action_space == ActionSpace::kDiscrete;
   const int n = env->num_instances();
   std::vector<float> obs(static_cast<size_t>(n) * env->obs_dim());
+  // zero: action 0 of a discrete task, the middle of a continuous one's range.
   std::vector<float> actions(static_cast<size_t>(n) * env->action_dim(), 0.0f);
   std::vector<float> rewards(n);
-  std::vector<uint8_t> faults(n), truncated(n), any_fault(n, 0);
+  std::vector<uint8_t> faults(n), truncated(n), terminated(n), any_fault(n, 0);
   std::vector<double> returns(n, 0.0);
+  // steps of each episode, counted up to its termination or the time limit.
+  std::vector<int> lengths(n, 0);
+  std::vector<bool> done(n, false);
   Rng policy_rng(DeriveSeed({options.seed, HashString("rollout policy")}));
-  std::printf("%s %s, policy %s, %d episodes of %d steps\n", options.name.c_str(),
+  std::printf("%s %s, policy %s, %d episodes of at most %d steps\n", options.name.c_str(),
               ParamsToString(env->params(0)).c_str(), options.policy.c_str(), n,
               env->episode_length());
   const auto start = std::chrono::steady_clock::now();
   env->ResetAll(obs.data());
-  for (int t = 0; t < env->episode_length(); ++t) {
+  long steps = 0;
+  int running = n;
+  for (int t = 0; t < env->episode_length() && running > 0; ++t) {
     if (options.policy == "random") {
-      for (float& a : actions) a = static_cast<float>(policy_rng.Uniform(-1.0, 1.0));
+      for (float& a : actions) {
+        a = discrete ? static_cast<float>(policy_rng.UniformInt(spec.num_actions))
+                     : static_cast<float>(policy_rng.Uniform(-1.0, 1.0));
+      }
     }
-    env->Step(actions.data(), {obs.data(), rewards.data(), faults.data(), truncated.data()});
+    env->Step(actions.data(),
+              {obs.data(), rewards.data(), faults.data(), truncated.data(), terminated.data()});
+    steps += n;  // the throughput counts every instance stepped
     for (int i = 0; i < n; ++i) {
-      returns[i] += rewards[i];
-      any_fault[i] |= faults[i];
+      if (!done[i]) {
+        returns[i] += rewards[i];
+        any_fault[i] |= faults[i];
+        ++lengths[i];
+        if (terminated[i]) {
+          done[i] = true;
+          --running;
+        }
+      }
+      // the batch steps in lockstep: an instance whose episode terminated starts another
+      // (again after each termination), whose steps are not counted.
+      if (terminated[i]) env->Reset(i, obs.data() + static_cast<size_t>(i) * env->obs_dim());
     }
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (int i = 0; i < n; ++i) {
-    std::printf("episode %d: return %.3f  faults %s\n", i, returns[i],
-                DescribeFaults(any_fault[i]).c_str());
+    std::printf("episode %d: return %.3f  steps %d%s  faults %s\n", i, returns[i], lengths[i],
+                done[i] ? " (terminated)" : "", DescribeFaults(any_fault[i]).c_str());
   }
-  const double steps = static_cast<double>(n) * env->episode_length();
-  std::printf("%.0f steps in %.3f s: %.0f steps/s\n", steps, seconds, steps / seconds);
+  std::printf("%ld steps in %.3f s: %.0f steps/s\n", steps, seconds,
+              static_cast<double>(steps) / seconds);
 }
 
 }  // namespace
@@ -121,7 +148,10 @@ void AddEnvCommand(CLI::App& app) {
   rollout->add_option("name", options->name, "environment name (see 'metapg env list')")
       ->required();
   rollout->add_option("--param", options->params, "physical parameter, KEY=VALUE (repeatable)");
-  rollout->add_option("--policy", options->policy, "zero or random (uniform in [-1, 1])")
+  rollout
+      ->add_option("--policy", options->policy,
+                   "zero (action 0 of a discrete task, 0 of a continuous one) or random "
+                   "(uniform over the actions, or in [-1, 1])")
       ->check(CLI::IsMember({"zero", "random"}));
   rollout->add_option("--episodes", options->episodes, "episodes, stepped as one batch");
   rollout->add_option("--seed", options->seed, "seed of the initial states and the policy");

@@ -287,7 +287,14 @@ std::string GetSetting(const CandidateOptions& options, std::string_view key) {
 }
 
 CandidateOptions PresetOptions(std::string_view preset, const std::string& env) {
-  FindEnv(env);  // unknown names fail here, naming the known ones
+  // unknown names fail here, naming the known ones.
+  if (FindEnv(env).spec.action_space == ActionSpace::kDiscrete) {
+    // the one place that refuses training a discrete task (train, evolve, tune and transfer
+    // all start from a preset) until the categorical policy exists.
+    throw InputError("env '" + env +
+                     "' has discrete actions; training them needs the categorical policy, "
+                     "not built yet");
+  }
   CandidateOptions o;
   o.train.env = env;
   o.train.training_episodes = PaperEpisodes(env);

@@ -82,6 +82,23 @@ TEST(TrainingSettingsTest, SeedsAreWholeUint64Values) {
   EXPECT_EQ(GetSetting(o, "seeds"), "10934908877902151133,0,18446744073709551615");
 }
 
+TEST(TrainingSettingsTest, DiscreteTasksAreRefusedUntilTheCategoricalPolicyExists) {
+  for (const char* env : {"cartpole_v1", "acrobot_v1", "mountaincar_v0"}) {
+    for (const char* preset : {"paper", "quick"}) {
+      try {
+        PresetOptions(preset, env);
+        ADD_FAILURE() << env << " " << preset << " was accepted";
+      } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "env '" + std::string(env) +
+                      "' has discrete actions; training them needs the categorical policy, "
+                      "not built yet");
+      }
+    }
+  }
+  EXPECT_NO_THROW(PresetOptions("quick", "pendulum_v1"));
+}
+
 TEST(TrainingSettingsTest, PresetsFollowThePaperAndScaleItDown) {
   const CandidateOptions paper = PresetOptions("paper", "walker_walk");
   EXPECT_EQ(paper.train.learner.batch, 128);

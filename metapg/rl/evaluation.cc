@@ -29,17 +29,31 @@ void EvaluateBatch(const Agent& agent, const std::string& env_name,
   std::vector<float> obs(static_cast<size_t>(n) * env->obs_dim());
   std::vector<float> actions(static_cast<size_t>(n) * env->action_dim());
   std::vector<float> rewards(n);
-  std::vector<uint8_t> faults(n), truncated(n);
+  std::vector<uint8_t> faults(n), truncated(n), terminated(n);
   std::vector<double> returns(n, 0.0);
   std::vector<bool> faulted(n, false);
+  // an episode that terminated is over: its return stops there (the paper's tasks never
+  // terminate, so for them every episode runs to the time limit, as before).
+  std::vector<bool> done(n, false);
+  int running = n;
   ActorWorkspace ws(agent, n);
   env->ResetAll(obs.data());
-  for (int t = 0; t < env->episode_length(); ++t) {
+  for (int t = 0; t < env->episode_length() && running > 0; ++t) {
     agent.Act(obs.data(), n, ws, actions.data());
-    env->Step(actions.data(), {obs.data(), rewards.data(), faults.data(), truncated.data()});
+    env->Step(actions.data(),
+              {obs.data(), rewards.data(), faults.data(), truncated.data(), terminated.data()});
     for (int i = 0; i < n; ++i) {
-      returns[i] += rewards[i];
-      if (faults[i] != kFaultNone) faulted[i] = true;
+      if (!done[i]) {
+        returns[i] += rewards[i];
+        if (faults[i] != kFaultNone) faulted[i] = true;
+        if (terminated[i]) {
+          done[i] = true;
+          --running;
+        }
+      }
+      // the batch steps in lockstep: an instance whose episode terminated starts another
+      // (again after each termination) that nobody reads.
+      if (terminated[i]) env->Reset(i, obs.data() + static_cast<size_t>(i) * env->obs_dim());
     }
   }
   for (int i = 0; i < n; ++i) {

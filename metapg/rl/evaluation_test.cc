@@ -1,0 +1,85 @@
+#include "metapg/rl/evaluation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "metapg/core/rng.h"
+
+namespace metapg {
+namespace {
+
+// A policy whose every weight is 0 acts tanh(0) = 0: action index 0 on a discrete task (so a
+// continuous agent can drive cartpole_v1 here, although training one is refused).
+std::unique_ptr<Agent> ZeroPolicy(const std::string& env_name) {
+  const EnvSpec& spec = FindEnv(env_name).spec;
+  Rng rng(1);
+  AgentOptions options;
+  options.hidden = {8};
+  auto agent = std::make_unique<Agent>(spec.obs_dim, spec.action_dim, options, rng);
+  std::span<float> policy = agent->mutable_parameters(Network::kPolicy);
+  std::fill(policy.begin(), policy.end(), 0.0f);
+  return agent;
+}
+
+// The return of one episode stepped alone with action 0, to its termination or time limit;
+// `steps` gets its length.
+double DirectReturn(const std::string& env_name, const EnvInstanceConfig& instance,
+                    const EnvOptions& options, int& steps) {
+  auto env = MakeBatchedEnv(env_name, {instance}, options);
+  std::vector<float> obs(env->obs_dim()), action(env->action_dim(), 0.0f);
+  float reward = 0.0f;
+  uint8_t fault = 0, truncated = 0, terminated = 0;
+  env->ResetAll(obs.data());
+  double total = 0.0;
+  for (steps = 0; steps < env->episode_length() && !terminated;) {
+    env->Step(action.data(), {obs.data(), &reward, &fault, &truncated, &terminated});
+    total += reward;
+    ++steps;
+  }
+  return total;
+}
+
+TEST(EvaluationTest, AnEpisodeEndsAtItsTermination) {
+  // the long pole falls several times more slowly: the batch keeps stepping the short
+  // episodes' instances after they ended, through more than one termination each.
+  const std::vector<EnvParams> configs = {
+      {}, {{"pole_half_length", 2.0}}, {{"pole_half_length", 16.0}}};
+  const uint64_t seed = 77;
+  auto agent = ZeroPolicy("cartpole_v1");
+  const auto returns = EvaluateConfigs(*agent, "cartpole_v1", configs, 3, {}, seed);
+  ASSERT_EQ(returns.size(), 3u);
+  for (size_t c = 0; c < configs.size(); ++c) {
+    ASSERT_EQ(returns[c].size(), 3u);
+    for (int e = 0; e < 3; ++e) {
+      int steps = 0;
+      const double expected = DirectReturn(
+          "cartpole_v1", Seeded(DeriveSeed({seed, c, static_cast<uint64_t>(e)}), configs[c]), {},
+          steps);
+      EXPECT_LT(steps, 500) << "action 0 throughout must drop the pole";
+      // +1 per step up to and including the terminal one, nothing after it.
+      EXPECT_EQ(returns[c][e], expected) << "config " << c << " episode " << e;
+      EXPECT_EQ(returns[c][e], steps);
+    }
+  }
+  // the longer pole falls more slowly, so its episodes last longer.
+  EXPECT_GT(returns[1][0], returns[0][0]);
+  EXPECT_GT(returns[2][0], 3 * returns[0][0]);
+}
+
+TEST(EvaluationTest, AnEpisodeThatNeverTerminatesRunsToTheTimeLimit) {
+  auto agent = ZeroPolicy("pendulum");
+  const EnvOptions options = {.episode_length = 40};
+  const auto returns = EvaluateConfigs(*agent, "pendulum", {{}}, 2, options, 5);
+  for (int e = 0; e < 2; ++e) {
+    int steps = 0;
+    const double expected = DirectReturn(
+        "pendulum", Seeded(DeriveSeed({5, 0, static_cast<uint64_t>(e)})), options, steps);
+    EXPECT_EQ(steps, 40);
+    EXPECT_DOUBLE_EQ(returns[0][e], expected);
+  }
+}
+
+}  // namespace
+}  // namespace metapg
