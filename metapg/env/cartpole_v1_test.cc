@@ -285,6 +285,8 @@ TEST(CartpoleV1Test, TerminationThresholdsAreStrict) {
       {{0, 0, th - 0.001, 0.06}, true},
       {{0, 0, -th + 0.001, -0.06}, true},
       {{2.5, -10.0, 0, 0}, false},  // back inside: the rule reads the new state only
+      {{2.4, 0, 0, 0}, false},      // exactly on the bounds: not beyond them
+      {{0, 0, th, 0}, false},
   };
   std::vector<EnvInstanceConfig> instances(std::size(cases), Seeded(1));
   auto env = MakeBatchedEnv("cartpole_v1", instances);

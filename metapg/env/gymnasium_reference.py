@@ -64,3 +64,51 @@ run("mountaincar_v0 pumped", MountainCarEnv(), [-0.5, 0.0],
 run("mountaincar_v0 pumped from -0.6", MountainCarEnv(), [-0.6, 0.0],
     lambda s: 2 if s[1] >= 0 else 0, 200)
 run("mountaincar_v0 left push", MountainCarEnv(), [-0.5, 0.0], lambda s: 0, 200)
+
+
+# How hard the sweeps' extremes are (docs/ENVIRONMENTS.md, "Sweeps"): the steps one fixed
+# heuristic needs (or survives, for CartPole) at each swept value, with Gymnasium's code and
+# its attributes set as metapg's parameters set them.
+def steps_until_done(env, state, policy, limit):
+    env.state = np.array(state, dtype=np.float64)
+    for t in range(limit):
+        _, _, terminated, _, _ = env.step(policy(np.asarray(env.state, dtype=np.float64)))
+        if terminated:
+            return t + 1
+    return limit
+
+
+wide = [1 / 4, 1 / 2, 2 / 3, 1, 3 / 2, 2, 4]
+narrow = [1 / 2, 2 / 3, 4 / 5, 1, 5 / 4, 3 / 2, 2]
+print("\nsweeps: steps of a fixed heuristic at each factor of the default")
+for name in ["length", "masscart"]:
+    row = []
+    for f in wide:
+        e = CartPoleEnv()
+        e.reset(seed=0)
+        setattr(e, name, getattr(e, name) * f)
+        e.total_mass = e.masspole + e.masscart
+        e.polemass_length = e.masspole * e.length
+        row.append(steps_until_done(e, cartpole_start, lambda s: int(
+            s[2] + 0.5 * s[3] + 0.01 * s[0] + 0.1 * s[1] > 0), 500))
+    print("  cartpole_v1 %-8s balanced for (of 500):" % name, row)
+for name in ["LINK_LENGTH_1", "LINK_LENGTH_2", "LINK_MASS_1", "LINK_MASS_2"]:
+    row = []
+    for f in wide:
+        e = AcrobotEnv()
+        e.reset(seed=0)
+        setattr(e, name, getattr(e, name) * f)
+        # metapg keeps each centre of mass at the middle of its link
+        e.LINK_COM_POS_1 = e.LINK_LENGTH_1 / 2
+        e.LINK_COM_POS_2 = e.LINK_LENGTH_2 / 2
+        row.append(steps_until_done(e, [0.05, -0.03, 0.02, 0.01],
+                                    lambda s: 2 if s[3] > 0 else 0, 500))
+    print("  acrobot_v1 %-13s pumped up in (500 = not):" % name, row)
+for name, factors in [("force", narrow + [1 / 4]), ("gravity", narrow + [3, 4])]:
+    row = []
+    for f in factors:
+        e = MountainCarEnv()
+        e.reset(seed=0)
+        setattr(e, name, getattr(e, name) * f)
+        row.append(steps_until_done(e, [-0.5, 0.0], lambda s: 2 if s[1] >= 0 else 0, 5000))
+    print("  mountaincar_v0 %-7s x %s: flag after" % (name, [round(f, 3) for f in factors]), row)
