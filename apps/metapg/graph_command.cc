@@ -28,14 +28,19 @@ struct GraphArgs {
   bool dead_nodes = false;
 };
 
-// A warm-start name ("sac") or the path of a graph file.
+// A warm-start name ("sac", "sac_done") or the path of a graph file.
 Graph LoadGraphArg(const GraphArgs& args) {
-  if (args.source == "sac") return WarmStart(args.source, args.max_size, args.seed);
+  if (args.source == "sac" || args.source == "sac_done") {
+    return WarmStart(args.source, args.max_size, args.seed);
+  }
   return LoadGraphFile(args.source);
 }
 
 void AddSourceOptions(CLI::App* command, GraphArgs& args) {
-  command->add_option("graph", args.source, "a graph file, or 'sac' for the warm start")
+  command
+      ->add_option("graph", args.source,
+                   "a graph file, or a warm start: 'sac', or 'sac_done' for a task that can "
+                   "terminate")
       ->required();
   command->add_option("--max-size", args.max_size, "pad the warm start to this many nodes")
       ->check(CLI::PositiveNumber);
@@ -68,7 +73,8 @@ void AddGraphCommand(CLI::App& app) {
     const Graph graph = LoadGraphArg(*args);
     const Graph pruned = Prune(graph);
     const FunctionalHash hash = ComputeFunctionalHash(graph);
-    std::cout << "nodes " << graph.size() << " (" << pruned.size() - kNumInputs - kNumOutputs
+    std::cout << "nodes " << graph.size() << " ("
+              << pruned.size() - pruned.num_inputs() - kNumOutputs
               << " operations reach an output)\n";
     if (!hash.valid) {
       std::cout << "invalid: " << hash.reason << "\n";

@@ -21,7 +21,9 @@
 #include "metapg/fitness/training_eta.h"
 #include "metapg/fitness/training_settings.h"
 #include "metapg/graph/graph_file.h"
+#include "metapg/graph/offered_inputs.h"
 #include "metapg/graph/warm_start.h"
+#include "metapg/rl/task_inputs.h"
 #include "metapg/search/evolution_eta.h"
 #include "metapg/tensor/precision.h"
 
@@ -138,8 +140,10 @@ void Run(const TrainArgs& args) {
   if (const std::string reason = NeverLearnsReason(options); !reason.empty()) {
     std::fprintf(stderr, "warning: %s\n", reason.c_str());
   }
-  const Graph graph = args.graph == "sac" ? WarmStart("sac") : LoadGraphFile(args.graph);
+  const bool warm_start = args.graph == "sac" || args.graph == "sac_done";
+  const Graph graph = warm_start ? WarmStart(args.graph) : LoadGraphFile(args.graph);
   Validate(graph);
+  CheckInputsOffered(graph, TaskGraphInputs(args.env), args.graph, args.env);
 
   std::printf("training '%s' on %s (%s preset), seeds %s\n", args.graph.c_str(), args.env.c_str(),
               args.preset.c_str(), GetSetting(options, "seeds").c_str());

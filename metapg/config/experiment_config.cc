@@ -15,7 +15,9 @@
 #include "metapg/config/toml_location.h"
 #include "metapg/core/error.h"
 #include "metapg/fitness/training_settings.h"
+#include "metapg/graph/offered_inputs.h"
 #include "metapg/graph/warm_start.h"
+#include "metapg/rl/task_inputs.h"
 
 namespace metapg {
 namespace {
@@ -214,6 +216,14 @@ void CheckAcrossFields(std::string_view source, const ExperimentConfig& config,
                "expected at least " + std::to_string(warm_size) + ", the size of warm start '" +
                    config.evolution.warm_start + "', got " +
                    std::to_string(config.evolution.max_graph_size));
+  }
+  try {  // a warm start reading done_t on a task that never terminates
+    CheckInputsOffered(WarmStart(config.evolution.warm_start, /*max_size=*/0),
+                       TaskGraphInputs(config.env),
+                       "warm start '" + config.evolution.warm_start + "'", config.env);
+  } catch (const GraphError& e) {
+    const toml::source_region* at = GivenAt(given, "experiment.warm_start");
+    FailAtToml(source, at ? *at : toml::source_region{}, "experiment.warm_start", e.what());
   }
   const std::set<uint64_t> train(config.training.seeds.begin(), config.training.seeds.end());
   for (uint64_t seed : config.evolution.validation_seeds) {

@@ -292,6 +292,13 @@ TEST(ExperimentConfigErrorTest, MaxGraphSizeBelowTheWarmStart) {
             sac);
 }
 
+TEST(ExperimentConfigErrorTest, AWarmStartReadingDoneOnATaskThatNeverTerminates) {
+  ExpectError("[experiment]\nenv = \"pendulum\"\nwarm_start = \"sac_done\"\n", 3,
+              "experiment.warm_start",
+              "warm start 'sac_done': node 10 (done_t): the task pendulum does not offer this "
+              "input");
+}
+
 TEST(ExperimentConfigErrorTest, ValidationSeedsOverlapTrainingSeeds) {
   ExpectError("[experiment]\nvalidation_seeds = [2, 1000]\n", 2, "experiment.validation_seeds",
               "validation seed 2 is also a training seed");

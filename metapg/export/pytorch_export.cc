@@ -38,6 +38,8 @@ std::string_view InputName(Op op) {
       return "r_t";
     case Op::kDiscount:
       return "gamma";
+    case Op::kDone:
+      return "done_t";
     default:
       break;
   }
@@ -182,6 +184,15 @@ std::string_view HelperOf(Op op) {
   }
 }
 
+// `text` with every `marker` replaced by `by`.
+std::string ReplaceAll(std::string text, std::string_view marker, std::string_view by) {
+  for (size_t at = text.find(marker); at != std::string::npos; at = text.find(marker, at)) {
+    text.replace(at, marker.size(), by);
+    at += by.size();
+  }
+  return text;
+}
+
 // A node's expression longer than this is not repeated as its line's comment.
 constexpr size_t kMaxCommentBytes = 72;
 
@@ -211,11 +222,18 @@ class Exporter {
     out << text::kImports;
     out << "NUM_SAMPLES = " << num_samples_
         << "  # reparameterized samples; noise[k] is the epsilon of sample k\n";
-    out << text::kEntryPoint << "\n" << policy << "\n" << critic;
+    // the canonical graph holds done_t only when a loss reads it
+    const bool dones = graph_.inputs().done;
+    std::string entry(text::kEntryPoint);
+    entry = ReplaceAll(entry, "{dones_doc}", dones ? text::kDonesDoc : "");
+    entry = ReplaceAll(entry, "{dones_field}", dones ? text::kDonesField : "");
+    entry = ReplaceAll(entry, "{dones_arg}", dones ? text::kDonesArg : "");
+    out << entry << "\n" << policy << "\n" << critic;
     out << text::kPlumbing;
+    if (dones) out << text::kBatchDones;
     out << "\n\n# ---- ops (metapg/graph/op.cc) " << std::string(60, '-') << "\n";
     std::set<std::string_view> emitted;
-    for (int i = kNumInputs; i < graph_.size(); ++i) {
+    for (int i = graph_.num_inputs(); i < graph_.size(); ++i) {
       const std::string_view helper = HelperOf(graph_.node(i).op);
       if (!helper.empty() && emitted.insert(helper).second) out << helper;
     }
@@ -259,15 +277,16 @@ class Exporter {
   std::string LossFunction(std::string_view name, int output, std::string_view symbol) const {
     std::vector<bool> reads(graph_.size(), false);
     reads[output] = true;
-    for (int i = output; i >= kNumInputs; --i) {
+    for (int i = output; i >= graph_.num_inputs(); --i) {
       if (!reads[i]) continue;
       for (int from : graph_.node(i).inputs) reads[from] = true;
     }
     std::ostringstream out;
     out << "\ndef " << name
-        << "(policy, q1, q2, q1_target, q2_target, s_t, s_tp1, a_t, r_t, gamma, eps):\n"
+        << "(policy, q1, q2, q1_target, q2_target, s_t, s_tp1, a_t, r_t, gamma, eps"
+        << (graph_.inputs().done ? text::kDonesArg : "") << "):\n"
         << "    \"\"\"" << symbol << " (the module's docstring prints it).\"\"\"\n";
-    for (int i = kNumInputs; i < output; ++i) {
+    for (int i = graph_.num_inputs(); i < output; ++i) {
       if (reads[i] && Info(graph_.node(i).op).role == OpRole::kOperation) out << Line(i);
     }
     out << "    return " << Name(graph_.node(output).inputs[0]) << "\n";

@@ -90,6 +90,8 @@ def run_case(directory, case):
         "actions": tensor(case["actions"], (batch_size, act)),
         "rewards": tensor(case["rewards"], (batch_size,)),
     }
+    if "dones" in case:  # the module reads done_t
+        batch["dones"] = tensor(case["dones"], (batch_size, 1))
     noise = [tensor(n, (batch_size, act)) for n in case["noise"]]
     assert exported.NUM_SAMPLES == len(noise), "the module and the interpreter count samples apart"
 

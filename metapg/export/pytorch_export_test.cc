@@ -93,6 +93,11 @@ Computed RunInterpreter(const Case& c, uint64_t seed) {
   a[3] = -0.9995f;
   a[5] = 0.999f;
   const std::vector<float> r = Draw(kBatch, rng, 0, 5);
+  // drawn last, so the other inputs are what they were before dones existed
+  std::vector<float> d(kBatch);
+  for (float& x : d) x = rng.Uniform() < 0.5 ? 1.0f : 0.0f;
+  d[0] = 1.0f;
+  d[1] = 0.0f;
 
   Computed out;
   LossProgram program(c.graph, policy, critic, {kBatch, kObs, kAction});
@@ -100,7 +105,7 @@ Computed RunInterpreter(const Case& c, uint64_t seed) {
   out.grad_q1.resize(q1.size());
   out.grad_q2.resize(q2.size());
   StreamNoise noise(seed);
-  out.losses = program.Run({s.data(), s1.data(), a.data(), r.data(), kDiscount},
+  out.losses = program.Run({s.data(), s1.data(), a.data(), r.data(), kDiscount, d.data()},
                            {p.data(), q1.data(), q2.data(), t1.data(), t2.data()}, noise,
                            {out.grad_policy.data(), out.grad_q1.data(), out.grad_q2.data()});
   out.trains_both = program.policy_loss_reaches_policy() && program.critic_loss_reaches_critics();
@@ -124,6 +129,8 @@ Computed RunInterpreter(const Case& c, uint64_t seed) {
                  {"next_states", s1}, {"actions", a},
                  {"rewards", r},      {"gamma", kDiscount},
                  {"noise", noises}};
+  // only a module that reads done_t takes the batch's dones
+  if (program.reads_done()) out.fixture["dones"] = d;
   return out;
 }
 
@@ -235,6 +242,7 @@ void ExpectGradient(const std::vector<float>& ours, const json& theirs, const st
 
 TEST(PytorchExportTest, SacFrontAndMutatedGraphsMatchTheInterpreter) {
   std::vector<Case> cases = {{"sac", WarmStart("sac", kDefaultMaxGraphSize, 1)},
+                             {"sac_done", WarmStart("sac_done", kDefaultMaxGraphSize, 1)},
                              StopGradientAndTieCase()};
   const std::vector<Case> evolved = EvolvedCases();
   ASSERT_TRUE(std::any_of(evolved.begin(), evolved.end(),
@@ -299,8 +307,8 @@ TEST(PytorchExportTest, SacFrontAndMutatedGraphsMatchTheInterpreter) {
     }
   }
   std::printf(
-      "compared %zu exported graphs (SAC, 1 by hand, %zu evolved, %zu mutated): worst relative "
-      "difference %.3g (tolerance %.3g)\n",
+      "compared %zu exported graphs (SAC, sac_done, 1 by hand, %zu evolved, %zu mutated): worst "
+      "relative difference %.3g (tolerance %.3g)\n",
       cases.size(), evolved.size(), mutated.size(), worst_seen, kTolerance);
   if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
@@ -317,6 +325,20 @@ TEST(PytorchExportTest, ExportsTheLiveGraphOnlyAndDeterministically) {
   EXPECT_NE(code.find("L_π = E[log π(ã_t|s_t) − min(Q1(s_t, ã_t), Q2(s_t, ã_t))]"),
             std::string::npos)
       << "the docstring lacks SAC's policy loss";
+}
+
+TEST(PytorchExportTest, OnlyAGraphReadingDoneTakesTheBatchsDones) {
+  const std::string sac = ExportPytorch(WarmStart("sac", kDefaultMaxGraphSize, 1));
+  EXPECT_EQ(sac.find("done"), std::string::npos) << "a paper graph's module mentions dones";
+  const std::string sac_done = ExportPytorch(SacDoneGraph(), {.source = "sac_done"});
+  EXPECT_NE(sac_done.find("    done_t = _batch_dones(batch, s_t)\n"), std::string::npos);
+  EXPECT_NE(sac_done.find("def _critic_loss(policy, q1, q2, q1_target, q2_target, s_t, s_tp1, "
+                          "a_t, r_t, gamma, eps, done_t):"),
+            std::string::npos);
+  EXPECT_NE(sac_done.find("def _batch_dones(batch, like):"), std::string::npos);
+  EXPECT_NE(sac_done.find("\"dones\" (Stable-Baselines3's dones)"), std::string::npos);
+  // the docstring prints the canonical form, commuted operands sorted
+  EXPECT_NE(sac_done.find("y2 = sg((y1 − y1·d_t)·γ + r_t)"), std::string::npos) << sac_done;
 }
 
 TEST(PytorchExportTest, InvalidGraphIsAGraphError) {

@@ -18,8 +18,9 @@ import torch.nn.functional as F
 
 )PY";
 
-// The entry point; {policy_args} etc. are not templated: both loss functions take the same
-// arguments, in this order.
+// The entry point. Both loss functions take the same arguments, in this order; the markers
+// {dones_doc}, {dones_field} and {dones_arg} are empty unless the graph reads done_t
+// (kDones* below), so a graph of the paper's tasks exports as it always did.
 inline constexpr std::string_view kEntryPoint = R"PY(
 
 def losses(policy, q1, q2, q1_target, q2_target, batch, gamma, noise=None, generator=None):
@@ -41,19 +42,37 @@ def losses(policy, q1, q2, q1_target, q2_target, batch, gamma, noise=None, gener
         cannot be frozen), the targets modules of their own.
     batch: a mapping with "states", "actions", "rewards", "next_states", or an object with
         Stable-Baselines3's names (observations, actions, rewards, next_observations).
-        Rewards [batch] or [batch, 1], already multiplied by any reward scale.
+        Rewards [batch] or [batch, 1], already multiplied by any reward scale.{dones_doc}
     gamma: the discount, a float or a 0-dim tensor.
     noise: optional list of NUM_SAMPLES tensors [batch, A], the epsilon ~ N(0, 1) of each
         reparameterized sample in order; drawn with torch.randn(generator=generator) if None.
     """
-    s_t, s_tp1, a_t, r_t = _batch_fields(batch)
+    s_t, s_tp1, a_t, r_t = _batch_fields(batch){dones_field}
     gamma = torch.as_tensor(gamma, dtype=s_t.dtype, device=s_t.device)
     eps = _Noise(noise, generator)
     with _frozen(q1, q2, q1_target, q2_target):
-        loss_pi = _policy_loss(policy, q1, q2, q1_target, q2_target, s_t, s_tp1, a_t, r_t, gamma, eps)
+        loss_pi = _policy_loss(policy, q1, q2, q1_target, q2_target, s_t, s_tp1, a_t, r_t, gamma, eps{dones_arg})
     with _frozen(policy, q1_target, q2_target):
-        loss_q = _critic_loss(policy, q1, q2, q1_target, q2_target, s_t, s_tp1, a_t, r_t, gamma, eps)
+        loss_q = _critic_loss(policy, q1, q2, q1_target, q2_target, s_t, s_tp1, a_t, r_t, gamma, eps{dones_arg})
     return _trainable(loss_pi, policy), _trainable(loss_q, q1, q2)
+)PY";
+
+// What {dones_doc}, {dones_field} and {dones_arg} of kEntryPoint become for a graph that
+// reads done_t.
+inline constexpr std::string_view kDonesDoc = R"PY(
+        "dones" (Stable-Baselines3's dones) [batch] or [batch, 1]: 1 where next_state is
+        terminal, 0 otherwise; a time limit (truncation) is not terminal.)PY";
+inline constexpr std::string_view kDonesField = R"PY(
+    done_t = _batch_dones(batch, s_t))PY";
+inline constexpr std::string_view kDonesArg = ", done_t";
+
+// Emitted for a graph that reads done_t.
+inline constexpr std::string_view kBatchDones = R"PY(
+
+def _batch_dones(batch, like):
+    """The batch's terminal flags as [batch], in the states' dtype."""
+    dones = batch["dones"] if isinstance(batch, dict) else batch.dones
+    return torch.as_tensor(dones, device=like.device).reshape(-1).to(like.dtype)
 )PY";
 
 // Always emitted: the plumbing of `losses`.

@@ -34,13 +34,14 @@ Graph Canonicalize(const Graph& input) {
   const std::vector<uint64_t> hashes = StructuralHashes(graph);
   const int n = graph.size();
   const int first_output = n - kNumOutputs;
+  const int num_inputs = graph.num_inputs();
 
   // merge nodes that compute the same expression: keep the first of each hash.
   std::vector<int> representative(n);
   std::map<uint64_t, int> first_with_hash;
   for (int i = 0; i < n; ++i) {
     representative[i] = i;
-    if (i >= kNumInputs && i < first_output) {
+    if (i >= num_inputs && i < first_output) {
       auto [it, inserted] = first_with_hash.emplace(hashes[i], i);
       if (!inserted) representative[i] = it->second;
     }
@@ -59,11 +60,11 @@ Graph Canonicalize(const Graph& input) {
   std::vector<int> pending(n, 0);
   std::vector<std::vector<int>> consumers(n);
   std::vector<bool> is_distinct_op(n, false);
-  for (int i = kNumInputs; i < first_output; ++i) {
+  for (int i = num_inputs; i < first_output; ++i) {
     if (representative[i] != i) continue;
     is_distinct_op[i] = true;
     for (int from : operands_of(i)) {
-      if (from >= kNumInputs) {
+      if (from >= num_inputs) {
         ++pending[i];
         consumers[from].push_back(i);
       }
@@ -71,12 +72,12 @@ Graph Canonicalize(const Graph& input) {
   }
   using Ready = std::pair<uint64_t, int>;
   std::priority_queue<Ready, std::vector<Ready>, std::greater<>> ready;
-  for (int i = kNumInputs; i < first_output; ++i) {
+  for (int i = num_inputs; i < first_output; ++i) {
     if (is_distinct_op[i] && pending[i] == 0) ready.push({hashes[i], i});
   }
   std::vector<int> new_index(n, -1);
-  for (int i = 0; i < kNumInputs; ++i) new_index[i] = i;
-  std::vector<Node> nodes(graph.nodes().begin(), graph.nodes().begin() + kNumInputs);
+  for (int i = 0; i < num_inputs; ++i) new_index[i] = i;
+  std::vector<Node> nodes(graph.nodes().begin(), graph.nodes().begin() + num_inputs);
   while (!ready.empty()) {
     const int i = ready.top().second;
     ready.pop();

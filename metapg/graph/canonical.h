@@ -17,7 +17,7 @@ namespace metapg {
 std::vector<uint64_t> StructuralHashes(const Graph& graph);
 
 // The canonical form of a valid graph (see above). Inputs keep their indices, the outputs
-// stay last.
+// stay last; an optional input no output reads is dropped, as a dead node is.
 Graph Canonicalize(const Graph& graph);
 
 }  // namespace metapg

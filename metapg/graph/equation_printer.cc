@@ -98,7 +98,7 @@ class EquationPrinter {
     int next_sample = 1;
     int next_value = 1;
     std::map<std::string, int> sample_names;
-    for (int i = kNumInputs; i < graph_.size() - kNumOutputs; ++i) {
+    for (int i = graph_.num_inputs(); i < graph_.size() - kNumOutputs; ++i) {
       const Node& node = graph_.node(i);
       if (node.op == Op::kSample) {
         const std::string state = Expand(graph_.node(node.inputs[0]).inputs[1]).text;

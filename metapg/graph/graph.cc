@@ -1,11 +1,35 @@
 #include "metapg/graph/graph.h"
 
+#include <algorithm>
+
 namespace metapg {
 
-Graph Graph::WithInputs() {
+Graph Graph::WithInputs(const GraphInputs& inputs) {
   Graph graph;
-  for (int i = 0; i < kNumInputs; ++i) graph.nodes_.push_back({static_cast<Op>(i), {}});
+  for (Op op : InputOps(inputs)) graph.nodes_.push_back({op, {}});
   return graph;
+}
+
+int Graph::num_inputs() const {
+  int n = 0;
+  while (n < size() && Info(nodes_[n].op).role == OpRole::kInput) ++n;
+  return n;
+}
+
+GraphInputs Graph::inputs() const {
+  GraphInputs inputs;
+  for (int i = kNumInputs; i < num_inputs(); ++i) {
+    if (nodes_[i].op == Op::kDone) inputs.done = true;
+  }
+  return inputs;
+}
+
+int Graph::input_index(Op op) const {
+  const int n = num_inputs();
+  for (int i = 0; i < n; ++i) {
+    if (nodes_[i].op == op) return i;
+  }
+  return -1;
 }
 
 int Graph::Add(Op op, std::vector<int> inputs) {
@@ -36,6 +60,8 @@ std::vector<ValueType> Validate(const Graph& graph) {
                      std::to_string(kNumInputs) + " inputs and the 2 outputs");
   }
   std::vector<ValueType> types(n);
+  const std::vector<Op>& optional = OptionalInputOps();
+  int last_optional_rank = -1;  // of the optional input last seen, in OptionalInputOps order
   for (int i = 0; i < n; ++i) {
     const Node& node = graph.node(i);
     const OpInfo& info = Info(node.op);
@@ -53,6 +79,20 @@ std::vector<ValueType> Validate(const Graph& graph) {
                          "critic_loss; expected '" +
                          std::string(Info(expected).name) + "' here");
       }
+    } else if (info.role == OpRole::kInput && Info(graph.node(i - 1).op).role == OpRole::kInput &&
+               std::find(optional.begin(), optional.end(), node.op) != optional.end()) {
+      const int rank =
+          static_cast<int>(std::find(optional.begin(), optional.end(), node.op) - optional.begin());
+      if (rank <= last_optional_rank) {
+        std::string order;
+        for (Op op : optional) order += (order.empty() ? "" : ", ") + std::string(Info(op).name);
+        throw GraphError(label + ": each optional input appears at most once, right after the " +
+                         "ten inputs, in the order " + order);
+      }
+      last_optional_rank = rank;
+    } else if (std::find(optional.begin(), optional.end(), node.op) != optional.end()) {
+      throw GraphError(label + ": an optional input comes right after the ten inputs, before " +
+                       "any operation");
     } else if (info.role != OpRole::kOperation) {
       throw GraphError(label + ": " + (info.role == OpRole::kInput ? "an input" : "an output") +
                        " may not appear between the inputs and the outputs");
@@ -88,6 +128,7 @@ std::vector<bool> ReachesOutput(const Graph& graph) {
     reached[i] = true;
     for (int from : graph.node(i).inputs) reached[from] = true;
   }
+  // the ten are the fixed layout every graph keeps; an optional input is there to be used.
   for (int i = 0; i < kNumInputs && i < graph.size(); ++i) reached[i] = true;
   return reached;
 }

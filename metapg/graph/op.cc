@@ -126,6 +126,10 @@ std::vector<OpInfo> BuildTable() {
 
       Output(Op::kPolicyLoss, "policy_loss", "L_π", "trains the policy parameters only"),
       Output(Op::kCriticLoss, "critic_loss", "L_Q", "trains the parameters of Q1 and Q2 only"),
+
+      Input(Op::kDone, "done_t", "d_t", batch,
+            "batch of terminal flags: 1 where s_t+1 is terminal, 0 otherwise (a time limit is "
+            "never terminal); only on tasks that can terminate"),
   };
 }
 

@@ -73,6 +73,10 @@ enum class Op : int {
   // outputs
   kPolicyLoss,
   kCriticLoss,
+  // optional inputs (graph_inputs.h): present only in graphs for tasks that offer them,
+  // right after the ten. Appended here, not among the inputs above, because an op's code
+  // seeds its structural hash (and so the sampling noise): the paper's graphs keep theirs.
+  kDone,
   kCount,
 };
 
@@ -125,6 +129,8 @@ std::optional<Op> OpFromName(std::string_view name);
 // The ops random generation and mutation may place (every kOperation row).
 const std::vector<Op>& OperationOps();
 
+// The paper's ten inputs, which every graph holds at indices 0-9. A graph may hold optional
+// inputs after them (Graph::num_inputs counts all of its inputs).
 inline constexpr int kNumInputs = 10;
 inline constexpr int kNumOutputs = 2;
 

@@ -6,8 +6,12 @@
 
 namespace metapg {
 
-Graph SacGraph() {
-  Graph g = Graph::WithInputs();
+namespace {
+
+// SAC; with inputs.done, the bootstrap term is multiplied by (1 − done_t), written
+// v − done_t·v since the language has no constants.
+Graph BuildSac(const GraphInputs& inputs) {
+  Graph g = Graph::WithInputs(inputs);
   const int pi = static_cast<int>(Op::kPolicy);
   const int q1 = static_cast<int>(Op::kQ1);
   const int q2 = static_cast<int>(Op::kQ2);
@@ -37,7 +41,13 @@ Graph SacGraph() {
   const int qt2_next = g.Add(Op::kQValue, {qt2, s1, next_a});
   const int min_qt = g.Add(Op::kMin2, {qt1_next, qt2_next});
   const int soft_value = g.Add(Op::kSub, {min_qt, next_log_pi});
-  const int discounted = g.Add(Op::kMul2, {gamma, soft_value});
+  int bootstrap = soft_value;
+  if (inputs.done) {
+    const int done = g.input_index(Op::kDone);
+    const int terminal_value = g.Add(Op::kMul2, {done, soft_value});
+    bootstrap = g.Add(Op::kSub, {soft_value, terminal_value});
+  }
+  const int discounted = g.Add(Op::kMul2, {gamma, bootstrap});
   const int backup = g.Add(Op::kAdd2, {r, discounted});
   const int target = g.Add(Op::kStopGradient, {backup});
   const int q1_sa = g.Add(Op::kQValue, {q1, s, a});
@@ -51,6 +61,12 @@ Graph SacGraph() {
   g.AddOutputs(policy_loss, critic_loss);
   return g;
 }
+
+}  // namespace
+
+Graph SacGraph() { return BuildSac({}); }
+
+Graph SacDoneGraph() { return BuildSac({.done = true}); }
 
 Graph PadGraph(const Graph& graph, int max_size, uint64_t seed) {
   if (graph.size() >= max_size) return graph;
@@ -77,7 +93,8 @@ Graph PadGraph(const Graph& graph, int max_size, uint64_t seed) {
 
 Graph WarmStart(std::string_view name, int max_size, uint64_t seed) {
   if (name == "sac") return PadGraph(SacGraph(), max_size, seed);
-  throw InputError("unknown warm start '" + std::string(name) + "'; known: sac");
+  if (name == "sac_done") return PadGraph(SacDoneGraph(), max_size, seed);
+  throw InputError("unknown warm start '" + std::string(name) + "'; known: sac, sac_done");
 }
 
 }  // namespace metapg

@@ -15,15 +15,21 @@ namespace metapg {
 
 inline constexpr int kDefaultMaxGraphSize = 60;  // App. E
 
-// SAC with no padding.
+// SAC with no padding: the paper's ten inputs, for tasks that never terminate.
 Graph SacGraph();
+
+// SAC for a task that can terminate (`sac_done`): the graph also holds done_t, and the critic
+// target is r_t + γ·(1 − done_t)·(min_i Qtarg_i(s_t+1, ã_t+1) − log π(ã_t+1|s_t+1)), with
+// (1 − done_t)·v written v − done_t·v. Otherwise node for node SacGraph, two ops longer.
+Graph SacDoneGraph();
 
 // Appends unconnected random type-valid op nodes (before the outputs) until the graph has
 // `max_size` nodes. Deterministic for a seed; the padding never changes what the graph
 // computes. A graph already at or above max_size is returned unchanged.
 Graph PadGraph(const Graph& graph, int max_size, uint64_t seed);
 
-// A warm start by name ("sac"), padded to max_size; throws InputError for unknown names.
+// A warm start by name ("sac", "sac_done"), padded to max_size; throws InputError for unknown
+// names.
 Graph WarmStart(std::string_view name, int max_size = kDefaultMaxGraphSize, uint64_t seed = 0);
 
 }  // namespace metapg

@@ -68,6 +68,10 @@ FunctionalHash ComputeFunctionalHash(const Graph& graph, const FunctionalHashOpt
   std::vector<float> actions(o.batch * o.action_dim);
   for (float& a : actions) a = static_cast<float>(data_rng.Uniform(-0.95, 0.95));
   const std::vector<float> rewards = fill(o.batch, 1.0);
+  // every third next state terminal, so that a graph reading done_t shows it. Drawn after the
+  // rest (and drawing nothing), so the paper's graphs see the batch they always saw.
+  std::vector<float> dones(o.batch);
+  for (int i = 0; i < o.batch; ++i) dones[i] = i % 3 == 2 ? 1.0f : 0.0f;
 
   LossProgram program(graph, policy, critic, dims);
   if (!program.policy_loss_reaches_policy()) {
@@ -79,10 +83,11 @@ FunctionalHash ComputeFunctionalHash(const Graph& graph, const FunctionalHashOpt
   std::vector<float> g_policy(policy.parameter_count()), g_q1(critic.parameter_count()),
       g_q2(critic.parameter_count());
   KeyedNoise noise(DeriveSeed({o.seed, HashString("noise")}));
-  program.Run({states.data(), next_states.data(), actions.data(), rewards.data(), 0.99f},
-              {policy_params.data(), critic_params[0].data(), critic_params[1].data(),
-               critic_params[2].data(), critic_params[3].data()},
-              noise, {g_policy.data(), g_q1.data(), g_q2.data()});
+  program.Run(
+      {states.data(), next_states.data(), actions.data(), rewards.data(), 0.99f, dones.data()},
+      {policy_params.data(), critic_params[0].data(), critic_params[1].data(),
+       critic_params[2].data(), critic_params[3].data()},
+      noise, {g_policy.data(), g_q1.data(), g_q2.data()});
 
   const float m_policy = MaxAbs(g_policy), m_q1 = MaxAbs(g_q1), m_q2 = MaxAbs(g_q2);
   if (std::isnan(m_policy)) return {false, "the policy gradient is not finite", 0};

@@ -4,7 +4,8 @@
 // is run on a fixed synthetic batch of 16 with fixed network weights (targets differ from
 // the online critics, so that rewiring Q1 to Qtarg1 shows) and fixed sampling noise (tied
 // to each sample's expression); the gradients of L_π w.r.t. the policy and of L_Q w.r.t.
-// Q1 and Q2 are quantized and hashed. Graphs that differ only in form get the same hash,
+// Q1 and Q2 are quantized and hashed. In the batch, every third next state is terminal
+// (done_t = 1), for the graphs that read done_t. Graphs that differ only in form get the same hash,
 // because they compute bit for bit the same gradients.
 
 #include <cstdint>

@@ -175,6 +175,40 @@ TEST(FunctionalHashTest, HashesAThousandRandomMutationsOfSac) {
   EXPECT_GT(distinct.size(), 50u);
 }
 
+TEST(FunctionalHashTest, UsingDoneIsAFunctionalChangeHoldingItUnusedIsNot) {
+  const std::string sac = HashOf(SacGraph());
+  const std::string sac_done = HashOf(SacDoneGraph());
+  EXPECT_NE(sac_done, sac);
+  EXPECT_EQ(HashOf(WarmStart("sac_done", 60, 3)), sac_done) << "padding";
+
+  // SAC's ops over the inputs and done_t, with done_t read only by a dead node: SAC's hash.
+  Graph holding = Graph::WithInputs({.done = true});
+  const Graph plain = SacGraph();
+  auto shifted = [](std::vector<int> inputs) {
+    for (int& from : inputs) from += from >= kNumInputs;
+    return inputs;
+  };
+  for (int i = kNumInputs; i < plain.size() - kNumOutputs; ++i) {
+    holding.Add(plain.node(i).op, shifted(plain.node(i).inputs));
+  }
+  holding.Add(Op::kMul2, {kNumInputs, static_cast<int>(Op::kReward)});
+  holding.AddOutputs(plain.node(plain.policy_loss_index()).inputs[0] + 1,
+                     plain.node(plain.critic_loss_index()).inputs[0] + 1);
+  Validate(holding);
+  EXPECT_EQ(HashOf(holding), sac) << "done_t held but unused";
+
+  // the same graph, differing only in that its target reads done_t where it read r_t
+  Graph reads_done = holding;
+  const int backup = 27;  // r_t + γ·(...) one place later
+  ASSERT_EQ(reads_done.node(backup).op, Op::kAdd2);
+  for (int& from : reads_done.mutable_nodes()[backup].inputs) {
+    if (from == static_cast<int>(Op::kReward)) from = kNumInputs;
+  }
+  Validate(reads_done);
+  EXPECT_NE(HashOf(reads_done), sac) << "d_t in place of r_t";
+  EXPECT_NE(HashOf(reads_done), sac_done);
+}
+
 TEST(FunctionalHashTest, IsDeterministic) {
   const Graph g = WarmStart("sac", 60, 9);
   EXPECT_EQ(ComputeFunctionalHash(g).value, ComputeFunctionalHash(g).value);

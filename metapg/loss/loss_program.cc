@@ -37,6 +37,9 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
       << "critic network shape does not match";
   const std::vector<ValueType> types = Validate(graph_);
   const int n = graph_.size();
+  num_inputs_ = graph_.num_inputs();
+  const int num_inputs = num_inputs_;
+  done_index_ = graph_.input_index(Op::kDone);
   values_.resize(n);
   operands_.resize(n);
   const std::vector<uint64_t> structure = StructuralHashes(graph_);
@@ -71,7 +74,7 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
   const int outputs[2] = {graph_.policy_loss_index(), graph_.critic_loss_index()};
   for (int pass : {kPolicyPass, kCriticPass}) {
     std::vector<bool> depends(n, false), ancestor(n, false);
-    for (int i = kNumInputs; i < n; ++i) {
+    for (int i = num_inputs; i < n; ++i) {
       const Node& node = graph_.node(i);
       bool d = IsSource(node, pass);
       for (size_t slot = 0; slot < node.inputs.size(); ++slot) {
@@ -80,7 +83,7 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
       depends[i] = d;
     }
     ancestor[outputs[pass]] = true;
-    for (int i = n - 1; i >= kNumInputs; --i) {
+    for (int i = n - 1; i >= num_inputs; --i) {
       if (!ancestor[i]) continue;
       const Node& node = graph_.node(i);
       for (size_t slot = 0; slot < node.inputs.size(); ++slot) {
@@ -90,7 +93,7 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
     needs_[pass].assign(n, false);
     operand_needs_[pass].assign(n, {false, false, false, false});
     for (int i = 0; i < n; ++i) needs_[pass][i] = depends[i] && ancestor[i];
-    for (int i = kNumInputs; i < n; ++i) {
+    for (int i = num_inputs; i < n; ++i) {
       const Node& node = graph_.node(i);
       for (size_t slot = 0; slot < node.inputs.size(); ++slot) {
         operand_needs_[pass][i][slot] =
@@ -100,7 +103,7 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
     reaches_[pass] = needs_[pass][outputs[pass]];
     // a source writes its network's gradient buffer: 0 policy, 1 Q1, 2 Q2.
     grad_buffer_[pass].assign(n, -1);
-    for (int i = kNumInputs; i < n; ++i) {
+    for (int i = num_inputs; i < n; ++i) {
       const Node& node = graph_.node(i);
       if (!IsSource(node, pass)) continue;
       grad_buffer_[pass][i] =
@@ -122,11 +125,16 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
   load(Op::kAction, batch.actions);
   load(Op::kReward, batch.rewards);
   values_[static_cast<int>(Op::kDiscount)].data.data()[0] = batch.discount;
+  if (done_index_ >= 0) {
+    METAPG_CHECK(batch.dones != nullptr) << "the graph reads done_t, the batch has no dones";
+    Matrix& m = values_[done_index_].data;
+    std::memcpy(m.data(), batch.dones, m.size() * sizeof(float));
+  }
   binding_.policy_params = params.policy;
   binding_.critic_params = {params.q1, params.q2, params.qtarg1, params.qtarg2};
 
   const int n = graph_.size();
-  for (int i = kNumInputs; i < n; ++i) {
+  for (int i = num_inputs_; i < n; ++i) {
     const Node& node = graph_.node(i);
     Value& out = values_[i];
     if (node.op == Op::kSample) {
@@ -159,7 +167,7 @@ void LossProgram::Backward(int pass, const ParamGrads& grads, bool written[3]) {
   const int output = pass == kPolicyPass ? graph_.policy_loss_index() : graph_.critic_loss_index();
   values_[output].grad.data()[0] = 1.0f;
   float* const buffers[3] = {grads.policy, grads.q1, grads.q2};
-  for (int i = output; i >= kNumInputs; --i) {
+  for (int i = output; i >= num_inputs_; --i) {
     if (!needs_[pass][i]) continue;
     const Node& node = graph_.node(i);
     const int buffer = grad_buffer_[pass][i];

@@ -23,13 +23,15 @@
 namespace metapg {
 
 // One minibatch, row-major: states and next states [batch, obs], actions [batch, action],
-// rewards [batch] (already multiplied by the reward scale).
+// rewards [batch] (already multiplied by the reward scale), and dones [batch] (1 where the
+// next state is terminal), which only a graph holding done_t reads and then requires.
 struct LossBatch {
   const float* states = nullptr;
   const float* next_states = nullptr;
   const float* actions = nullptr;
   const float* rewards = nullptr;
   float discount = 0.99f;
+  const float* dones = nullptr;
 };
 
 struct NetworkParams {
@@ -63,6 +65,8 @@ class LossProgram {
 
   // The canonical graph this program runs.
   const Graph& graph() const { return graph_; }
+  // Whether the graph reads done_t, so that Run needs LossBatch::dones.
+  bool reads_done() const { return done_index_ >= 0; }
   // Whether each loss reaches the parameters it trains at all (a structural check: the
   // values of the gradient can still be zero).
   bool policy_loss_reaches_policy() const { return reaches_[0]; }
@@ -86,6 +90,8 @@ class LossProgram {
   std::vector<std::array<bool, 4>> operand_needs_[2];  // per pass, node and operand slot
   std::vector<int> grad_buffer_[2];  // per pass and node: the gradient buffer it writes, or -1
   bool reaches_[2] = {false, false};
+  int num_inputs_ = kNumInputs;  // of graph_
+  int done_index_ = -1;          // the done_t node of graph_, or -1
   NetworkBinding binding_;
 };
 

@@ -139,3 +139,68 @@ TEST(LossProgramTest, FiniteDifferencesAgreeWithThePolicyGradient) {
 
 }  // namespace
 }  // namespace metapg
+
+namespace metapg {
+namespace {
+
+// The critic target of SAC and of sac_done on the same batch and noise: sac_done's is r_t
+// where done_t = 1 and SAC's r_t + γ·(min_i Qtarg_i(s_t+1, ã_t+1) − log π(ã_t+1|s_t+1))
+// where done_t = 0, that one computed by hand from the program's node values.
+TEST(LossProgramTest, SacDoneTargetIsTheRewardWhereTheNextStateIsTerminal) {
+  Fixture f;
+  const std::vector<float> dones = {0, 1, 0, 0, 1, 1, 0, 1};
+  auto run = [&](const Graph& graph, LossProgram& program) {
+    KeyedNoise noise(11);
+    return program.Run({f.s.data(), f.s1.data(), f.a.data(), f.r.data(), 0.9f, dones.data()},
+                       {f.p.data(), f.q1.data(), f.q2.data(), f.t1.data(), f.t2.data()}, noise,
+                       {f.gp.data(), f.g1.data(), f.g2.data()});
+  };
+  LossProgram sac(SacGraph(), f.policy, f.critic, f.dims);
+  LossProgram sac_done(WarmStart("sac_done", 60, 2), f.policy, f.critic, f.dims);
+  EXPECT_FALSE(sac.reads_done());
+  EXPECT_TRUE(sac_done.reads_done());
+  run(SacGraph(), sac);
+  run(SacDoneGraph(), sac_done);
+  auto node_of = [](const LossProgram& p, auto is) {
+    for (int i = 0; i < p.graph().size(); ++i) {
+      if (is(p.graph().node(i))) return i;
+    }
+    ADD_FAILURE() << "node not found";
+    return 0;
+  };
+  auto target = [&](const LossProgram& p) {
+    return p.value(node_of(p, [](const Node& n) { return n.op == Op::kStopGradient; })).data;
+  };
+  const Graph& g = sac.graph();
+  const int min_target = node_of(sac, [&](const Node& n) {
+    return n.op == Op::kMin2 && g.node(n.inputs[0]).op == Op::kQValue &&
+           g.node(n.inputs[0]).inputs[0] >= static_cast<int>(Op::kQTarget1);
+  });
+  const int next_log_pi = node_of(sac, [&](const Node& n) {
+    return n.op == Op::kLogProb &&
+           g.node(n.inputs[0]).inputs[1] == static_cast<int>(Op::kNextState);
+  });
+  const Matrix& with_bootstrap = target(sac);
+  const Matrix& with_done = target(sac_done);
+  for (int i = 0; i < f.dims.batch; ++i) {
+    const double v = static_cast<double>(sac.value(min_target).data.data()[i]) -
+                     sac.value(next_log_pi).data.data()[i];
+    const double by_hand = f.r[i] + 0.9 * v;
+    EXPECT_NEAR(with_bootstrap.data()[i], by_hand, 1e-6 * (1 + std::abs(by_hand))) << i;
+    if (dones[i] == 1) {
+      EXPECT_EQ(with_done.data()[i], f.r[i]) << "row " << i << " is terminal";
+    } else {
+      EXPECT_EQ(with_done.data()[i], with_bootstrap.data()[i]) << "row " << i;
+    }
+  }
+}
+
+TEST(LossProgramTest, AGraphReadingDoneRequiresTheBatchsDones) {
+  Fixture f;
+  LossProgram program(SacDoneGraph(), f.policy, f.critic, f.dims);
+  KeyedNoise noise(1);
+  EXPECT_THROW(f.Run(program, noise), InternalError);
+}
+
+}  // namespace
+}  // namespace metapg

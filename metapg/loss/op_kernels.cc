@@ -494,6 +494,7 @@ std::vector<OpKernel> BuildKernels() {
   add(Op::kTanh, UnaryForward<Tanh>, UnaryBackward<Tanh>);
   add(Op::kPolicyLoss, OutputForward, OutputBackward);
   add(Op::kCriticLoss, OutputForward, OutputBackward);
+  k.push_back({Op::kDone, nullptr, nullptr});  // an input: LossProgram loads it
   return k;
 }
 

@@ -61,8 +61,9 @@ double WorstRelativeDifference(const std::vector<float>& x, const std::vector<fl
   return worst;
 }
 
+// `terminations`: sac_done on a batch where every other next state is terminal.
 void CheckSacAgainstLibTorch(const OracleCase& c, uint64_t seed,
-                             Precision precision = Precision::kF32) {
+                             Precision precision = Precision::kF32, bool terminations = false) {
   SCOPED_TRACE("batch " + std::to_string(c.batch) + ", obs " + std::to_string(c.obs) + ", action " +
                std::to_string(c.action) + ", hidden " + std::to_string(c.hidden));
   torch::set_num_threads(1);
@@ -84,14 +85,18 @@ void CheckSacAgainstLibTorch(const OracleCase& c, uint64_t seed,
   const std::vector<float> s = fill(c.batch * c.obs, -2, 2), s1 = fill(c.batch * c.obs, -2, 2),
                            a = fill(c.batch * c.action, -1, 1), r = fill(c.batch, 0, 5);
 
-  LossProgram program(WarmStart("sac", 60, seed), policy, critic, {c.batch, c.obs, c.action});
+  std::vector<float> d(c.batch);
+  for (int i = 0; i < c.batch; ++i) d[i] = i % 2 == 1 ? 1.0f : 0.0f;
+  LossProgram program(WarmStart(terminations ? "sac_done" : "sac", 60, seed), policy, critic,
+                      {c.batch, c.obs, c.action});
+  ASSERT_EQ(program.reads_done(), terminations);
   // float32 first (the reference of the reduced precisions), then `precision`, with the
   // same noise; the program keeps the values of the last run.
   std::vector<float> f32_gp(p.size()), f32_g1(q1.size()), f32_g2(q2.size());
   std::vector<float> gp(p.size()), g1(q1.size()), g2(q2.size());
   auto run = [&](std::vector<float>& dp, std::vector<float>& d1, std::vector<float>& d2) {
     StreamNoise noise(seed);
-    return program.Run({s.data(), s1.data(), a.data(), r.data(), 0.99f},
+    return program.Run({s.data(), s1.data(), a.data(), r.data(), 0.99f, d.data()},
                        {p.data(), q1.data(), q2.data(), t1.data(), t2.data()}, noise,
                        {dp.data(), d1.data(), d2.data()});
   };
@@ -146,6 +151,7 @@ void CheckSacAgainstLibTorch(const OracleCase& c, uint64_t seed,
   in.noise = eps;
   in.next_noise = next_eps;
   in.discount = 0.99f;
+  if (terminations) in.dones = ToTorch(d.data(), {c.batch});
   const ref::SacLosses expected = ref::SacLossesOf(policy, critic, in);
 
   SCOPED_TRACE(ToString(precision) + " against LibTorch");
@@ -162,6 +168,11 @@ void CheckSacAgainstLibTorch(const OracleCase& c, uint64_t seed,
 }
 
 TEST(SacOracleTest, SmallNetworksMatchLibTorch) { CheckSacAgainstLibTorch({8, 3, 2, 16}, 1); }
+
+TEST(SacOracleTest, SacDoneWithTerminalStatesMatchesLibTorch) {
+  CheckSacAgainstLibTorch({8, 3, 2, 16}, 4, Precision::kF32, /*terminations=*/true);
+  CheckSacAgainstLibTorch({64, 5, 1, 64}, 5, Precision::kF32, /*terminations=*/true);
+}
 
 TEST(SacOracleTest, CartpoleSizesMatchLibTorch) { CheckSacAgainstLibTorch({64, 5, 1, 256}, 2); }
 

@@ -77,13 +77,15 @@ struct SacInputs {
   torch::Tensor states, next_states, actions, rewards;
   torch::Tensor noise, next_noise;  // ε for ã_t and ã_t+1
   double discount = 0.99;
+  torch::Tensor dones;  // 1 where s_t+1 is terminal; undefined: a task without terminations
 };
 
 struct SacLosses {
   torch::Tensor policy_loss, critic_loss;
 };
 
-// Eq. 8 and Eq. 9 (summed over the two critics; the target behind a stop-gradient).
+// Eq. 8 and Eq. 9 (summed over the two critics; the target behind a stop-gradient), with the
+// bootstrap multiplied by (1 − done) when the inputs have dones.
 inline SacLosses SacLossesOf(const Mlp& policy, const Mlp& critic, const SacInputs& in) {
   const Distribution pi = PolicyDistribution(policy, in.policy, in.states);
   const auto a_tilde = torch::tanh(pi.loc + pi.scale * in.noise);
@@ -97,7 +99,9 @@ inline SacLosses SacLossesOf(const Mlp& policy, const Mlp& critic, const SacInpu
   const auto next_log_pi = TanhGaussianLogProb(next.loc, next.scale, next_a);
   const auto min_target = torch::minimum(QValue(critic, in.qtarg1, in.next_states, next_a),
                                          QValue(critic, in.qtarg2, in.next_states, next_a));
-  const auto target = (in.rewards + in.discount * (min_target - next_log_pi)).detach();
+  auto bootstrap = min_target - next_log_pi;
+  if (in.dones.defined()) bootstrap = (1 - in.dones) * bootstrap;  // sac_done
+  const auto target = (in.rewards + in.discount * bootstrap).detach();
   const auto critic_loss = (target - QValue(critic, in.q1, in.states, in.actions)).pow(2).mean() +
                            (target - QValue(critic, in.q2, in.states, in.actions)).pow(2).mean();
   return {policy_loss, critic_loss};

@@ -90,12 +90,13 @@ void Learner::PrimeProductEngine(int obs_dim, int action_dim) {
   const FlushDenormals flush_denormals;
   const ScopedProductEngine matrix_engine(engine_.get());
   const Matrix states(options_.batch, obs_dim), actions(options_.batch, action_dim);
+  const Matrix dones(options_.batch, 1);
   ZeroNoise noise;
-  program_.Run(
-      {states.data(), states.data(), actions.data(), scaled_rewards_.data(), options_.discount},
-      Params(), noise,
-      {agent_.gradients(Network::kPolicy).data(), agent_.gradients(Network::kQ1).data(),
-       agent_.gradients(Network::kQ2).data()});
+  program_.Run({states.data(), states.data(), actions.data(), scaled_rewards_.data(),
+                options_.discount, dones.data()},
+               Params(), noise,
+               {agent_.gradients(Network::kPolicy).data(), agent_.gradients(Network::kQ1).data(),
+                agent_.gradients(Network::kQ2).data()});
 }
 
 NetworkParams Learner::Params() const {
@@ -105,7 +106,7 @@ NetworkParams Learner::Params() const {
 }
 
 UpdateResult Learner::Update(const float* states, const float* actions, const float* rewards,
-                             const float* next_states, NoiseSource& noise) {
+                             const float* next_states, NoiseSource& noise, const float* dones) {
   const FlushDenormals flush_denormals;
   const ScopedProductEngine matrix_engine(engine_.get());
   float* scaled = scaled_rewards_.data();
@@ -113,8 +114,9 @@ UpdateResult Learner::Update(const float* states, const float* actions, const fl
   const std::span<float> gp = agent_.gradients(Network::kPolicy);
   const std::span<float> g1 = agent_.gradients(Network::kQ1);
   const std::span<float> g2 = agent_.gradients(Network::kQ2);
-  const LossValues losses = program_.Run({states, next_states, actions, scaled, options_.discount},
-                                         Params(), noise, {gp.data(), g1.data(), g2.data()});
+  const LossValues losses =
+      program_.Run({states, next_states, actions, scaled, options_.discount, dones}, Params(),
+                   noise, {gp.data(), g1.data(), g2.data()});
 
   UpdateResult result;
   result.policy_loss = losses.policy_loss;

@@ -53,12 +53,14 @@ class Learner {
   Learner& operator=(const Learner&) = delete;
 
   // One update on a minibatch of options().batch transitions, row-major: states and
-  // next_states [batch, obs], actions [batch, action], rewards [batch] (unscaled). On a
+  // next_states [batch, obs], actions [batch, action], rewards [batch] (unscaled), dones
+  // [batch] (1 where the next state is terminal; required when the graph reads done_t,
+  // ignored otherwise). On a
   // non-finite loss or gradient the parameters are left as they were and the result says
   // diverged; on a non-finite parameter after the step they are left as stepped. Runs with
   // denormals flushed to zero (FTZ/DAZ, restored on return): see learner.cc.
   UpdateResult Update(const float* states, const float* actions, const float* rewards,
-                      const float* next_states, NoiseSource& noise);
+                      const float* next_states, NoiseSource& noise, const float* dones = nullptr);
 
   Agent& agent() { return agent_; }
   const Agent& agent() const { return agent_; }

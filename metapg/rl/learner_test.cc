@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <new>
 #include <vector>
 #if defined(__SSE__)
@@ -272,6 +273,60 @@ TEST(LearnerTest, AnInfiniteCriticLossIsNamed) {
   const UpdateResult r = batches.Update(learner, 0, noise);
   EXPECT_TRUE(r.diverged);
   EXPECT_EQ(r.reason, "critic loss is infinite");
+}
+
+}  // namespace
+}  // namespace metapg
+
+namespace metapg {
+namespace {
+
+TEST(LearnerTest, BindsTheBatchsDonesToDoneT) {
+  const Batches batches(1, 16, 8);
+  std::vector<float> dones(16);
+  for (int i = 0; i < 16; ++i) dones[i] = i % 4 == 0 ? 1.0f : 0.0f;
+  Rng rng(1);
+  Learner learner(SacDoneGraph(), kObs, kAction, SmallOptions(), rng);
+  StreamNoise noise(2);
+  const UpdateResult r =
+      learner.Update(batches.s[0].data(), batches.a[0].data(), batches.r[0].data(),
+                     batches.s1[0].data(), noise, dones.data());
+  ASSERT_FALSE(r.diverged) << r.reason;
+  const int done = learner.program().graph().input_index(Op::kDone);
+  ASSERT_GE(done, 0);
+  const Matrix& bound = learner.program().value(done).data;
+  for (int i = 0; i < 16; ++i) EXPECT_EQ(bound.data()[i], dones[i]) << i;
+  // a graph reading done_t cannot be updated without the dones
+  EXPECT_THROW(batches.Update(learner, 0, noise), InternalError);
+}
+
+TEST(LearnerTest, DonesChangeOnlyTheCriticUpdateOfSacDone) {
+  // SAC ignores dones; sac_done with no terminal row updates exactly as SAC does, and with
+  // terminal rows its critics move differently while the policy's step is the same.
+  const Batches batches(1, 16, 9);
+  const std::vector<float> none(16, 0.0f);
+  std::vector<float> some(16, 0.0f);
+  for (int i = 0; i < 16; i += 3) some[i] = 1.0f;
+  auto step = [&](const Graph& graph, const std::vector<float>& dones) {
+    Rng rng(4);
+    auto learner = std::make_unique<Learner>(graph, kObs, kAction, SmallOptions(), rng);
+    StreamNoise noise(5);
+    EXPECT_FALSE(learner
+                     ->Update(batches.s[0].data(), batches.a[0].data(), batches.r[0].data(),
+                              batches.s1[0].data(), noise, dones.data())
+                     .diverged);
+    return learner;
+  };
+  const auto sac = step(SacGraph(), some);
+  const auto done_none = step(SacDoneGraph(), none);
+  const auto done_some = step(SacDoneGraph(), some);
+  for (Network n : {Network::kPolicy, Network::kQ1, Network::kQ2}) {
+    EXPECT_EQ(Copy(done_none->agent().parameters(n)), Copy(sac->agent().parameters(n)));
+  }
+  EXPECT_EQ(Copy(done_some->agent().parameters(Network::kPolicy)),
+            Copy(sac->agent().parameters(Network::kPolicy)));
+  EXPECT_NE(Copy(done_some->agent().parameters(Network::kQ1)),
+            Copy(sac->agent().parameters(Network::kQ1)));
 }
 
 }  // namespace

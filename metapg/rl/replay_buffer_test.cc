@@ -44,5 +44,34 @@ TEST(ReplayBufferTest, SamplingIsDeterministicForASeed) {
   for (int b = 0; b < 8; ++b) EXPECT_EQ(s1[b], s2[b]);
 }
 
+TEST(ReplayBufferTest, StoresAndSamplesDonesWithTheirTransitions) {
+  ReplayBuffer buffer(4, 1, 1);
+  for (int i = 0; i < 6; ++i) {  // transitions 2..5 remain; the odd ones end in a terminal state
+    const float x = static_cast<float>(i);
+    buffer.Add(&x, &x, x, &x, /*done=*/i % 2 == 1);
+  }
+  float s[64], a[64], r[64], s1[64], d[64];
+  Rng rng(3);
+  buffer.Sample(64, rng, s, a, r, s1, d);
+  std::set<int> terminal, not_terminal;
+  for (int b = 0; b < 64; ++b) {
+    const int i = static_cast<int>(s[b]);
+    EXPECT_EQ(d[b], i % 2 == 1 ? 1.0f : 0.0f) << "transition " << i;
+    (d[b] == 1.0f ? terminal : not_terminal).insert(i);
+  }
+  EXPECT_EQ(terminal, (std::set<int>{3, 5}));
+  EXPECT_EQ(not_terminal, (std::set<int>{2, 4}));
+
+  // the draws are the same with or without dones, and a plain Add stores done = 0
+  float s_without[64];
+  Rng same(3);
+  buffer.Sample(64, same, s_without, a, r, s1);
+  for (int b = 0; b < 64; ++b) EXPECT_EQ(s_without[b], s[b]);
+  const float x = 9.0f;
+  for (int k = 0; k < 4; ++k) buffer.Add(&x, &x, x, &x);
+  buffer.Sample(16, rng, s, a, r, s1, d);
+  for (int b = 0; b < 16; ++b) EXPECT_EQ(d[b], 0.0f);
+}
+
 }  // namespace
 }  // namespace metapg

@@ -5,9 +5,11 @@
 #include <cmath>
 
 #include "metapg/core/rng.h"
+#include "metapg/graph/offered_inputs.h"
 #include "metapg/loss/noise_source.h"
 #include "metapg/nn/tanh_gaussian.h"
 #include "metapg/rl/replay_buffer.h"
+#include "metapg/rl/task_inputs.h"
 #include "metapg/tensor/gemm.h"
 
 namespace metapg {
@@ -67,6 +69,9 @@ SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t s
       options.env_options);
   const int obs_dim = env->obs_dim(), action_dim = env->action_dim();
   const int batch = options.learner.batch;
+  // a graph reading done_t is only trained where the task terminates (callers check files
+  // with their names first; this is the last line of defence)
+  CheckInputsOffered(graph, TaskGraphInputs(env->spec()), "graph", options.env);
 
   Rng init_rng(DeriveSeed({seed, HashString("init")}));
   Learner learner(graph, obs_dim, action_dim, options.learner, init_rng);
@@ -82,10 +87,10 @@ SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t s
                       obs_dim, action_dim);
   const int min_replay = std::max(options.min_replay_size, batch);
   const int rows = std::max(batch, options.entropy_batch);  // minibatches and entropy probes
-  std::vector<float> s(rows * obs_dim), a(rows * action_dim), r(rows), s1(rows * obs_dim);
+  std::vector<float> s(rows * obs_dim), a(rows * action_dim), r(rows), s1(rows * obs_dim), d(rows);
   std::vector<float> obs(obs_dim), next_obs(obs_dim), action(action_dim), noise(action_dim);
   float reward = 0.0f;
-  uint8_t fault = 0, truncated = 0;
+  uint8_t fault = 0, truncated = 0, terminated = 0;
   ActorWorkspace actor(agent, 1);
   EntropyProbe probe(agent, options.entropy_batch);
 
@@ -97,7 +102,7 @@ SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t s
     for (int t = 0; t < env->episode_length(); ++t) {
       act_noise.Fill(0, noise);
       agent.SampleAction(obs.data(), 1, noise.data(), actor, action.data());
-      env->Step(action.data(), {next_obs.data(), &reward, &fault, &truncated});
+      env->Step(action.data(), {next_obs.data(), &reward, &fault, &truncated, &terminated});
       ++result.env_steps;
       if (fault != kFaultNone) {
         result.status = SeedStatus::kDiverged;
@@ -105,14 +110,18 @@ SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t s
                         DescribeFaults(fault);
         break;
       }
-      replay.Add(obs.data(), action.data(), reward, next_obs.data());
+      // done is the termination alone: through a time limit the target still bootstraps
+      replay.Add(obs.data(), action.data(), reward, next_obs.data(), terminated != 0);
       record.episode_return += reward;
       obs.swap(next_obs);
-      if (replay.size() < min_replay) continue;
+      if (replay.size() < min_replay) {
+        if (terminated) break;  // the next episode resets the instance
+        continue;
+      }
       for (int u = 0; u < options.updates_per_step; ++u) {
-        replay.Sample(batch, replay_rng, s.data(), a.data(), r.data(), s1.data());
+        replay.Sample(batch, replay_rng, s.data(), a.data(), r.data(), s1.data(), d.data());
         const UpdateResult update =
-            learner.Update(s.data(), a.data(), r.data(), s1.data(), update_noise);
+            learner.Update(s.data(), a.data(), r.data(), s1.data(), update_noise, d.data());
         if (update.diverged) {
           result.status = SeedStatus::kDiverged;
           result.reason =
@@ -125,6 +134,7 @@ SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t s
         ++episode_updates;
       }
       if (result.status == SeedStatus::kDiverged) break;
+      if (terminated) break;  // the next episode resets the instance
     }
     if (episode_updates > 0) {
       record.policy_loss /= episode_updates;

@@ -8,6 +8,12 @@
 // transitions (ACME's behaviour, FACTS §5); then updates_per_step gradient updates follow each
 // environment step. A non-finite loss, gradient or parameter, or an environment fault, stops
 // the seed and marks it diverged with the reason: a blow-up is a result, never a crash.
+//
+// An episode ends at the time limit (truncation) or, on a task that can terminate, at a
+// terminal state; the next episode resets the instance. The replay stores done = terminated
+// with each transition, so a target bootstraps through a time limit but not past a terminal
+// state (for graphs reading done_t: metapg/rl/task_inputs.h). A graph reading an input the
+// task does not offer is a GraphError.
 
 #include <cstdint>
 #include <functional>

@@ -132,3 +132,22 @@ TEST(TrainerTest, SacLearnsPendulumWithSmallNetworks) {
 
 }  // namespace
 }  // namespace metapg
+
+namespace metapg {
+namespace {
+
+TEST(TrainerTest, AGraphReadingDoneIsRefusedOnATaskThatNeverTerminates) {
+  TrainOptions o = TinyPendulum();
+  o.training_episodes = 1;
+  try {
+    TrainSeed(SacDoneGraph(), o, 1);
+    FAIL() << "sac_done trained on pendulum_v1";
+  } catch (const GraphError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "graph: node 10 (done_t): the task pendulum_v1 does not offer this input; it "
+              "offers the paper's ten inputs");
+  }
+}
+
+}  // namespace
+}  // namespace metapg

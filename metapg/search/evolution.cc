@@ -16,6 +16,7 @@
 #include "metapg/moo/non_dominated_sort.h"
 #include "metapg/moo/survival.h"
 #include "metapg/moo/tournament.h"
+#include "metapg/rl/task_inputs.h"
 #include "metapg/search/evaluation_cost.h"
 #include "metapg/search/mutation.h"
 #include "metapg/search/stored_data.h"
@@ -91,6 +92,7 @@ std::vector<Evolution::Individual> Evolution::Offspring(const std::vector<Indivi
   const RankAndCrowdingResult ranked = RankAndCrowding(FitnessOf(parents), rng);
   MutationOptions mutation;
   mutation.node_probability = config_.evolution.node_mutation_probability;
+  mutation.inputs = TaskGraphInputs(config_.env);
   std::vector<Individual> children;
   children.reserve(config_.evolution.offspring);
   for (int i = 0; i < config_.evolution.offspring; ++i) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "metapg/core/check.h"
+#include "metapg/graph/offered_inputs.h"
 #include "metapg/graph/random_node.h"
 
 namespace metapg {
@@ -27,7 +28,7 @@ std::vector<int> ConsumerCounts(const Graph& g) {
 
 // Replaces `count` distinct operation nodes; false if a replacement could not be drawn.
 bool NodeMutation(Graph& g, int count, Rng& rng) {
-  const int first_op = kNumInputs, end_op = g.size() - kNumOutputs;
+  const int first_op = g.num_inputs(), end_op = g.size() - kNumOutputs;
   std::vector<int> candidates;
   for (int i = first_op; i < end_op; ++i) candidates.push_back(i);
   count = std::min<int>(count, candidates.size());
@@ -54,7 +55,8 @@ bool NodeMutation(Graph& g, int count, Rng& rng) {
 // keeps the node valid with the same type; false if the drawn edge has no alternative.
 bool EdgeMutation(Graph& g, Rng& rng) {
   const std::vector<ValueType> types = Validate(g);
-  const int target = kNumInputs + static_cast<int>(rng.UniformInt(g.size() - kNumInputs));
+  const int first_op = g.num_inputs();
+  const int target = first_op + static_cast<int>(rng.UniformInt(g.size() - first_op));
   Node& node = g.mutable_nodes()[target];
   const int slot = static_cast<int>(rng.UniformInt(node.inputs.size()));
   std::vector<int> alternatives;
@@ -74,7 +76,8 @@ bool EdgeMutation(Graph& g, Rng& rng) {
 
 }  // namespace
 
-MutationResult Mutate(const Graph& parent, Rng& rng, const MutationOptions& options) {
+MutationResult Mutate(const Graph& given_parent, Rng& rng, const MutationOptions& options) {
+  const Graph parent = WithOfferedInputs(given_parent, options.inputs);
   const bool node = rng.Uniform() < options.node_probability;
   const int count = node ? DrawNodeCount(options, rng) : 1;
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {

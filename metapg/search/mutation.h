@@ -12,6 +12,7 @@
 
 #include "metapg/core/rng.h"
 #include "metapg/graph/graph.h"
+#include "metapg/graph/graph_inputs.h"
 
 namespace metapg {
 
@@ -21,6 +22,10 @@ struct MutationOptions {
   std::vector<std::pair<int, double>> node_counts = {
       {1, 0.5}, {2, 0.25}, {4, 0.125}, {8, 0.0625}, {16, 0.0625}};
   int max_attempts = 1000;
+  // The inputs the task offers (metapg/rl/task_inputs.h). The parent is first fitted to them
+  // (WithOfferedInputs), so a child can read done_t exactly where the task offers it; for
+  // the paper's tasks nothing changes.
+  GraphInputs inputs;
 };
 
 enum class MutationKind { kNode, kEdge };
@@ -31,8 +36,9 @@ struct MutationResult {
   int count = 1;  // nodes replaced (node mutation) or edges re-pointed (1)
 };
 
-// The parent must be valid. Throws InternalError if no valid child is found within the
-// attempts (impossible for graphs holding the ten inputs).
+// The parent must be valid and use only the offered inputs (CheckInputsOffered). Throws
+// InternalError if no valid child is found within the attempts (impossible for graphs
+// holding the ten inputs).
 MutationResult Mutate(const Graph& parent, Rng& rng, const MutationOptions& options = {});
 
 }  // namespace metapg

@@ -4,6 +4,7 @@
 
 #include <map>
 
+#include "metapg/graph/offered_inputs.h"
 #include "metapg/graph/warm_start.h"
 
 namespace metapg {
@@ -70,6 +71,49 @@ TEST(MutationTest, EdgeMutationsKeepEveryTypeAndMoveOneEdge) {
     }
     EXPECT_EQ(moved, 1);
   }
+}
+
+}  // namespace
+}  // namespace metapg
+
+namespace metapg {
+namespace {
+
+// How many of `walks` random walks' children (restarted from `start` every 20 mutations)
+// read done_t in a way that reaches an output; every child is checked to hold done_t exactly
+// when `inputs` offers it.
+int ChildrenUsingDone(const Graph& start, const GraphInputs& inputs, int mutations) {
+  MutationOptions options;
+  options.inputs = inputs;
+  Rng rng(2312);
+  Graph graph = start;
+  int using_done = 0;
+  for (int i = 0; i < mutations; ++i) {
+    graph = Mutate(i % 20 == 0 ? start : graph, rng, options).child;
+    EXPECT_NO_THROW(Validate(graph));
+    EXPECT_EQ(graph.inputs(), inputs) << "mutation " << i;
+    const int done = graph.input_index(Op::kDone);
+    if (done >= 0 && ReachesOutput(graph)[done]) ++using_done;
+  }
+  return using_done;
+}
+
+TEST(MutationTest, NeverDrawsDoneForATaskWithoutTerminations) {
+  EXPECT_EQ(ChildrenUsingDone(WarmStart("sac", 60, 4), {}, 3000), 0);
+  // a parent holding done_t unused (saved on a task with terminations) loses it
+  Graph holding = WithOfferedInputs(WarmStart("sac", 60, 4), {.done = true});
+  ASSERT_EQ(holding.num_inputs(), 11);
+  EXPECT_EQ(ChildrenUsingDone(holding, {}, 3000), 0);
+}
+
+TEST(MutationTest, DrawsDoneForATaskWithTerminations) {
+  // from SAC, which lacks the input, and from sac_done, which uses it
+  const int from_sac = ChildrenUsingDone(WarmStart("sac", 60, 4), {.done = true}, 3000);
+  EXPECT_GT(from_sac, 30) << "of 3000 children";
+  const int from_sac_done = ChildrenUsingDone(WarmStart("sac_done", 60, 4), {.done = true}, 3000);
+  EXPECT_GT(from_sac_done, from_sac);
+  std::printf("children reading done_t, of 3000: %d from sac, %d from sac_done\n", from_sac,
+              from_sac_done);
 }
 
 }  // namespace

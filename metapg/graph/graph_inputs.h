@@ -1,0 +1,34 @@
+#pragma once
+
+// Which inputs a task offers a loss graph beyond the paper's ten (App. A), declared once per
+// task: metapg/rl/task_inputs.h maps an environment's spec to this. A graph holds the paper's
+// ten inputs at indices 0-9, then the optional inputs it may use, in the order of
+// OptionalInputOps(), then its operations. A graph for a task that offers none is laid out
+// exactly as the paper's graphs are, so their node numbers, files and hashes never change.
+
+#include <string>
+#include <vector>
+
+#include "metapg/graph/op.h"
+
+namespace metapg {
+
+struct GraphInputs {
+  // done_t: 1 where s_t+1 is terminal. Offered by tasks whose episodes can terminate.
+  bool done = false;
+  bool operator==(const GraphInputs&) const = default;
+};
+
+// The optional input ops, in the order a graph holds them after the ten.
+const std::vector<Op>& OptionalInputOps();
+
+// Whether `inputs` offers the optional input `op` (false for any other op).
+bool Offers(const GraphInputs& inputs, Op op);
+
+// Every input op, in node order: the ten, then the optional ones `inputs` offers.
+std::vector<Op> InputOps(const GraphInputs& inputs);
+
+// "the paper's ten inputs" or "the paper's ten inputs and done_t".
+std::string ToString(const GraphInputs& inputs);
+
+}  // namespace metapg

@@ -1,0 +1,20 @@
+#pragma once
+
+// The one place that says which graph inputs a task offers (metapg/graph/graph_inputs.h):
+// every task offers the paper's ten, and a task whose episodes can terminate
+// (EnvSpec::can_terminate) also offers done_t, which the trainer stores per transition. A
+// time limit is never a termination, so the paper's tasks offer the ten only.
+
+#include <string_view>
+
+#include "metapg/env/env_spec.h"
+#include "metapg/graph/graph_inputs.h"
+
+namespace metapg {
+
+GraphInputs TaskGraphInputs(const EnvSpec& spec);
+
+// The registered task's inputs; an unknown name is the registry's InputError.
+GraphInputs TaskGraphInputs(std::string_view env);
+
+}  // namespace metapg
