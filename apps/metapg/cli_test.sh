@@ -90,5 +90,16 @@ err=$("$metapg" evolve "$tmp/discrete.toml" --out "$tmp/discrete_run" 2>&1); rc=
 grep -qF "$refusal" <<<"$err" || fail "evolve cartpole_v1: message '$err'"
 [ ! -e "$tmp/discrete_run" ] || fail "evolve cartpole_v1: wrote $tmp/discrete_run before refusing"
 
+# done_t (issue 23): sac_done shows d_t and hashes apart from sac; a graph file using done_t is
+# refused on a task that never terminates, naming the file and the node.
+"$metapg" graph show sac_done | grep -qF "sg(r_t + γ·(y1 − d_t·y1))" || fail "show sac_done: no d_t"
+hash_done=$("$metapg" graph check sac_done | grep '^hash ')
+[ -n "$hash_done" ] && [ "$hash_done" != "$hash_sac" ] || fail "sac_done: '$hash_done' vs sac's"
+"$metapg" graph save sac_done "$tmp/sac_done.json" >/dev/null || fail "save sac_done exited $?"
+err=$("$metapg" train --graph "$tmp/sac_done.json" --env pendulum --preset quick 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "train sac_done.json on pendulum: exit $rc, expected 2"
+[ "$err" = "error: $tmp/sac_done.json: node 10 (done_t): the task pendulum does not offer this input; it offers the paper's ten inputs" ] ||
+  fail "train sac_done.json on pendulum: message '$err'"
+
 if [ $failures -eq 0 ]; then echo "cli_test: all checks passed"; fi
 exit $failures
