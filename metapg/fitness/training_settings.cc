@@ -200,7 +200,9 @@ std::vector<Setting> BuildSettings() {
       [](auto& o) { return Num(o.early_stop.threshold); });
   add(
       "engine.precision",
-      "matrix products of the update: f32, bf16x3 (3 bf16 passes, near f32) or bf16 (AMX)",
+      "matrix products of the update: f32, bf16x3 (3 bf16 passes, near f32) or bf16 (where the "
+      "CPU multiplies bf16 natively: bf16 on AMX or AVX512_BF16, bf16x3 on AMX only; elsewhere "
+      "refused at start)",
       [](auto& o, auto v) {
         Precision p;
         try {
