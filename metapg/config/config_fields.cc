@@ -157,7 +157,9 @@ std::vector<ConfigField> BuildFields() {
             METAPG_FIELD(evolution.generations), AtLeast(0)),
       Field(kExp, "max_graph_size", "nodes per graph; the warm start is padded to it (App. E: 60)",
             METAPG_FIELD(evolution.max_graph_size), AtLeast(1)),
-      Field(kExp, "warm_start", "graph of the initial population (\"sac\")",
+      Field(kExp, "warm_start",
+            "graph of the initial population (\"sac\"; \"sac_done\" on a task that can "
+            "terminate)",
             METAPG_FIELD(evolution.warm_start),
             Known([](const std::string& s) { WarmStart(s, /*max_size=*/0); })),
       Field(kExp, "node_mutation_probability",
