@@ -169,6 +169,35 @@ void BenchAgainstBaseline(benchmark::State& state, const Preset& p, Precision pr
   state.counters["speedup"] = without_s / with_s;
 }
 
+// A reduced precision against f32, interleaved update by update in one loop (as
+// BenchAgainstBaseline), so that the ratio holds on a loaded machine too.
+void BenchPrecisionAgainstF32(benchmark::State& state, const Preset& p, Precision precision) {
+  UseOneThreadInThisThread();
+  Rng rng_a(1), rng_b(1);
+  Learner reduced(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_a);
+  Learner f32(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, Precision::kF32), rng_b);
+  const Batches b(p, 2);
+  StreamNoise noise_a(3), noise_b(3);
+  using Clock = std::chrono::steady_clock;
+  double reduced_s = 0.0, f32_s = 0.0;
+  int i = 0;
+  for (auto _ : state) {
+    const int k = i++ % Batches::kCount;
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(
+        reduced.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_a));
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(
+        f32.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_b));
+    const auto t2 = Clock::now();
+    reduced_s += std::chrono::duration<double>(t1 - t0).count();
+    f32_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  state.counters["reduced_up/s"] = i / reduced_s;
+  state.counters["f32_up/s"] = i / f32_s;
+  state.counters["vs_f32"] = f32_s / reduced_s;
+}
+
 // The graph-driven update against its own matrix products alone, interleaved in one loop so
 // that load from other processes hits both alike: one update, then the Gemm calls that update
 // made (recorded once, with their packed sizes) replayed on scratch buffers. products/update
@@ -442,6 +471,10 @@ int Main(int argc, char** argv) {
           [p, precision](benchmark::State& s) { BenchOursAgainstProducts(s, p, precision); })
           ->UseRealTime();
       if (precision != Precision::kF32) {
+        benchmark::RegisterBenchmark(
+            Name(p, "interleaved_vs_f32", precision).c_str(),
+            [p, precision](benchmark::State& s) { BenchPrecisionAgainstF32(s, p, precision); })
+            ->UseRealTime();
         // the float vector head of reduced-precision updates against the double one
         benchmark::RegisterBenchmark(
             Name(p, "vector_head_vs_double", precision).c_str(),
