@@ -100,6 +100,11 @@ err=$("$metapg" train --graph "$tmp/sac_done.json" --env pendulum --preset quick
 [ $rc -eq 2 ] || fail "train sac_done.json on pendulum: exit $rc, expected 2"
 [ "$err" = "error: $tmp/sac_done.json: node 10 (done_t): the task pendulum does not offer this input; it offers the paper's ten inputs" ] ||
   fail "train sac_done.json on pendulum: message '$err'"
+err=$("$metapg" tune --algorithm sac_done --env pendulum --preset quick --out "$tmp/tune_done" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "tune sac_done on pendulum: exit $rc, expected 2"
+grep -qF "sac_done: node 10 (done_t): the task pendulum does not offer this input" <<<"$err" ||
+  fail "tune sac_done on pendulum: message '$err'"
+[ ! -e "$tmp/tune_done" ] || fail "tune sac_done on pendulum: wrote $tmp/tune_done before refusing"
 
 if [ $failures -eq 0 ]; then echo "cli_test: all checks passed"; fi
 exit $failures

@@ -8,6 +8,9 @@
 
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
+#include "metapg/graph/graph_file.h"
+#include "metapg/graph/offered_inputs.h"
+#include "metapg/rl/task_inputs.h"
 #include "metapg/search/algorithm_source.h"
 #include "metapg/search/failed_evaluations.h"
 #include "metapg/search/interrupt.h"
@@ -46,6 +49,9 @@ void RunTune(const TuneArgs& args) {
   } else {
     config = TuneBaseConfig(args.base);
     const Algorithm algorithm = ResolveAlgorithm(args.algorithm);
+    // before any directory is made: a graph reading done_t on a task that never terminates
+    CheckInputsOffered(GraphFromJson(algorithm.graph_json, args.algorithm),
+                       TaskGraphInputs(config.env), args.algorithm, config.env);
     spec.algorithm = algorithm.name;
     spec.graph_json = algorithm.graph_json;
     spec.graph_hash = algorithm.graph_hash;
@@ -73,7 +79,8 @@ void AddTuneCommand(CLI::App& app) {
   CLI::App* tune = app.add_subcommand(
       "tune", "tune an algorithm's hyperparameters (grid of Table 7, or --space FILE)");
   tune->add_option("--algorithm", args->algorithm,
-                   "sac, a graph file, or RUN_DIR@HASH / RUN_DIR@perf / RUN_DIR@gen (default sac)");
+                   "sac, sac_done, a graph file, or RUN_DIR@HASH / RUN_DIR@perf / RUN_DIR@gen "
+                   "(default sac)");
   tune->add_option("--config", args->base.config_path,
                    "experiment file whose env, preset, [training] and validation seeds to use");
   tune->add_option("--env", args->base.env, "environment (instead of --config)");

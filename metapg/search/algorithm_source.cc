@@ -61,6 +61,7 @@ const ParetoEntry& BestGeneralizer(const std::vector<ParetoEntry>& entries) {
 
 Algorithm ResolveAlgorithm(const std::string& name) {
   if (name == "sac") return FromGraph(name, SacGraph());
+  if (name == "sac_done") return FromGraph(name, SacDoneGraph());
   const size_t at = name.rfind('@');
   if (at != std::string::npos && fs::is_directory(name.substr(0, at))) {
     const std::string dir = name.substr(0, at), member = name.substr(at + 1);
@@ -88,7 +89,7 @@ Algorithm ResolveAlgorithm(const std::string& name) {
   }
   if (!fs::exists(name)) {
     throw InputError(name +
-                     ": not an algorithm; expected sac, a graph file, or RUN_DIR@HASH, "
+                     ": not an algorithm; expected sac, sac_done, a graph file, or RUN_DIR@HASH, "
                      "RUN_DIR@perf, RUN_DIR@gen");
   }
   return FromGraph(name, LoadGraphFile(name));
