@@ -20,11 +20,15 @@
 namespace metapg {
 namespace {
 
-// random actions, precomputed so that drawing them is not timed.
-std::vector<float> RandomActions(size_t count, uint64_t seed) {
+// random actions, precomputed so that drawing them is not timed: in [-1, 1], or for a task
+// with `num_actions` discrete actions an index uniform over them.
+std::vector<float> RandomActions(size_t count, uint64_t seed, int num_actions = 0) {
   Rng rng(seed);
   std::vector<float> actions(count);
-  for (float& a : actions) a = static_cast<float>(rng.Uniform(-1.0, 1.0));
+  for (float& a : actions) {
+    a = num_actions > 0 ? static_cast<float>(rng.UniformInt(num_actions))
+                        : static_cast<float>(rng.Uniform(-1.0, 1.0));
+  }
   return actions;
 }
 
@@ -34,17 +38,24 @@ void BM_BatchedStep(benchmark::State& state, const std::string& name) {
   const int n = static_cast<int>(state.range(0));
   std::vector<EnvInstanceConfig> instances;
   for (int i = 0; i < n; ++i) instances.push_back(Seeded(i));
-  // one endless episode: resets are not what is measured.
+  // one endless episode: resets are not what is measured, except where the task itself
+  // terminates (CartPole-v1 and the other classic-control tasks), whose instances are reset
+  // after each termination, as a rollout does.
   auto env = MakeBatchedEnv(name, instances, {.episode_length = INT_MAX});
+  const EnvSpec& spec = env->spec();
+  const int num_actions = spec.action_space == ActionSpace::kDiscrete ? spec.num_actions : 0;
   const size_t row = static_cast<size_t>(n) * env->action_dim();
-  const std::vector<float> actions = RandomActions(row * kActionSets, 1);
+  const std::vector<float> actions = RandomActions(row * kActionSets, 1, num_actions);
   std::vector<float> obs(static_cast<size_t>(n) * env->obs_dim()), rewards(n);
-  std::vector<uint8_t> faults(n), truncated(n);
+  std::vector<uint8_t> faults(n), truncated(n), terminated(n);
   env->ResetAll(obs.data());
   int k = 0;
   for (auto _ : state) {
     env->Step(actions.data() + row * k,
-              {obs.data(), rewards.data(), faults.data(), truncated.data()});
+              {obs.data(), rewards.data(), faults.data(), truncated.data(), terminated.data()});
+    for (int i = 0; i < n; ++i) {
+      if (terminated[i]) env->Reset(i, obs.data() + static_cast<size_t>(i) * env->obs_dim());
+    }
     k = (k + 1) % kActionSets;
     benchmark::DoNotOptimize(obs.data());
   }
