@@ -10,6 +10,7 @@
 
 #include "metapg/core/allocation_counter_for_test.h"
 #include "metapg/core/rng.h"
+#include "metapg/graph/blend.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/tensor/gemm.h"
 
@@ -117,6 +118,45 @@ TEST(LossProgramTest, GradientsDoNotDependOnWhatTheBuffersHeld) {
   EXPECT_EQ(gp, f.gp);
   EXPECT_EQ(g1, f.g1);
   EXPECT_EQ(g2, f.g2);
+}
+
+// A blend's losses and gradients are w·A's + (1 − w)·B's. B here is SAC with its losses
+// scaled (policy ×2, critic ×0.1), so that at w = 1/4 the blend's are 1.75× and 0.325× SAC's.
+TEST(LossProgramTest, ABlendTrainsOnTheWeightedSumOfTheTwoLosses) {
+  Fixture f;
+  Graph b = SacGraph();
+  {
+    std::vector<Node> nodes(b.nodes().begin(), b.nodes().end() - 2);
+    const int policy = b.node(b.policy_loss_index()).inputs[0];
+    const int critic = b.node(b.critic_loss_index()).inputs[0];
+    nodes.push_back({Op::kScale2, {policy}});
+    nodes.push_back({Op::kScale0p1, {critic}});
+    const int n = static_cast<int>(nodes.size());
+    nodes.push_back({Op::kPolicyLoss, {n - 2}});
+    nodes.push_back({Op::kCriticLoss, {n - 1}});
+    b = Graph::FromNodes(std::move(nodes));
+  }
+  LossProgram sac(SacGraph(), f.policy, f.critic, f.dims);
+  LossProgram blend(BlendGraphs(SacGraph(), b, ParseBlendWeight("0.25")), f.policy, f.critic,
+                    f.dims);
+  KeyedNoise noise(3);
+  const LossValues want = f.Run(sac, noise);
+  const std::vector<float> gp = f.gp, g1 = f.g1, g2 = f.g2;
+  const LossValues got = f.Run(blend, noise);
+  EXPECT_NEAR(got.policy_loss, 1.75f * want.policy_loss, 1e-5f * std::fabs(want.policy_loss));
+  EXPECT_NEAR(got.critic_loss, 0.325f * want.critic_loss, 1e-5f * std::fabs(want.critic_loss));
+  auto expect_scaled = [](const std::vector<float>& got, const std::vector<float>& want,
+                          float scale) {
+    float largest = 0.0f;
+    for (float x : want) largest = std::max(largest, std::fabs(x));
+    ASSERT_GT(largest, 0.0f);
+    for (size_t i = 0; i < want.size(); ++i) {
+      ASSERT_NEAR(got[i], scale * want[i], 1e-5f * largest) << i;
+    }
+  };
+  expect_scaled(f.gp, gp, 1.75f);
+  expect_scaled(f.g1, g1, 0.325f);
+  expect_scaled(f.g2, g2, 0.325f);
 }
 
 TEST(LossProgramTest, FiniteDifferencesAgreeWithThePolicyGradient) {
