@@ -2,19 +2,20 @@
 
 #include <immintrin.h>
 
-// glibc's libmvec, 16 floats at a time (the AVX-512 variants, "e" in the vector ABI's names).
+#define METAPG_AVX512 __attribute__((target("avx512f")))
+
+// glibc's libmvec, 16 floats at a time (the AVX-512 variants, "e" in the vector ABI's names);
+// declared AVX-512 so that clang passes their __m512 arguments in zmm registers too.
 extern "C" {
-__m512 _ZGVeN16v_expf(__m512);
-__m512 _ZGVeN16v_logf(__m512);
-__m512 _ZGVeN16v_log1pf(__m512);
-__m512 _ZGVeN16v_tanhf(__m512);
-__m512 _ZGVeN16v_atanhf(__m512);
+METAPG_AVX512 __m512 _ZGVeN16v_expf(__m512);
+METAPG_AVX512 __m512 _ZGVeN16v_logf(__m512);
+METAPG_AVX512 __m512 _ZGVeN16v_log1pf(__m512);
+METAPG_AVX512 __m512 _ZGVeN16v_tanhf(__m512);
+METAPG_AVX512 __m512 _ZGVeN16v_atanhf(__m512);
 }
 
 namespace metapg::vector_head {
 namespace {
-
-#define METAPG_AVX512 __attribute__((target("avx512f")))
 
 constexpr float kLog2 = 0.69314718055994530942f;
 constexpr float kHalfLog2Pi = 0.91893853320467274178f;
