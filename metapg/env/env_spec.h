@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "metapg/core/action_space.h"
+
 namespace metapg {
 
 // Physical parameters of one instance by name, e.g. {{"pole_length", 1.0}}. A name left out
@@ -28,14 +30,6 @@ struct ParamSpec {
 struct ReturnBounds {
   double min = 0.0;
   double max = 1.0;
-};
-
-// How a task's actions are read from the BatchedEnv action buffer.
-enum class ActionSpace {
-  // action_dim floats per instance in [-1, 1], mapped to the actuator range.
-  kContinuous,
-  // one float per instance (action_dim is 1) holding the action index 0..num_actions-1.
-  kDiscrete,
 };
 
 struct EnvSpec {

@@ -1,6 +1,8 @@
 #include "metapg/nn/agent.h"
 
 #include "metapg/core/check.h"
+#include "metapg/nn/categorical.h"
+#include "metapg/nn/network_shapes.h"
 #include "metapg/nn/tanh_gaussian.h"
 
 namespace metapg {
@@ -12,15 +14,18 @@ Matrix FlatBuffer(size_t n) { return Matrix(1, static_cast<int>(n)); }
 
 ActorWorkspace::ActorWorkspace(const Agent& agent, int max_batch)
     : mlp_(agent.policy(), max_batch),
+      critic_(agent.critic(), agent.action_space() == ActionSpace::kDiscrete ? max_batch : 0),
       loc_(max_batch, agent.action_dim()),
-      scale_(max_batch, agent.action_dim()) {}
+      scale_(max_batch, agent.action_dim()),
+      uniform_(max_batch, 1) {}
 
-Agent::Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng)
+Agent::Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng, ActionSpace space)
     : obs_dim_(obs_dim),
       action_dim_(action_dim),
+      space_(space),
       options_(options),
-      policy_({obs_dim, options.hidden, 2 * action_dim}),
-      critic_({obs_dim + action_dim, options.hidden, 1}),
+      policy_(PolicyShape(space, obs_dim, action_dim, options.hidden)),
+      critic_(CriticShape(space, obs_dim, action_dim, options.hidden)),
       params_{FlatBuffer(policy_.parameter_count()), FlatBuffer(critic_.parameter_count()),
               FlatBuffer(critic_.parameter_count()), FlatBuffer(critic_.parameter_count()),
               FlatBuffer(critic_.parameter_count())},
@@ -63,22 +68,45 @@ bool Agent::ApplyGradients() {
   return finite;
 }
 
+int Agent::action_floats() const { return ActionFloats(space_, action_dim_); }
+
 void Agent::PolicyHead(const float* obs, int batch, ActorWorkspace& ws) const {
   METAPG_CHECK(batch >= 0 && batch <= ws.max_batch())
       << "batch " << batch << " over the workspace's " << ws.max_batch();
   MlpForward(policy_, params_[0].data(), obs, batch, ws.mlp_);
+  if (space_ == ActionSpace::kDiscrete) {
+    CategoricalLogSoftmax(ws.mlp_.output(), batch, action_dim_, ws.loc_.data());
+    return;
+  }
   PolicyHeadForward(ws.mlp_.output(), batch, action_dim_, ws.loc_.data(), ws.scale_.data());
 }
 
 void Agent::Act(const float* obs, int batch, ActorWorkspace& ws, float* actions) const {
   PolicyHead(obs, batch, ws);
+  if (space_ == ActionSpace::kDiscrete) {
+    CategoricalMode(ws.loc_.data(), batch, action_dim_, actions);
+    return;
+  }
   TanhGaussianMode(ws.loc_.data(), batch * action_dim_, actions);
 }
 
 void Agent::SampleAction(const float* obs, int batch, const float* noise, ActorWorkspace& ws,
                          float* actions) const {
   PolicyHead(obs, batch, ws);
+  if (space_ == ActionSpace::kDiscrete) {
+    for (int i = 0; i < batch; ++i) ws.uniform_.data()[i] = UniformFromNormal(noise[i]);
+    CategoricalSample(ws.loc_.data(), ws.uniform_.data(), batch, action_dim_, actions);
+    return;
+  }
   TanhGaussianSample(ws.loc_.data(), ws.scale_.data(), noise, batch * action_dim_, actions);
+}
+
+void Agent::ActGreedyOnCritic(const float* obs, int batch, ActorWorkspace& ws,
+                              float* actions) const {
+  METAPG_CHECK(space_ == ActionSpace::kDiscrete) << "greedy acting on Q1 needs discrete actions";
+  METAPG_CHECK(batch >= 0 && batch <= ws.max_batch()) << "batch " << batch;
+  MlpForward(critic_, params_[1].data(), obs, batch, ws.critic_);
+  CategoricalMode(ws.critic_.output(), batch, action_dim_, actions);
 }
 
 }  // namespace metapg

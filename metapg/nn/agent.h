@@ -13,6 +13,7 @@
 #include <span>
 #include <vector>
 
+#include "metapg/core/action_space.h"
 #include "metapg/core/rng.h"
 #include "metapg/nn/adam.h"
 #include "metapg/nn/mlp.h"
@@ -33,7 +34,7 @@ enum class Network { kPolicy, kQ1, kQ2, kQTarget1, kQTarget2 };
 class Agent;
 
 // Scratch for acting on up to max_batch observations: the policy's activations and the
-// head's loc and scale.
+// head's loc and scale (discrete: log-probabilities), and Q1's activations for greedy acting.
 class ActorWorkspace {
  public:
   ActorWorkspace(const Agent& agent, int max_batch);
@@ -42,22 +43,32 @@ class ActorWorkspace {
  private:
   friend class Agent;
   MlpWorkspace mlp_;
+  MlpWorkspace critic_;
   Matrix loc_;
   Matrix scale_;
+  Matrix uniform_;
 };
 
 class Agent {
  public:
-  // Policy obs -> hidden -> 2·action (loc, raw scale); critics obs + action -> hidden -> 1.
-  // Initializes policy, Q1, Q2 in that order from rng (Mlp::Initialize); the targets start as
-  // copies of the online critics (ACME).
-  Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng);
+  // Continuous: policy obs -> hidden -> 2·action (loc, raw scale); critics obs + action ->
+  // hidden -> 1. Discrete (action_dim = the number of actions n): policy obs -> hidden -> n
+  // logits; critics obs -> hidden -> n values (network_shapes.h). Initializes policy, Q1, Q2
+  // in that order from rng (Mlp::Initialize); the targets start as copies of the online
+  // critics (ACME).
+  Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng,
+        ActionSpace space = ActionSpace::kContinuous);
 
   Agent(const Agent&) = delete;
   Agent& operator=(const Agent&) = delete;
 
   int obs_dim() const { return obs_dim_; }
+  // The width of the networks' action axis: action dims, or the number of actions.
   int action_dim() const { return action_dim_; }
+  ActionSpace action_space() const { return space_; }
+  // Floats per row of the action buffers Act and SampleAction write: action_dim, or 1 (an
+  // index) for a discrete agent.
+  int action_floats() const;
   const AgentOptions& options() const { return options_; }
   const Mlp& policy() const { return policy_; }
   const Mlp& critic() const { return critic_; }
@@ -75,12 +86,17 @@ class Agent {
   // finite after the step.
   bool ApplyGradients();
 
-  // Deterministic evaluation action tanh(loc) (ACME's mode()) for obs [batch, obs_dim] ->
-  // actions [batch, action_dim]; batch <= ws.max_batch().
+  // Deterministic evaluation action for obs [batch, obs_dim] -> actions [batch,
+  // action_floats()]; batch <= ws.max_batch(). Continuous: tanh(loc) (ACME's mode());
+  // discrete: the most probable action.
   void Act(const float* obs, int batch, ActorWorkspace& ws, float* actions) const;
-  // Training / warm-up action tanh(loc + scale·ε) with ε [batch, action_dim] from the caller.
+  // Training / warm-up action with ε [batch, action_floats()] ~ N(0, 1) from the caller.
+  // Continuous: tanh(loc + scale·ε); discrete: the categorical sample at the uniform Φ(ε).
   void SampleAction(const float* obs, int batch, const float* noise, ActorWorkspace& ws,
                     float* actions) const;
+  // Discrete only: the action of largest Q1(s, ·) per row (greedy acting on the critic, as
+  // DQN's ε-greedy acting and evaluation do).
+  void ActGreedyOnCritic(const float* obs, int batch, ActorWorkspace& ws, float* actions) const;
 
  private:
   // Runs the policy network and head on obs into ws.loc_ and ws.scale_.
@@ -88,6 +104,7 @@ class Agent {
 
   int obs_dim_;
   int action_dim_;
+  ActionSpace space_;
   AgentOptions options_;
   Mlp policy_;
   Mlp critic_;

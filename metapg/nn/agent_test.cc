@@ -101,5 +101,44 @@ TEST(AgentTest, ActIsTanhOfTheLocAndSampleActionAddsScaledNoise) {
   }
 }
 
+TEST(AgentTest, DiscreteAgentHasLogitsAndPerActionCriticsAndActsByIndex) {
+  Rng rng(5);
+  const int obs_dim = 4, n = 3, batch = 6;
+  const Agent agent(obs_dim, n, Small(), rng, ActionSpace::kDiscrete);
+  EXPECT_EQ(agent.policy().shape().output_dim, n);
+  EXPECT_EQ(agent.critic().shape().input_dim, obs_dim);
+  EXPECT_EQ(agent.critic().shape().output_dim, n);
+  EXPECT_EQ(agent.action_floats(), 1);
+  std::vector<float> obs(batch * obs_dim);
+  for (float& x : obs) x = static_cast<float>(rng.Uniform(-2, 2));
+  ActorWorkspace ws(agent, batch);
+  std::vector<float> mode(batch), greedy(batch);
+  agent.Act(obs.data(), batch, ws, mode.data());
+  agent.ActGreedyOnCritic(obs.data(), batch, ws, greedy.data());
+
+  MlpWorkspace policy_ws(agent.policy(), batch), critic_ws(agent.critic(), batch);
+  MlpForward(agent.policy(), agent.parameters(Network::kPolicy).data(), obs.data(), batch,
+             policy_ws);
+  MlpForward(agent.critic(), agent.parameters(Network::kQ1).data(), obs.data(), batch, critic_ws);
+  auto argmax = [&](const float* row) {
+    int best = 0;
+    for (int j = 1; j < n; ++j) best = row[j] > row[best] ? j : best;
+    return static_cast<float>(best);
+  };
+  for (int i = 0; i < batch; ++i) {
+    EXPECT_EQ(mode[i], argmax(policy_ws.output() + i * n)) << i;
+    EXPECT_EQ(greedy[i], argmax(critic_ws.output() + i * n)) << i;
+  }
+  // ε far below / above zero: the uniform is near 0 / 1, so the first / last action
+  const std::vector<float> low(batch, -9.0f), high(batch, 9.0f);
+  std::vector<float> first(batch), last(batch);
+  agent.SampleAction(obs.data(), batch, low.data(), ws, first.data());
+  agent.SampleAction(obs.data(), batch, high.data(), ws, last.data());
+  for (int i = 0; i < batch; ++i) {
+    EXPECT_EQ(first[i], 0.0f);
+    EXPECT_EQ(last[i], n - 1.0f);
+  }
+}
+
 }  // namespace
 }  // namespace metapg
