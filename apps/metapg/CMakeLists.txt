@@ -1,4 +1,4 @@
-add_executable(metapg main.cc env_command.cc graph_command.cc train_command.cc
+add_executable(metapg main.cc env_command.cc graph_command.cc train_command.cc blend_command.cc
   evolve_command.cc report_command.cc store_command.cc tune_command.cc transfer_command.cc
   halving_command.cc)
 target_include_directories(metapg PRIVATE ${PROJECT_SOURCE_DIR})
@@ -12,7 +12,9 @@ if(METAPG_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/export_test.sh $<TARGET_FILE:metapg>)
   add_test(NAME metapg_precision_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/precision_test.sh $<TARGET_FILE:metapg>)
-  set_tests_properties(metapg_cli_test metapg_export_test metapg_precision_test
+  add_test(NAME metapg_blend_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blend_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_cli_test metapg_export_test metapg_precision_test metapg_blend_test
                        PROPERTIES TIMEOUT 120)
 endif()
 if(METAPG_BUILD_TESTS)

@@ -19,6 +19,7 @@ void AddTransferCommand(CLI::App& app);
 void AddHalvingCommand(CLI::App& app);
 void AddStoreCommand(CLI::App& app);  // store copy
 void AddReportCommand(CLI::App& app);
+void AddBlendCommand(CLI::App& app);
 
 // Where `metapg report DIR` and `metapg evolve` write the report: DIR/report.html.
 std::string DefaultReportPath(const std::string& dir);

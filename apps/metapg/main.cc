@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   metapg::cli::AddTuneCommand(app);
   metapg::cli::AddTransferCommand(app);
   metapg::cli::AddHalvingCommand(app);
+  metapg::cli::AddBlendCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -77,8 +77,20 @@ int Mix(Graph& g, int loss_a, int loss_b, const BlendWeight& w) {
 Graph BlendGraphs(const Graph& a, const Graph& b, const BlendWeight& weight) {
   Validate(a);
   Validate(b);
-  GraphInputs inputs;
+  if (a.action_space() != b.action_space()) {
+    throw GraphError("a graph for " + std::string(ToString(a.action_space())) +
+                     " actions cannot be blended with one for " +
+                     std::string(ToString(b.action_space())) + " actions");
+  }
+  // the optional inputs either holds; anything else the inputs describe must agree
+  GraphInputs inputs = a.inputs(), other = b.inputs();
+  inputs.done = other.done = false;
+  if (!(inputs == other)) {
+    throw GraphError("blend: A and B are typed for different tasks (" + ToString(a.inputs()) +
+                     " / " + ToString(b.inputs()) + ")");
+  }
   inputs.done = a.inputs().done || b.inputs().done;
+  inputs.action_space = a.action_space();
   Graph out = Graph::WithInputs(inputs);
   const std::vector<int> at_a = AppendOperations(a, out);
   const std::vector<int> at_b = AppendOperations(b, out);

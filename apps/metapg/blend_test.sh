@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# metapg blend: run as `blend_test.sh path/to/metapg`. The ends of the curve are the two
+# algorithms themselves, trained as `metapg train` trains them (the same fitness to the digit),
+# a blend of an algorithm with itself is that algorithm, and bad weights are one-line errors.
+set -u
+metapg="$1"
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+tiny=(--env pendulum_v1 --seeds 0,1 --threads 1 --set train.episodes=3 --set train.min_replay=200
+      --set agent.hidden=16,16 --set eval.sweeps=false --set eval.episodes=1)
+
+"$metapg" graph save sac "$tmp/sac.json" >/dev/null || fail "graph save sac"
+"$metapg" blend sac "$tmp/sac.json" --weights 0,0.5,1 --out "$tmp/b" "${tiny[@]}" >"$tmp/log" 2>&1 ||
+  fail "blend failed: $(cat "$tmp/log")"
+[ "$(wc -l <"$tmp/b/curve.csv")" -eq 4 ] || fail "curve.csv: $(cat "$tmp/b/curve.csv")"
+for w in 0 0.5 1; do
+  [ -f "$tmp/b/blend-$w.json" ] || fail "no blend-$w.json"
+  hash=$("$metapg" graph check "$tmp/b/blend-$w.json" | sed -n 's/^hash //p')
+  # 0.5·L + 0.5·L is L exactly in float: every weight of SAC with itself is SAC
+  [ "$hash" = "1026355a98c4388d" ] || fail "blend-$w of SAC with itself has hash '$hash'"
+done
+# the curve's fitness at every weight is `metapg train`'s for SAC on the same seeds
+want=$("$metapg" train --graph sac --preset quick "${tiny[@]}" 2>&1 | sed -n 's/^fitness .*: perf \([0-9.]*\)  gen \([0-9.]*\)$/\1,\2/p')
+[ -n "$want" ] || fail "train printed no fitness"
+while IFS=, read -r w hash perf gen rest; do
+  [ "$w" = weight ] && continue
+  got=$(printf '%.4f,%.4f' "$perf" "$gen")
+  [ "$got" = "$want" ] || fail "w = $w: fitness $got, train gives $want"
+done <"$tmp/b/curve.csv"
+
+for bad in 0.3 1.5 x; do
+  err=$("$metapg" blend sac sac --weights "$bad" --out "$tmp/bad" "${tiny[@]}" 2>&1)
+  rc=$?
+  [ $rc -eq 2 ] || fail "weight $bad: exit $rc, expected 2"
+  grep -q "blend weight '$bad': expected a number in \[0, 1\] that is a multiple of 1/16" <<<"$err" ||
+    fail "weight $bad: message '$err'"
+  [ "$(wc -l <<<"$err")" -eq 1 ] || fail "weight $bad: not one line: '$err'"
+done
+[ -e "$tmp/bad" ] && fail "a refused blend left its directory"
+err=$("$metapg" blend sac "$tmp/missing.json" --out "$tmp/m" "${tiny[@]}" 2>&1)
+[ $? -eq 2 ] || fail "a missing graph file: not exit 2 ($err)"
+grep -q "missing.json" <<<"$err" || fail "a missing graph file is not named: '$err'"
+
+if [ $failures -eq 0 ]; then echo "blend_test: all checks passed"; fi
+exit $((failures > 0))
