@@ -43,6 +43,14 @@ find_package(fmt REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(PostgreSQL REQUIRED)  # libpq: the PostgreSQL experiment store
 find_package(tomlplusplus REQUIRED)
+# Python environments (metapg/env/python_env.cc) run in an embedded CPython: Debian's
+# python3-dev and pybind11-dev. Debian's interpreter, not one earlier on PATH (pyenv), so the
+# library linked is the one the package installed.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Embed)
+find_package(pybind11 CONFIG REQUIRED)
 
 if(METAPG_BUILD_TESTS)
   enable_testing()
@@ -63,6 +71,7 @@ if(METAPG_FUZZ)
   return()
 endif()
 add_subdirectory(apps/metapg)
+add_subdirectory(examples)
 if(METAPG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

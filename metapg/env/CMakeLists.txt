@@ -36,7 +36,10 @@ metapg_library(metapg_env
     batched_env.cc
     cartpole.cc
     cartpole_v1.cc
+    env_source.cc
+    env_source_name.cc
     env_spec.cc
+    external_env.cc
     joint_randomizer.cc
     mjcf_edit.cc
     mujoco_env.cc
@@ -46,11 +49,13 @@ metapg_library(metapg_env
     pendulum.cc
     perturbation.cc
     perturbation_toml.cc
+    plugin_env.cc
+    python_env.cc
     registry.cc
     tolerance.cc
     walker.cc
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cc
-  DEPS metapg_core mujoco::mujoco tomlplusplus::tomlplusplus)
+  DEPS metapg_core mujoco::mujoco tomlplusplus::tomlplusplus pybind11::embed ${CMAKE_DL_LIBS})
 
 metapg_test(metapg_env_test TIMEOUT 120
   SOURCES
@@ -69,3 +74,33 @@ metapg_test(metapg_env_test TIMEOUT 120
     tolerance_test.cc
     walker_test.cc
   DEPS metapg_env)
+
+# Plugins that fail on purpose (testdata/faulty_plugin.cc), for plugin_env_test's error paths.
+if(METAPG_BUILD_TESTS)
+  foreach(variant faulty abi_mismatch no_env_symbol)
+    add_library(metapg_test_plugin_${variant} MODULE testdata/faulty_plugin.cc)
+    target_include_directories(metapg_test_plugin_${variant} PRIVATE ${PROJECT_SOURCE_DIR})
+  endforeach()
+  target_compile_definitions(metapg_test_plugin_abi_mismatch PRIVATE FAULTY_ABI_VERSION=999)
+  target_compile_definitions(metapg_test_plugin_no_env_symbol PRIVATE FAULTY_NO_ENV_SYMBOL)
+endif()
+
+metapg_test(metapg_env_source_test TIMEOUT 120
+  SOURCES
+    env_source_name_test.cc
+    plugin_env_test.cc
+    python_env_test.cc
+  DEPS metapg_env)
+if(METAPG_BUILD_TESTS)
+  add_dependencies(metapg_env_test pendulum_plugin)
+  target_compile_definitions(metapg_env_test PRIVATE
+    METAPG_PENDULUM_PLUGIN="$<TARGET_FILE:pendulum_plugin>")
+  add_dependencies(metapg_env_source_test pendulum_plugin metapg_test_plugin_faulty
+                   metapg_test_plugin_abi_mismatch metapg_test_plugin_no_env_symbol)
+  target_compile_definitions(metapg_env_source_test PRIVATE
+    METAPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    METAPG_PENDULUM_PLUGIN="$<TARGET_FILE:pendulum_plugin>"
+    METAPG_FAULTY_PLUGIN="$<TARGET_FILE:metapg_test_plugin_faulty>"
+    METAPG_ABI_MISMATCH_PLUGIN="$<TARGET_FILE:metapg_test_plugin_abi_mismatch>"
+    METAPG_NO_ENV_SYMBOL_PLUGIN="$<TARGET_FILE:metapg_test_plugin_no_env_symbol>")
+endif()

@@ -15,15 +15,25 @@ std::string DescribeFaults(uint8_t faults) {
                 {kFaultBadQvel, "bad_qvel"},
                 {kFaultBadQacc, "bad_qacc"},
                 {kFaultSimWarning, "sim_warning"},
-                {kFaultBadActionIndex, "bad_action_index"}};
+                {kFaultBadActionIndex, "bad_action_index"},
+                {kFaultEnvError, "env_error"}};
   std::string text;
   for (const auto& entry : kNames) {
     if (!(faults & entry.bit)) continue;
     if (!text.empty()) text += '|';
     text += entry.name;
   }
+  if ((faults & kFaultEnvError) && !LastEnvError().empty()) text += " (" + LastEnvError() + ")";
   return text;
 }
+
+namespace {
+thread_local std::string last_env_error;
+}  // namespace
+
+void RecordEnvError(std::string message) { last_env_error = std::move(message); }
+
+const std::string& LastEnvError() { return last_env_error; }
 
 BatchedEnv::BatchedEnv(EnvSpec spec, std::vector<EnvInstanceConfig> instances, int episode_length)
     : spec_(std::move(spec)), episode_length_(episode_length) {

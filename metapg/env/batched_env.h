@@ -45,10 +45,20 @@ enum EnvFault : uint8_t {
   kFaultSimWarning = 1 << 5,
   // discrete task: a finite action that is not an integer index in [0, n); applied as 0.
   kFaultBadActionIndex = 1 << 6,
+  // an environment from outside metapg (plugin, Python) failed a call; its message is kept
+  // for this thread (RecordEnvError) and DescribeFaults shows it.
+  kFaultEnvError = 1 << 7,
 };
 
-// "bad_qacc|non_finite_state", or "none".
+// "bad_qacc|non_finite_state", or "none". With kFaultEnvError, the last message this thread
+// recorded follows in parentheses.
 std::string DescribeFaults(uint8_t faults);
+
+// Keeps the one-line message of an environment error (a Python exception's last traceback
+// line, a plugin's message) for this thread: an instance is stepped on the thread that reads
+// its faults, so the trainer's reason names the error without a new interface.
+void RecordEnvError(std::string message);
+const std::string& LastEnvError();
 
 struct EnvInstanceConfig {
   // seeds this instance's stream of initial states; episodes continue the stream.

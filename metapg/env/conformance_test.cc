@@ -340,5 +340,14 @@ INSTANTIATE_TEST_SUITE_P(AllEnvironments, ConformanceTest, testing::ValuesIn(Reg
                            return info.param;
                          });
 
+#ifdef METAPG_PENDULUM_PLUGIN
+// A task from outside passes the same suite: the example plugin (examples/pendulum_plugin).
+INSTANTIATE_TEST_SUITE_P(Plugins, ConformanceTest,
+                         testing::Values(std::string("plugin:") + METAPG_PENDULUM_PLUGIN),
+                         [](const testing::TestParamInfo<std::string>&) {
+                           return std::string("pendulum_plugin");
+                         });
+#endif
+
 }  // namespace
 }  // namespace metapg

@@ -1,9 +1,13 @@
 #include "metapg/env/registry.h"
 
+#include <map>
+#include <mutex>
+
 #include "metapg/core/error.h"
 #include "metapg/env/acrobot_v1.h"
 #include "metapg/env/cartpole.h"
 #include "metapg/env/cartpole_v1.h"
+#include "metapg/env/env_source.h"
 #include "metapg/env/mountaincar_v0.h"
 #include "metapg/env/pendulum.h"
 #include "metapg/env/walker.h"
@@ -27,6 +31,43 @@ std::vector<EnvRegistration> BuildRegistry() {
   return table;
 }
 
+std::unique_ptr<BatchedEnv> MakeFromSource(const EnvSpec& spec,
+                                           std::vector<EnvInstanceConfig> instances,
+                                           int episode_length);
+
+// Plugins and Python environments, loaded on first use and kept for the process's life, so
+// that a registration's address stays valid as the built-ins' do. A name that failed to load
+// is not kept: asking again gives the same error.
+class LoadedSources {
+ public:
+  const EnvSource& Find(std::string_view name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = sources_.find(name);
+    if (it == sources_.end()) {
+      std::unique_ptr<EnvSource> source = LoadEnvSource(name);
+      source->SetFactory(&MakeFromSource);
+      it = sources_.emplace(std::string(name), std::move(source)).first;
+    }
+    return *it->second;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<EnvSource>, std::less<>> sources_;
+};
+
+LoadedSources& Sources() {
+  // never destroyed: a plugin's code and the embedded interpreter outlive every static.
+  static LoadedSources* sources = new LoadedSources;
+  return *sources;
+}
+
+std::unique_ptr<BatchedEnv> MakeFromSource(const EnvSpec& spec,
+                                           std::vector<EnvInstanceConfig> instances,
+                                           int episode_length) {
+  return Sources().Find(spec.name).Make(spec, std::move(instances), episode_length);
+}
+
 }  // namespace
 
 const std::vector<EnvRegistration>& EnvRegistry() {
@@ -36,6 +77,7 @@ const std::vector<EnvRegistration>& EnvRegistry() {
 }
 
 const EnvRegistration& FindEnv(std::string_view name) {
+  if (IsSourceName(name)) return Sources().Find(name).registration();
   for (const EnvRegistration& entry : EnvRegistry()) {
     if (entry.spec.name == name) return entry;
   }

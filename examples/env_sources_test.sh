@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# The examples of docs/ENVIRONMENTS.md "Your own task" train as the built-in task they port:
+# `metapg train` on the Pendulum plugin and on the Python Pendulum gives the built-in
+# pendulum_v1's fitness, to the digit, on the same seeds; a tiny evolution runs on each end to
+# end; PYTHONPATH is honoured; a bad source is refused at start with one line, before the
+# store is made; and a worker running a Python env exits cleanly on SIGTERM.
+# Run as `env_sources_test.sh path/to/metapg path/to/pendulum_plugin.so`.
+set -u
+metapg="$1"
+plugin="$2"
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/.." && pwd)"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+settings=(--preset quick --seeds 0,1 --threads 1 --set train.episodes=3 --set train.min_replay=200
+          --set eval.episodes=2 --set env.episode_length=200 --set early_stop.enabled=false)
+
+# the fitness and each seed's scores of a result file, one line
+scores() {
+  python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(json.dumps([r['fitness'], r['seeds']], sort_keys=True))" "$1" 2>/dev/null \
+    | sed 's/"train_seconds": [0-9.e+-]*//g; s/"eval_seconds": [0-9.e+-]*//g'
+}
+
+train() {  # name env
+  "$metapg" train --env "$2" "${settings[@]}" --json "$tmp/$1.json" >"$tmp/$1.log" 2>&1 ||
+    fail "metapg train --env $2 exited $?: $(tail -3 "$tmp/$1.log")"
+}
+
+sweep=0.1,0.2,0.4,0.5,0.75,*1,1.5,2,3,5,7.5,10
+python="python:pendulum:PendulumEnv sys_path=$root/examples/python_pendulum mass=$sweep length=$sweep return_bounds=-2000,0 terminates=0"
+
+train builtin pendulum_v1
+train plugin "plugin:$plugin"
+train python "$python"
+[ -n "$(scores "$tmp/builtin.json")" ] || fail "no scores from the built-in run"
+[ "$(scores "$tmp/builtin.json")" = "$(scores "$tmp/plugin.json")" ] ||
+  fail "the plugin's fitness differs from pendulum_v1's: $(scores "$tmp/plugin.json") vs $(scores "$tmp/builtin.json")"
+[ "$(scores "$tmp/builtin.json")" = "$(scores "$tmp/python.json")" ] ||
+  fail "the Python env's fitness differs from pendulum_v1's: $(scores "$tmp/python.json") vs $(scores "$tmp/builtin.json")"
+
+# PYTHONPATH finds the module as it would for python3
+returns() { grep '^episode' "$1"; }
+"$metapg" env rollout pendulum_v1 --policy random --episodes 2 >"$tmp/rollout_builtin.log" 2>&1
+PYTHONPATH="$root/examples/python_pendulum" "$metapg" env rollout "python:pendulum:PendulumEnv" \
+  --policy random --episodes 2 >"$tmp/rollout_python.log" 2>&1 || fail "rollout through PYTHONPATH exited $?: $(tail -2 "$tmp/rollout_python.log")"
+[ -n "$(returns "$tmp/rollout_builtin.log")" ] && [ "$(returns "$tmp/rollout_builtin.log")" = "$(returns "$tmp/rollout_python.log")" ] ||
+  fail "rollout through PYTHONPATH: $(returns "$tmp/rollout_python.log") vs $(returns "$tmp/rollout_builtin.log")"
+
+# a tiny evolution on each, through the coordinator and two workers
+for kind in plugin python; do
+  if [ $kind = plugin ]; then name="plugin:$plugin"; else name="$python"; fi
+  sed "s|^env = .*|env = \"$name\"|" "$root/apps/metapg/testdata/tiny_evolution.toml" >"$tmp/tiny_$kind.toml"
+  "$metapg" evolve "$tmp/tiny_$kind.toml" --out "$tmp/evolve_$kind" >"$tmp/evolve_$kind.log" 2>&1 ||
+    fail "evolve on the $kind env exited $?: $(tail -3 "$tmp/evolve_$kind.log")"
+  grep -q "failed 0" "$tmp/evolve_$kind.log" || fail "evolve on the $kind env had failed evaluations"
+  [ -f "$tmp/evolve_$kind/pareto.json" ] || fail "evolve on the $kind env wrote no pareto.json"
+done
+cp "$tmp/tiny_plugin.toml" "$tmp/tiny.toml"
+
+# a bad plugin is refused at start with one line, before any store is made
+out=$("$metapg" evolve <(sed "s|^env = .*|env = \"plugin:$tmp/missing.so\"|" "$tmp/tiny.toml") --out "$tmp/bad" 2>&1)
+rc=$?
+[ "$rc" -ne 0 ] || fail "evolve on a missing plugin exited 0"
+echo "$out" | grep -q "missing.so' does not exist" || fail "missing plugin message: $out"
+[ ! -e "$tmp/bad" ] || fail "evolve on a missing plugin created its --out folder"
+out=$("$metapg" evolve <(sed "s|^env = .*|env = \"python:no_such_module:make\"|" "$tmp/tiny.toml") --out "$tmp/bad" 2>&1)
+rc=$?
+[ "$rc" -ne 0 ] || fail "evolve on a missing module exited 0"
+[ "$(echo "$out" | wc -l)" -eq 1 ] && echo "$out" | grep -q "cannot import module 'no_such_module'" ||
+  fail "missing module message: $out"
+[ ! -e "$tmp/bad" ] || fail "evolve on a missing module created its --out folder"
+
+# SIGTERM: a worker of its own (as a cluster runs one) holding a job on the Python env gives
+# the job back and exits 0, with the interpreter loaded; the coordinator is ours to stop.
+sed -e "s|^env = .*|env = \"$python\"|" -e 's|^"train.episodes" = .*|"train.episodes" = 400|' \
+  -e 's|^count = .*|count = 0|' "$root/apps/metapg/testdata/tiny_evolution.toml" >"$tmp/slow.toml"
+"$metapg" evolve "$tmp/slow.toml" --out "$tmp/slow" --workers 0 >"$tmp/slow.log" 2>&1 &
+coordinator=$!
+held() {
+  python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(\"select count(*) from jobs where state='running' and lease_owner='w1'\").fetchone()[0])" "$tmp/slow/experiment.db" 2>/dev/null
+}
+for _ in $(seq 1 300); do [ -f "$tmp/slow/experiment.db" ] && break; sleep 0.1; done
+"$metapg" worker --store "$tmp/slow/experiment.db" --name w1 >"$tmp/w1.log" 2>&1 &
+worker=$!
+holds=0
+for _ in $(seq 1 600); do [ "$(held)" = 1 ] && { holds=1; break; }; sleep 0.1; done
+[ $holds = 1 ] || fail "the worker never held a job: $(tail -3 "$tmp/w1.log")"
+kill -TERM "$worker"
+gone=0
+for _ in $(seq 1 300); do kill -0 "$worker" 2>/dev/null || { gone=1; break; }; sleep 0.1; done
+if [ $gone = 1 ]; then
+  wait "$worker"; rc=$?
+  [ $rc -eq 0 ] || fail "the worker exited $rc on SIGTERM: $(tail -3 "$tmp/w1.log")"
+  grep -q "stopped by a signal, gave job [0-9]* back" "$tmp/w1.log" || fail "the worker gave no job back: $(cat "$tmp/w1.log")"
+  echo "SIGTERM: $(tail -1 "$tmp/w1.log")"
+else
+  fail "the worker with a Python env did not exit within 30 s of SIGTERM"
+  kill -9 "$worker" 2>/dev/null
+fi
+kill -9 "$coordinator" 2>/dev/null
+wait "$coordinator" 2>/dev/null
+
+[ "$failures" -eq 0 ] && echo "env_sources_test: all passed"
+exit "$failures"

@@ -1,0 +1,173 @@
+// The plugin path (plugin_abi.h, plugin_env.cc) is exact: examples/pendulum_plugin gives the
+// built-in pendulum_v1's episodes bit for bit. And its failures are one-line errors.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "metapg/core/error.h"
+#include "metapg/core/rng.h"
+#include "metapg/env/registry.h"
+
+namespace metapg {
+namespace {
+
+const std::string kPendulum = std::string("plugin:") + METAPG_PENDULUM_PLUGIN;
+const std::string kFaulty = std::string("plugin:") + METAPG_FAULTY_PLUGIN;
+
+struct Trajectory {
+  std::vector<float> obs, rewards;
+  std::vector<uint8_t> faults, truncated, terminated;
+};
+
+// Random actions (some outside [-1, 1] and some NaN, to cover the sanitizing) over `episodes`
+// episodes of every instance; the batch is reset after each truncation.
+Trajectory Roll(const std::string& name, std::vector<EnvInstanceConfig> instances, int episodes,
+                uint64_t action_seed) {
+  auto env = MakeBatchedEnv(name, std::move(instances));
+  const int n = env->num_instances();
+  std::vector<float> obs(n * env->obs_dim()), actions(n), rewards(n);
+  std::vector<uint8_t> faults(n), truncated(n), terminated(n);
+  Rng rng(action_seed);
+  Trajectory t;
+  for (int e = 0; e < episodes; ++e) {
+    env->ResetAll(obs.data());
+    t.obs.insert(t.obs.end(), obs.begin(), obs.end());
+    for (int s = 0; s < env->episode_length(); ++s) {
+      for (float& a : actions) {
+        a = rng.Bernoulli(0.01) ? NAN : static_cast<float>(rng.Uniform(-1.5, 1.5));
+      }
+      env->Step(actions.data(),
+                {obs.data(), rewards.data(), faults.data(), truncated.data(), terminated.data()});
+      t.obs.insert(t.obs.end(), obs.begin(), obs.end());
+      t.rewards.insert(t.rewards.end(), rewards.begin(), rewards.end());
+      t.faults.insert(t.faults.end(), faults.begin(), faults.end());
+      t.truncated.insert(t.truncated.end(), truncated.begin(), truncated.end());
+      t.terminated.insert(t.terminated.end(), terminated.begin(), terminated.end());
+    }
+  }
+  return t;
+}
+
+TEST(PluginEnvTest, PendulumPluginEqualsBuiltinBitForBit) {
+  std::vector<EnvInstanceConfig> instances = {Seeded(1), Seeded(2, {{"mass", 2.0}}),
+                                              Seeded(DeriveSeed({7, 8}), {{"length", 0.4}})};
+  const Trajectory builtin = Roll("pendulum_v1", instances, 3, 11);
+  const Trajectory plugin = Roll(kPendulum, instances, 3, 11);
+  ASSERT_EQ(builtin.obs.size(), plugin.obs.size());
+  for (size_t i = 0; i < builtin.obs.size(); ++i) {
+    ASSERT_EQ(builtin.obs[i], plugin.obs[i]) << "obs " << i;
+  }
+  EXPECT_EQ(builtin.rewards, plugin.rewards);
+  EXPECT_EQ(builtin.faults, plugin.faults);
+  EXPECT_EQ(builtin.truncated, plugin.truncated);
+  EXPECT_EQ(builtin.terminated, plugin.terminated);
+  // the NaN actions were reported as the built-in reports them.
+  EXPECT_NE(std::count(plugin.faults.begin(), plugin.faults.end(), kFaultNonFiniteAction), 0);
+}
+
+TEST(PluginEnvTest, SpecAndFamilyComeFromThePlugin) {
+  const EnvRegistration& plugin = FindEnv(kPendulum);
+  const EnvRegistration& builtin = FindEnv("pendulum_v1");
+  EXPECT_EQ(plugin.spec.name, kPendulum);
+  EXPECT_EQ(plugin.spec.obs_dim, 3);
+  EXPECT_EQ(plugin.spec.episode_length, 200);
+  EXPECT_EQ(plugin.spec.return_bounds.min, builtin.spec.return_bounds.min);
+  EXPECT_EQ(plugin.spec.return_bounds.max, builtin.spec.return_bounds.max);
+  EXPECT_EQ(plugin.family.train, builtin.family.train);
+  ASSERT_EQ(plugin.family.sweeps.size(), builtin.family.sweeps.size());
+  for (size_t i = 0; i < plugin.family.sweeps.size(); ++i) {
+    EXPECT_EQ(plugin.family.sweeps[i].param, builtin.family.sweeps[i].param);
+    EXPECT_EQ(plugin.family.sweeps[i].values, builtin.family.sweeps[i].values);
+  }
+  // the same library, asked for twice, is loaded once.
+  EXPECT_EQ(&FindEnv(kPendulum), &plugin);
+  EXPECT_EQ(FindEnv(kPendulum + ":pendulum").spec.episode_length, 2000);
+}
+
+TEST(PluginEnvTest, KeywordsSetTrainingValuesSweepsAndBounds) {
+  const EnvRegistration& e = FindEnv(kPendulum + " mass=2 length=0.5,*1,2 return_bounds=-1000,0");
+  EXPECT_EQ(e.family.train.at("mass"), 2.0);
+  EXPECT_EQ(FindParam(e.spec, "mass")->default_value, 2.0);
+  EXPECT_EQ(e.family.train.at("length"), 1.0);
+  ASSERT_EQ(e.family.sweeps.size(), 1u);
+  EXPECT_EQ(e.family.sweeps[0].param, "length");
+  EXPECT_EQ(e.family.sweeps[0].values, (std::vector<double>{0.5, 1, 2}));
+  EXPECT_EQ(e.spec.return_bounds.min, -1000.0);
+}
+
+void ExpectError(const std::string& name, const std::vector<std::string>& parts) {
+  try {
+    FindEnv(name);
+    ADD_FAILURE() << name << " loaded";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    for (const std::string& part : parts) {
+      EXPECT_NE(message.find(part), std::string::npos) << message << " lacks: " << part;
+    }
+  }
+}
+
+TEST(PluginEnvTest, LoadErrorsAreOneLine) {
+  ExpectError("plugin:/nonexistent/p.so", {"/nonexistent/p.so", "does not exist"});
+  const std::string text = std::filesystem::temp_directory_path() /
+                           ("metapg_not_a_plugin_" + std::to_string(getpid()) + ".so");
+  // longer than an ELF header, so that dlopen reads it and names what is wrong
+  std::ofstream(text) << std::string(256, 'x') << "\n";
+  ExpectError("plugin:" + text, {"cannot load", "metapg_not_a_plugin_", "invalid ELF header"});
+  std::filesystem::remove(text);
+  ExpectError(std::string("plugin:") + METAPG_NO_ENV_SYMBOL_PLUGIN,
+              {"does not export metapg_plugin_find"});
+  ExpectError(std::string("plugin:") + METAPG_ABI_MISMATCH_PLUGIN,
+              {"ABI version 999", "reads version 1", "rebuild"});
+  ExpectError(kFaulty, {"has no environment by default"});
+  ExpectError(kFaulty + ":nope", {"no environment named 'nope'"});
+  ExpectError(kPendulum + " gravity=9", {"'gravity' is not a parameter", "mass, length"});
+  ExpectError(kPendulum + " mass=0", {"mass"});
+  ExpectError(kFaulty + ":create_fails mass=10", {"create", "mass too large: 10"});
+}
+
+TEST(PluginEnvTest, AFailingStepFaultsThatInstanceWithItsMessage) {
+  auto env = MakeBatchedEnv(kFaulty + ":step_fails", {Seeded(0), Seeded(1)});
+  std::vector<float> obs(2), actions = {0.5f, 0.5f}, rewards(2);
+  std::vector<uint8_t> faults(2), truncated(2), terminated(2);
+  env->ResetAll(obs.data());
+  const StepOutput out{obs.data(), rewards.data(), faults.data(), truncated.data(),
+                       terminated.data()};
+  env->Step(actions.data(), out);
+  env->Step(actions.data(), out);
+  EXPECT_EQ(faults[0], kFaultNone);
+  env->Step(actions.data(), out);
+  EXPECT_EQ(faults[0], kFaultEnvError);
+  EXPECT_EQ(faults[1], kFaultEnvError);
+  const std::string described = DescribeFaults(faults[0]);
+  EXPECT_NE(described.find("env_error (plugin:"), std::string::npos) << described;
+  EXPECT_NE(described.find("step: ValueError: the rope broke)"), std::string::npos) << described;
+  // the instance stays failed for the rest of its episode; a reset starts it again.
+  env->Step(actions.data(), out);
+  EXPECT_EQ(faults[0], kFaultEnvError);
+  env->Reset(0, obs.data());
+  env->Step(actions.data(), out);
+  EXPECT_EQ(faults[0], kFaultNone);
+}
+
+TEST(PluginEnvTest, ANonFiniteObservationIsAFault) {
+  auto env = MakeBatchedEnv(kFaulty + ":nan_obs", {Seeded(0)});
+  float obs = 0, action = 0, reward = 0;
+  uint8_t fault = 0, truncated = 0, terminated = 0;
+  env->ResetAll(&obs);
+  env->Step(&action, {&obs, &reward, &fault, &truncated, &terminated});
+  EXPECT_EQ(fault, kFaultNone);
+  env->Step(&action, {&obs, &reward, &fault, &truncated, &terminated});
+  EXPECT_EQ(fault, kFaultNonFiniteState);
+}
+
+}  // namespace
+}  // namespace metapg
