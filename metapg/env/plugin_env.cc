@@ -51,7 +51,8 @@ class PluginEnv final : public ExternalEnv {
  protected:
   bool ResetInstance(int instance, uint64_t seed, bool has_seed, float* obs,
                      std::string& error) override {
-    char buffer[kErrorSize] = "";
+    char buffer[kErrorSize];
+    buffer[0] = '\0';  // only the first byte: a step must not clear 512 bytes
     if (api_->reset(handles_[instance], seed, has_seed ? 1 : 0, obs, buffer, kErrorSize) == 0) {
       return true;
     }
@@ -61,7 +62,8 @@ class PluginEnv final : public ExternalEnv {
 
   bool StepInstance(int instance, const float* action, float* obs, double& reward, bool& terminated,
                     std::string& error) override {
-    char buffer[kErrorSize] = "";
+    char buffer[kErrorSize];
+    buffer[0] = '\0';  // only the first byte: a step must not clear 512 bytes
     int done = 0;
     if (api_->step(handles_[instance], action, obs, &reward, &done, buffer, kErrorSize) == 0) {
       terminated = done != 0;

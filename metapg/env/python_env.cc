@@ -25,6 +25,8 @@ void StartPython() {
     if (Py_IsInitialized()) return;
     // no signal handlers: SIGINT and SIGTERM stay metapg's (a worker gives its job back).
     py::initialize_interpreter(/*init_signal_handlers=*/false);
+    // no __pycache__ beside the user's module: workers of a cluster share its folder.
+    py::module_::import("sys").attr("dont_write_bytecode") = true;
     // hand the GIL back; every use below takes it with gil_scoped_acquire.
     PyEval_SaveThread();
   });
