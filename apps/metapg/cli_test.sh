@@ -79,8 +79,9 @@ a=$(grep '^episode' <<<"$a"); b=$(grep '^episode' <<<"$b"); c=$(grep '^episode' 
 [ "$a" = "$b" ] || fail "rollout cartpole_v1 random: seed 3 gave two results"
 [ "$a" != "$c" ] || fail "rollout cartpole_v1 random: seeds 3 and 4 gave the same episodes"
 
-# training a discrete task is refused at start, by train and by an experiment config.
-refusal="env 'cartpole_v1' has discrete actions; training them needs the categorical policy, not built yet"
+# a graph for continuous actions (sac, the default) is refused on a discrete task at start, by
+# train and by an experiment config; a discrete warm start trains there.
+refusal="the graph is typed for continuous actions; the task cartpole_v1 has discrete actions"
 err=$("$metapg" train --env cartpole_v1 --preset quick 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "train cartpole_v1: exit $rc, expected 2"
 grep -qF "$refusal" <<<"$err" || fail "train cartpole_v1: message '$err'"
@@ -89,6 +90,11 @@ err=$("$metapg" evolve "$tmp/discrete.toml" --out "$tmp/discrete_run" 2>&1); rc=
 [ $rc -eq 2 ] || fail "evolve cartpole_v1: exit $rc, expected 2"
 grep -qF "$refusal" <<<"$err" || fail "evolve cartpole_v1: message '$err'"
 [ ! -e "$tmp/discrete_run" ] || fail "evolve cartpole_v1: wrote $tmp/discrete_run before refusing"
+out=$("$metapg" train --graph dqn --env cartpole_v1 --preset quick --seeds 0 --set train.episodes=3 \
+  --set train.acting=epsilon_greedy --set eval.sweeps=false 2>&1) || fail "train dqn cartpole_v1 exited $?: $out"
+grep -qF "status ok" <<<"$out" || fail "train dqn cartpole_v1: $out"
+"$metapg" graph show sac_discrete | grep -qF "L_π = E[sum_last(π(·|s_t)·(log π(·|s_t) − min(Q1(s_t, ·), Q2(s_t, ·))))]" ||
+  fail "show sac_discrete: not the exact expectation"
 
 # done_t (issue 23): sac_done shows d_t and hashes apart from sac; a graph file using done_t is
 # refused on a task that never terminates, naming the file and the node.

@@ -28,9 +28,9 @@ struct GraphArgs {
   bool dead_nodes = false;
 };
 
-// A warm-start name ("sac", "sac_done") or the path of a graph file.
+// A warm-start name (IsWarmStartName) or the path of a graph file.
 Graph LoadGraphArg(const GraphArgs& args) {
-  if (args.source == "sac" || args.source == "sac_done") {
+  if (IsWarmStartName(args.source)) {
     return WarmStart(args.source, args.max_size, args.seed);
   }
   return LoadGraphFile(args.source);
@@ -40,7 +40,8 @@ void AddSourceOptions(CLI::App* command, GraphArgs& args) {
   command
       ->add_option("graph", args.source,
                    "a graph file, or a warm start: 'sac', or 'sac_done' for a task that can "
-                   "terminate")
+                   "terminate; for discrete actions 'sac_discrete', 'dqn', 'dqn_clipped', "
+                   "'dqn_reg'")
       ->required();
   command->add_option("--max-size", args.max_size, "pad the warm start to this many nodes")
       ->check(CLI::PositiveNumber);

@@ -140,7 +140,7 @@ void Run(const TrainArgs& args) {
   if (const std::string reason = NeverLearnsReason(options); !reason.empty()) {
     std::fprintf(stderr, "warning: %s\n", reason.c_str());
   }
-  const bool warm_start = args.graph == "sac" || args.graph == "sac_done";
+  const bool warm_start = IsWarmStartName(args.graph);
   const Graph graph = warm_start ? WarmStart(args.graph) : LoadGraphFile(args.graph);
   Validate(graph);
   CheckInputsOffered(graph, TaskGraphInputs(args.env), args.graph, args.env);

@@ -303,6 +303,12 @@ class Exporter {
 
 std::string ExportPytorch(const Graph& graph, const PytorchExportOptions& options) {
   Validate(graph);  // a GraphError names the node before the canonical form is taken
+  if (graph.action_space() == ActionSpace::kDiscrete) {
+    // the module's interface (policy logits, per-action critics) is issue 23's part 6
+    throw InputError(options.source +
+                     ": exporting a graph for discrete actions is not supported "
+                     "yet; metapg graph export writes graphs for continuous actions");
+  }
   return Exporter(graph).Module(options);
 }
 

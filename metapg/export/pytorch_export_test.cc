@@ -256,7 +256,11 @@ TEST(PytorchExportTest, SacFrontAndMutatedGraphsMatchTheInterpreter) {
   }
   const std::vector<Case> mutated = MutatedCases(covered, 40);
   cases.insert(cases.end(), mutated.begin(), mutated.end());
+  // every op a continuous graph can hold (graphs for discrete actions are refused: below)
   for (const OpInfo& info : AllOps()) {
+    const bool continuous = info.role != OpRole::kOperation ||
+                            std::count(OperationOps().begin(), OperationOps().end(), info.op);
+    if (!continuous) continue;
     EXPECT_TRUE(covered.count(info.op)) << "no exported graph exercises " << info.name;
   }
 
@@ -345,6 +349,17 @@ TEST(PytorchExportTest, InvalidGraphIsAGraphError) {
   Graph graph = WarmStart("sac", kDefaultMaxGraphSize, 1);
   graph.mutable_nodes()[kNumInputs].inputs = {static_cast<int>(Op::kQ1), 5};  // not a policy
   EXPECT_THROW(ExportPytorch(graph), GraphError);
+}
+
+TEST(PytorchExportTest, AGraphForDiscreteActionsIsRefusedWithOneLine) {
+  try {
+    ExportPytorch(WarmStart("dqn"), {.source = "dqn"});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "dqn: exporting a graph for discrete actions is not supported yet; metapg graph "
+                 "export writes graphs for continuous actions");
+  }
 }
 
 }  // namespace

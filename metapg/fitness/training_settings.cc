@@ -232,6 +232,39 @@ std::vector<Setting> BuildSettings() {
       "kappa", "κ of the stability adjustment mean − κ·std (Eq. 3: 1)",
       [](auto& o, auto v) { o.kappa = ParseDouble("kappa", v, 0, 100); },
       [](auto& o) { return Num(o.kappa); });
+  // discrete actions (issue 23); appended so that the settings above keep their order
+  add(
+      "train.acting",
+      "how the agent acts while training: policy (samples π, as SAC) or epsilon_greedy "
+      "(discrete tasks: ε-greedy on Q1 and greedy on Q1 in evaluation, as DQN; Co-Reyes et al. "
+      "2021)",
+      [](auto& o, auto v) {
+        if (v != "policy" && v != "epsilon_greedy")
+          Bad("train.acting", v, "policy or epsilon_greedy");
+        o.train.epsilon_greedy.enabled = v == "epsilon_greedy";
+      },
+      [](auto& o) {
+        return std::string(o.train.epsilon_greedy.enabled ? "epsilon_greedy" : "policy");
+      });
+  add(
+      "train.epsilon_start", "ε at the first step of ε-greedy acting (Co-Reyes et al.: 1)",
+      [](auto& o, auto v) {
+        o.train.epsilon_greedy.start = ParseDouble("train.epsilon_start", v, 0, 1);
+      },
+      [](auto& o) { return Num(o.train.epsilon_greedy.start); });
+  add(
+      "train.epsilon_end", "ε after the decay, linear in steps (Co-Reyes et al.: 0.05)",
+      [](auto& o, auto v) {
+        o.train.epsilon_greedy.end = ParseDouble("train.epsilon_end", v, 0, 1);
+      },
+      [](auto& o) { return Num(o.train.epsilon_greedy.end); });
+  add(
+      "train.epsilon_steps",
+      "environment steps over which ε decays (Co-Reyes et al., classic control: 1000)",
+      [](auto& o, auto v) {
+        o.train.epsilon_greedy.decay_steps = ParseInt("train.epsilon_steps", v, 0);
+      },
+      [](auto& o) { return std::to_string(o.train.epsilon_greedy.decay_steps); });
   return s;
 }
 
@@ -248,6 +281,34 @@ const Setting& Find(std::string_view key) {
   for (const Setting& s : Settings())
     known += (known.empty() ? "" : ", ") + std::string(s.info.key);
   throw InputError("unknown setting '" + std::string(key) + "'; known: " + known);
+}
+
+// Discrete tasks (issue 23; Gymnasium's classic control). Their episodes end early while the
+// policy is poor, so the budgets are in episodes long enough to reach the replay's warm-up.
+// Paper preset: discrete SAC's Table 2 (Christodoulou 2019: batch 64, Adam 3e-4) and Co-Reyes'
+// classic-control min replay of 1000 (FACTS §10.B-C), 256×256 as the paper's networks,
+// training episodes of CleanRL's 500k-step budget (about 1000 CartPole-v1 episodes at its
+// 500-step limit; fewer steps on tasks that terminate sooner once solved).
+CandidateOptions DiscretePresetOptions(std::string_view preset, const std::string& env) {
+  CandidateOptions o;
+  o.train.env = env;
+  o.train.learner.batch = 64;
+  o.train.min_replay_size = 1000;
+  if (preset == "paper") {
+    o.train.training_episodes = 1000;
+    o.train.learner.precision = Precision::kBf16;
+    return o;
+  }
+  if (preset != "quick") {
+    throw InputError("unknown preset '" + std::string(preset) + "'; known: paper, quick");
+  }
+  // a 2-core laptop in minutes: 64×64 networks, 3 seeds, 100 episodes
+  o.train.learner.agent.hidden = {64, 64};
+  o.train.min_replay_size = 500;
+  o.train.training_episodes = 100;
+  o.train.evaluation.episodes = 5;
+  o.seeds = {0, 1, 2};
+  return o;
 }
 
 // Training episodes of Table 2.
@@ -290,13 +351,8 @@ std::string GetSetting(const CandidateOptions& options, std::string_view key) {
 
 CandidateOptions PresetOptions(std::string_view preset, const std::string& env) {
   // unknown names fail here, naming the known ones.
-  if (FindEnv(env).spec.action_space == ActionSpace::kDiscrete) {
-    // the one place that refuses training a discrete task (train, evolve, tune and transfer
-    // all start from a preset) until the categorical policy exists.
-    throw InputError("env '" + env +
-                     "' has discrete actions; training them needs the categorical policy, "
-                     "not built yet");
-  }
+  const bool discrete = FindEnv(env).spec.action_space == ActionSpace::kDiscrete;
+  if (discrete) return DiscretePresetOptions(preset, env);
   CandidateOptions o;
   o.train.env = env;
   o.train.training_episodes = PaperEpisodes(env);

@@ -82,21 +82,36 @@ TEST(TrainingSettingsTest, SeedsAreWholeUint64Values) {
   EXPECT_EQ(GetSetting(o, "seeds"), "10934908877902151133,0,18446744073709551615");
 }
 
-TEST(TrainingSettingsTest, DiscreteTasksAreRefusedUntilTheCategoricalPolicyExists) {
+TEST(TrainingSettingsTest, DiscreteTasksHaveTheirOwnPresets) {
   for (const char* env : {"cartpole_v1", "acrobot_v1", "mountaincar_v0"}) {
-    for (const char* preset : {"paper", "quick"}) {
-      try {
-        PresetOptions(preset, env);
-        ADD_FAILURE() << env << " " << preset << " was accepted";
-      } catch (const InputError& e) {
-        EXPECT_EQ(std::string(e.what()),
-                  "env '" + std::string(env) +
-                      "' has discrete actions; training them needs the categorical policy, "
-                      "not built yet");
-      }
-    }
+    const CandidateOptions paper = PresetOptions("paper", env);
+    EXPECT_EQ(paper.train.learner.batch, 64) << env;  // Christodoulou 2019, Table 2
+    EXPECT_EQ(paper.train.min_replay_size, 1000) << env;
+    EXPECT_EQ(paper.train.learner.agent.hidden, (std::vector<int>{256, 256})) << env;
+    const CandidateOptions quick = PresetOptions("quick", env);
+    EXPECT_EQ(quick.train.learner.agent.hidden, (std::vector<int>{64, 64})) << env;
+    EXPECT_EQ(quick.seeds.size(), 3u) << env;
+    EXPECT_FALSE(quick.train.epsilon_greedy.enabled) << env << ": SAC's acting by default";
+    EXPECT_THROW(PresetOptions("huge", env), InputError);
   }
   EXPECT_NO_THROW(PresetOptions("quick", "pendulum_v1"));
+}
+
+TEST(TrainingSettingsTest, EpsilonGreedyActingIsASetting) {
+  CandidateOptions o = PresetOptions("quick", "cartpole_v1");
+  ApplySettings(
+      o, {"train.acting=epsilon_greedy", "train.epsilon_end=0.02", "train.epsilon_steps=5000"});
+  EXPECT_TRUE(o.train.epsilon_greedy.enabled);
+  EXPECT_EQ(o.train.epsilon_greedy.end, 0.02);
+  EXPECT_EQ(o.train.epsilon_greedy.decay_steps, 5000);
+  EXPECT_EQ(GetSetting(o, "train.acting"), "epsilon_greedy");
+  try {
+    ApplySetting(o, "train.acting", "greedy");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "setting 'train.acting': got 'greedy', expected policy or epsilon_greedy");
+  }
 }
 
 TEST(TrainingSettingsTest, PresetsFollowThePaperAndScaleItDown) {

@@ -94,7 +94,7 @@ Graph Canonicalize(const Graph& input) {
     for (int& from : node.inputs) from = new_index[from];
     nodes.push_back(std::move(node));
   }
-  return Graph::FromNodes(std::move(nodes));
+  return Graph::FromNodes(std::move(nodes), graph.action_space());
 }
 
 }  // namespace metapg

@@ -7,6 +7,7 @@ namespace metapg {
 Graph Graph::WithInputs(const GraphInputs& inputs) {
   Graph graph;
   for (Op op : InputOps(inputs)) graph.nodes_.push_back({op, {}});
+  graph.action_space_ = inputs.action_space;
   return graph;
 }
 
@@ -18,6 +19,7 @@ int Graph::num_inputs() const {
 
 GraphInputs Graph::inputs() const {
   GraphInputs inputs;
+  inputs.action_space = action_space_;
   for (int i = kNumInputs; i < num_inputs(); ++i) {
     if (nodes_[i].op == Op::kDone) inputs.done = true;
   }
@@ -42,9 +44,10 @@ void Graph::AddOutputs(int policy_loss_source, int critic_loss_source) {
   nodes_.push_back({Op::kCriticLoss, {critic_loss_source}});
 }
 
-Graph Graph::FromNodes(std::vector<Node> nodes) {
+Graph Graph::FromNodes(std::vector<Node> nodes, ActionSpace action_space) {
   Graph graph;
   graph.nodes_ = std::move(nodes);
+  graph.action_space_ = action_space;
   return graph;
 }
 
@@ -113,6 +116,10 @@ std::vector<ValueType> Validate(const Graph& graph) {
       }
       operand_types.push_back(types[from]);
     }
+    if (info.role == OpRole::kInput) {
+      types[i] = InputType(node.op, graph.action_space());
+      continue;
+    }
     TypeCheck check = CheckTypes(node.op, operand_types);
     if (!check.type) throw GraphError(label + ": " + check.error);
     types[i] = *check.type;
@@ -144,7 +151,7 @@ Graph Prune(const Graph& graph) {
     new_index[i] = static_cast<int>(nodes.size());
     nodes.push_back(std::move(node));
   }
-  return Graph::FromNodes(std::move(nodes));
+  return Graph::FromNodes(std::move(nodes), graph.action_space());
 }
 
 }  // namespace metapg

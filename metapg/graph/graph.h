@@ -30,8 +30,8 @@ class GraphError : public InputError {
 
 class Graph {
  public:
-  // A graph holding only the inputs (the ten, then the optional ones `inputs` offers); add
-  // operations, then outputs.
+  // A graph holding only the inputs (the ten, then the optional ones `inputs` offers), typed
+  // for inputs.action_space; add operations, then outputs.
   static Graph WithInputs(const GraphInputs& inputs = {});
 
   // Appends an operation node and returns its index. Does not validate.
@@ -45,8 +45,10 @@ class Graph {
   int size() const { return static_cast<int>(nodes_.size()); }
   // The number of input nodes at the start: 10, plus the optional inputs the graph holds.
   int num_inputs() const;
-  // The optional inputs the graph holds.
+  // The optional inputs the graph holds, and its action space.
   GraphInputs inputs() const;
+  // The space the graph is typed for: it types the networks and a_t (InputType in op.h).
+  ActionSpace action_space() const { return action_space_; }
   // The index of input node `op`, or -1 when the graph does not hold it.
   int input_index(Op op) const;
   int policy_loss_index() const { return size() - 2; }
@@ -54,17 +56,20 @@ class Graph {
   bool operator==(const Graph&) const = default;
 
   // Builds a graph from raw nodes (e.g. a file); call Validate to check it.
-  static Graph FromNodes(std::vector<Node> nodes);
+  static Graph FromNodes(std::vector<Node> nodes,
+                         ActionSpace action_space = ActionSpace::kContinuous);
 
  private:
   std::vector<Node> nodes_;
+  ActionSpace action_space_ = ActionSpace::kContinuous;
 };
 
 // "node 12 (sub)": how errors and printers refer to a node.
 std::string NodeLabel(const Graph& graph, int index);
 
 // Checks the layout (the ten inputs first in order, then optional inputs in their order, each
-// at most once, outputs last, edges to earlier nodes only, arity) and every op's type rule. Returns
+// at most once, outputs last, edges to earlier nodes only, arity) and every op's type rule, with
+// the inputs typed for graph.action_space(). Returns
 // the type of every node; throws GraphError on the first violation.
 std::vector<ValueType> Validate(const Graph& graph);
 

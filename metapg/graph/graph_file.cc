@@ -13,7 +13,10 @@ std::string GraphToJson(const Graph& graph) {
   // one node per line keeps files readable and diffs small.
   std::ostringstream out;
   out << "{\n  \"format\": \"" << kGraphFormatName << "\",\n  \"version\": " << kGraphFormatVersion
-      << ",\n  \"nodes\": [\n";
+      << ",\n";
+  // written only for discrete graphs, so continuous files stay as they always were
+  if (graph.action_space() == ActionSpace::kDiscrete) out << "  \"action_space\": \"discrete\",\n";
+  out << "  \"nodes\": [\n";
   for (int i = 0; i < graph.size(); ++i) {
     const Node& node = graph.node(i);
     json entry = {{"id", i}, {"op", std::string(Info(node.op).name)}};
@@ -45,6 +48,16 @@ Graph GraphFromJson(std::string_view text, std::string_view source) {
   if (doc["version"] != kGraphFormatVersion) {
     throw fail("field 'version': this metapg reads version " + std::to_string(kGraphFormatVersion) +
                ", the file has version " + doc["version"].dump());
+  }
+  ActionSpace space = ActionSpace::kContinuous;
+  if (doc.contains("action_space")) {
+    const json& value = doc["action_space"];
+    if (value == "discrete") {
+      space = ActionSpace::kDiscrete;
+    } else if (value != "continuous") {
+      throw fail("field 'action_space': expected \"continuous\" or \"discrete\", got " +
+                 value.dump());
+    }
   }
   if (!doc.contains("nodes") || !doc["nodes"].is_array()) {
     throw fail("field 'nodes': expected an array of nodes");
@@ -81,7 +94,7 @@ Graph GraphFromJson(std::string_view text, std::string_view source) {
     }
     nodes.push_back(std::move(node));
   }
-  Graph graph = Graph::FromNodes(std::move(nodes));
+  Graph graph = Graph::FromNodes(std::move(nodes), space);
   try {
     Validate(graph);
   } catch (const GraphError& e) {

@@ -16,6 +16,9 @@ namespace metapg {
 struct GraphInputs {
   // done_t: 1 where s_t+1 is terminal. Offered by tasks whose episodes can terminate.
   bool done = false;
+  // The space of the task's actions, which types the networks and a_t (op.h, InputType). A
+  // graph is typed for one space; continuous, the default, is the paper's.
+  ActionSpace action_space = ActionSpace::kContinuous;
   bool operator==(const GraphInputs&) const = default;
 };
 
@@ -28,7 +31,8 @@ bool Offers(const GraphInputs& inputs, Op op);
 // Every input op, in node order: the ten, then the optional ones `inputs` offers.
 std::vector<Op> InputOps(const GraphInputs& inputs);
 
-// "the paper's ten inputs" or "the paper's ten inputs and done_t".
+// "the paper's ten inputs" or "the paper's ten inputs and done_t" (the optional inputs only;
+// the action space is named by the callers that compare it).
 std::string ToString(const GraphInputs& inputs);
 
 }  // namespace metapg

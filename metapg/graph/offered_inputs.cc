@@ -6,6 +6,12 @@ namespace metapg {
 
 void CheckInputsOffered(const Graph& graph, const GraphInputs& offered, std::string_view source,
                         std::string_view task) {
+  if (graph.action_space() != offered.action_space) {
+    throw GraphError(std::string(source) + ": the graph is typed for " +
+                     std::string(ToString(graph.action_space())) + " actions; the task " +
+                     std::string(task) + " has " + std::string(ToString(offered.action_space)) +
+                     " actions");
+  }
   const std::vector<bool> used = ReachesOutput(graph);
   for (int i = kNumInputs; i < graph.num_inputs(); ++i) {
     if (!used[i] || Offers(offered, graph.node(i).op)) continue;
@@ -17,6 +23,9 @@ void CheckInputsOffered(const Graph& graph, const GraphInputs& offered, std::str
 
 Graph WithOfferedInputs(const Graph& graph, const GraphInputs& offered) {
   if (graph.inputs() == offered) return graph;
+  METAPG_CHECK(graph.action_space() == offered.action_space)
+      << "a graph for " << ToString(graph.action_space()) << " actions fitted to a task with "
+      << ToString(offered.action_space) << " ones";
   const std::vector<Op> ops = InputOps(offered);
   const int old_inputs = graph.num_inputs(), new_inputs = static_cast<int>(ops.size());
   std::vector<int> new_index(graph.size(), -1);
@@ -47,7 +56,7 @@ Graph WithOfferedInputs(const Graph& graph, const GraphInputs& offered) {
     new_index[i] = i - old_inputs + new_inputs;
     nodes.push_back(std::move(node));
   }
-  return Graph::FromNodes(std::move(nodes));
+  return Graph::FromNodes(std::move(nodes), graph.action_space());
 }
 
 }  // namespace metapg

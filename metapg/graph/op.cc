@@ -62,17 +62,20 @@ std::vector<OpInfo> BuildTable() {
       Operation(Op::kDiv, "div", 2, R::kElementwise, kOrdered, "{0} / {1}", P::kMultiplicative,
                 "x / (y + copysign(1e-6, y)): the denominator's magnitude is at least 1e-6"),
       Operation(Op::kActionDist, "action_dist", 2, R::kActionDist, kOrdered, "{0}(·|{1})", P::kAtom,
-                "the policy applied to a state: a tanh-squashed Gaussian"),
+                "the policy applied to a state: a tanh-squashed Gaussian (discrete actions: a "
+                "categorical distribution over the policy's logits)"),
       Operation(Op::kQValue, "q_value", 3, R::kQValue, kOrdered, "{0}({1}, {2})", P::kAtom,
-                "a critic applied to (state, action)"),
+                "a critic applied to (state, action) (discrete actions: its value for the "
+                "action taken)"),
       Operation(Op::kStopGradient, "stop_gradient", 1, R::kUnary, kOrdered, "sg({0})", P::kAtom,
                 "identity forward; no gradient flows back through it"),
       Operation(Op::kSample, "sample", 1, R::kSample, kOrdered, "ã({0})", P::kAtom,
-                "reparameterized sample tanh(loc + scale·ε), ε ~ N(0, 1)"),
+                "reparameterized sample tanh(loc + scale·ε), ε ~ N(0, 1) (discrete actions: "
+                "the action index at the uniform Φ(ε), no gradient)"),
       Operation(Op::kLogProb, "log_prob", 2, R::kLogProb, kOrdered, "log {0.0}({1}|{0.1})",
                 P::kUnary,
                 "log-density of an action, summed over action dims (ACME: ±0.999 clip, "
-                "tail masses beyond it)"),
+                "tail masses beyond it) (discrete actions: log π(a|s) of the action given)"),
       Operation(Op::kMeanLast, "mean_last", 1, R::kReduceLast, kOrdered, "mean_last({0})", P::kAtom,
                 "mean over the last axis"),
       Operation(Op::kSumLast, "sum_last", 1, R::kReduceLast, kOrdered, "sum_last({0})", P::kAtom,
@@ -130,6 +133,16 @@ std::vector<OpInfo> BuildTable() {
       Input(Op::kDone, "done_t", "d_t", batch,
             "batch of terminal flags: 1 where s_t+1 is terminal, 0 otherwise (a time limit is "
             "never terminal); only on tasks that can terminate"),
+
+      Operation(Op::kQValues, "q_values", 2, R::kQValues, kOrdered, "{0}({1}, ·)", P::kAtom,
+                "discrete actions: a critic applied to a state, one value per action"),
+      Operation(Op::kLogProbs, "log_probs", 1, R::kPerAction, kOrdered, "log {0.0}(·|{0.1})",
+                P::kUnary,
+                "discrete actions: log π(a|s) for every action a, the stable log-softmax of "
+                "the policy's logits"),
+      Operation(Op::kProbs, "probs", 1, R::kPerAction, kOrdered, "{0.0}(·|{0.1})", P::kAtom,
+                "discrete actions: π(a|s) for every action a, the softmax of the policy's "
+                "logits; Σ_a π(a|s)·f(a) is sum_last(probs·f)"),
   };
 }
 
@@ -177,15 +190,50 @@ std::optional<Op> OpFromName(std::string_view name) {
   return it->second;
 }
 
-const std::vector<Op>& OperationOps() {
-  static const std::vector<Op> ops = [] {
-    std::vector<Op> result;
-    for (const OpInfo& info : Table()) {
-      if (info.role == OpRole::kOperation) result.push_back(info.op);
+namespace {
+bool IsDiscreteOnly(Op op) { return op == Op::kQValues || op == Op::kLogProbs || op == Op::kProbs; }
+}  // namespace
+
+const std::vector<Op>& OperationOps(ActionSpace space) {
+  static const std::vector<Op> ops[2] = {
+      [] {
+        std::vector<Op> result;
+        for (const OpInfo& info : Table()) {
+          if (info.role == OpRole::kOperation && !IsDiscreteOnly(info.op)) {
+            result.push_back(info.op);
+          }
+        }
+        return result;
+      }(),
+      [] {
+        std::vector<Op> result;
+        for (const OpInfo& info : Table()) {
+          if (info.role == OpRole::kOperation) {
+            result.push_back(info.op);
+          }
+        }
+        return result;
+      }()};
+  return ops[space == ActionSpace::kDiscrete ? 1 : 0];
+}
+
+ValueType InputType(Op op, ActionSpace space) {
+  if (space == ActionSpace::kDiscrete) {
+    switch (op) {
+      case Op::kPolicy:
+        return ValueType::PolicyNetwork(space);
+      case Op::kQ1:
+      case Op::kQ2:
+      case Op::kQTarget1:
+      case Op::kQTarget2:
+        return ValueType::CriticNetwork(space);
+      case Op::kAction:
+        return ValueType::Action(space);
+      default:
+        break;
     }
-    return result;
-  }();
-  return ops;
+  }
+  return Info(op).input_type;
 }
 
 bool SlotAccepts(Op op, int slot, ValueType type) {
@@ -206,14 +254,18 @@ bool SlotAccepts(Op op, int slot, ValueType type) {
                        : type == ValueType::Tensor(Shape::kBatchState);
     case R::kQValue:
       if (slot == 0) return type.kind == ValueKind::kCriticNetwork;
-      return type == ValueType::Tensor(slot == 1 ? Shape::kBatchState : Shape::kBatchAction);
+      return slot == 1 ? type == ValueType::Tensor(Shape::kBatchState) : type.is_action();
     case R::kSample:
       return type.kind == ValueKind::kDistribution;
     case R::kLogProb:
-      return slot == 0 ? type.kind == ValueKind::kDistribution
-                       : type == ValueType::Tensor(Shape::kBatchAction);
+      return slot == 0 ? type.kind == ValueKind::kDistribution : type.is_action();
     case R::kLoss:
       return type.is_scalar();
+    case R::kQValues:
+      return slot == 0 ? type == ValueType::CriticNetwork(ActionSpace::kDiscrete)
+                       : type == ValueType::Tensor(Shape::kBatchState);
+    case R::kPerAction:
+      return type == ValueType::Distribution(ActionSpace::kDiscrete);
   }
   return false;
 }
@@ -241,15 +293,27 @@ TypeCheck CheckTypes(Op op, std::span<const ValueType> operands) {
         return {std::nullopt,
                 Expected(slot, got, slot == 0 ? "the policy network" : "[batch, state]")};
       case R::kQValue:
-        return {std::nullopt, Expected(slot, got,
-                                       slot == 0   ? "a critic network"
-                                       : slot == 1 ? "[batch, state]"
-                                                   : "[batch, action]")};
+        // slot 0 passed: the action expected is one of its critic's space
+        return {std::nullopt,
+                Expected(slot, got,
+                         slot == 0   ? "a critic network"
+                         : slot == 1 ? "[batch, state]"
+                                     : ToString(ValueType::Action(operands[0].space)))};
       case R::kSample:
         return {std::nullopt, Expected(slot, got, "a distribution")};
       case R::kLogProb:
-        return {std::nullopt,
-                Expected(slot, got, slot == 0 ? "a distribution" : "[batch, action]")};
+        return {std::nullopt, Expected(slot, got,
+                                       slot == 0 ? "a distribution"
+                                                 : ToString(ValueType::Action(operands[0].space)))};
+      case R::kQValues:
+        return {std::nullopt, Expected(slot, got,
+                                       slot == 0 ? "a critic network (a value per action): "
+                                                   "q_values needs discrete actions"
+                                                 : "[batch, state]")};
+      case R::kPerAction:
+        return {std::nullopt, Expected(slot, got,
+                                       "a categorical distribution: " + std::string(info.name) +
+                                           " needs discrete actions")};
       case R::kLoss:
         return {std::nullopt, Expected(slot, got, "a scalar")};
       case R::kInput:
@@ -285,12 +349,23 @@ TypeCheck CheckTypes(Op op, std::span<const ValueType> operands) {
     case R::kLoss:
       return {ValueType::Tensor(Shape::kScalar), ""};
     case R::kActionDist:
-      return {ValueType::Distribution(), ""};
+      return {ValueType::Distribution(operands[0].space), ""};
     case R::kQValue:
-    case R::kLogProb:
+    case R::kLogProb: {
+      // the action must be of its critic's or distribution's space
+      const int slot = info.rule == R::kQValue ? 2 : 1;
+      const ValueType want = ValueType::Action(operands[0].space);
+      if (operands[slot] != want) {
+        return {std::nullopt,
+                Expected(slot, operands[slot], ToString(want) + " for a " + ToString(operands[0]))};
+      }
       return {ValueType::Tensor(Shape::kBatch), ""};
+    }
     case R::kSample:
-      return {ValueType::Tensor(Shape::kBatchAction), ""};
+      return {ValueType::Action(operands[0].space), ""};
+    case R::kQValues:
+    case R::kPerAction:
+      return {ValueType::Tensor(Shape::kBatchActions), ""};
   }
   return {std::nullopt, "unknown type rule"};
 }

@@ -77,6 +77,10 @@ enum class Op : int {
   // right after the ten. Appended here, not among the inputs above, because an op's code
   // seeds its structural hash (and so the sampling noise): the paper's graphs keep theirs.
   kDone,
+  // discrete actions only (ops over all actions), appended for the same reason
+  kQValues,
+  kLogProbs,
+  kProbs,
   kCount,
 };
 
@@ -91,11 +95,17 @@ enum class TypeRule {
   kReduceAll,       // array only -> scalar
   kScanLast,        // array only, same shape
   kDiscountedScan,  // (array, scalar discount) -> the array's shape
-  kActionDist,      // (policy network, [batch, state]) -> distribution
-  kQValue,          // (critic network, [batch, state], [batch, action]) -> [batch]
-  kSample,          // distribution -> [batch, action]
-  kLogProb,         // (distribution, [batch, action]) -> [batch]
-  kLoss,            // scalar -> (output)
+  // The four below hold in either action space: the network's space decides the
+  // distribution's, the distribution's the action's; an action must match its critic's or
+  // distribution's space.
+  kActionDist,  // (policy network, [batch, state]) -> distribution of the policy's space
+  kQValue,      // (critic network, [batch, state], action of its space) -> [batch]
+  kSample,      // distribution -> an action of its space
+  kLogProb,     // (distribution, action of its space) -> [batch]
+  kLoss,        // scalar -> (output)
+  // discrete actions only
+  kQValues,    // (critic network (a value per action), [batch, state]) -> [batch, actions]
+  kPerAction,  // categorical distribution -> [batch, actions]
 };
 
 // Binding strength of an op's printed form, for parentheses.
@@ -126,8 +136,15 @@ const OpInfo& Info(Op op);
 std::span<const OpInfo> AllOps();
 // The op with this file name, or nullopt.
 std::optional<Op> OpFromName(std::string_view name);
-// The ops random generation and mutation may place (every kOperation row).
-const std::vector<Op>& OperationOps();
+// The ops random generation and mutation may place in a graph of `space`: every kOperation
+// row, less the discrete-only ones (q_values, log_probs, probs) for continuous actions, so
+// that continuous graphs draw from exactly the paper's list, in its order.
+const std::vector<Op>& OperationOps(ActionSpace space = ActionSpace::kContinuous);
+
+// The type of input `op` in a graph for `space`: the networks and a_t follow the space (a
+// categorical policy, critics with a value per action, a discrete action index); the other
+// inputs are the same in both. The one place the language is adapted to the action space.
+ValueType InputType(Op op, ActionSpace space);
 
 // The paper's ten inputs, which every graph holds at indices 0-9. A graph may hold optional
 // inputs after them (Graph::num_inputs counts all of its inputs).

@@ -6,7 +6,12 @@ namespace metapg {
 
 std::optional<Node> RandomOpNode(std::span<const ValueType> earlier_types, Rng& rng,
                                  const RandomNodeOptions& options) {
-  const std::vector<Op>& ops = OperationOps();
+  // a graph's space shows in its network and action types (value_type.h)
+  ActionSpace space = ActionSpace::kContinuous;
+  for (const ValueType& type : earlier_types) {
+    if (type.action_space() == ActionSpace::kDiscrete) space = ActionSpace::kDiscrete;
+  }
+  const std::vector<Op>& ops = OperationOps(space);
   std::vector<int> candidates;
   std::vector<ValueType> operand_types;
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {

@@ -3,13 +3,16 @@
 namespace metapg {
 
 std::string ToString(ValueType type) {
+  const bool discrete = type.space == ActionSpace::kDiscrete;
   switch (type.kind) {
     case ValueKind::kDistribution:
-      return "distribution";
+      return discrete ? "categorical distribution" : "distribution";
     case ValueKind::kPolicyNetwork:
-      return "policy network";
+      return discrete ? "categorical policy network" : "policy network";
     case ValueKind::kCriticNetwork:
-      return "critic network";
+      return discrete ? "critic network (a value per action)" : "critic network";
+    case ValueKind::kActionIndex:
+      return "discrete action";
     case ValueKind::kTensor:
       break;
   }
@@ -22,6 +25,8 @@ std::string ToString(ValueType type) {
       return "[batch, action]";
     case Shape::kBatchState:
       return "[batch, state]";
+    case Shape::kBatchActions:
+      return "[batch, actions]";
   }
   return "?";
 }

@@ -2,6 +2,7 @@
 
 #include "metapg/core/check.h"
 #include "metapg/core/rng.h"
+#include "metapg/graph/discrete_warm_start.h"
 #include "metapg/graph/random_node.h"
 
 namespace metapg {
@@ -88,13 +89,26 @@ Graph PadGraph(const Graph& graph, int max_size, uint64_t seed) {
     nodes.push_back(std::move(*node));
   }
   for (int i = first_output; i < graph.size(); ++i) nodes.push_back(graph.node(i));
-  return Graph::FromNodes(std::move(nodes));
+  return Graph::FromNodes(std::move(nodes), graph.action_space());
+}
+
+bool IsWarmStartName(std::string_view name) {
+  for (std::string_view known :
+       {"sac", "sac_done", "sac_discrete", "dqn", "dqn_clipped", "dqn_reg"}) {
+    if (name == known) return true;
+  }
+  return false;
 }
 
 Graph WarmStart(std::string_view name, int max_size, uint64_t seed) {
   if (name == "sac") return PadGraph(SacGraph(), max_size, seed);
   if (name == "sac_done") return PadGraph(SacDoneGraph(), max_size, seed);
-  throw InputError("unknown warm start '" + std::string(name) + "'; known: sac, sac_done");
+  if (name == "sac_discrete") return PadGraph(DiscreteSacGraph(), max_size, seed);
+  if (name == "dqn") return PadGraph(DqnGraph(), max_size, seed);
+  if (name == "dqn_clipped") return PadGraph(DqnClippedGraph(), max_size, seed);
+  if (name == "dqn_reg") return PadGraph(DqnRegGraph(), max_size, seed);
+  throw InputError("unknown warm start '" + std::string(name) +
+                   "'; known: sac, sac_done, sac_discrete, dqn, dqn_clipped, dqn_reg");
 }
 
 }  // namespace metapg

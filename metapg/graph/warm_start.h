@@ -28,8 +28,12 @@ Graph SacDoneGraph();
 // computes. A graph already at or above max_size is returned unchanged.
 Graph PadGraph(const Graph& graph, int max_size, uint64_t seed);
 
-// A warm start by name ("sac", "sac_done"), padded to max_size; throws InputError for unknown
-// names.
+// A warm start by name ("sac", "sac_done"; for discrete actions "sac_discrete", "dqn",
+// "dqn_clipped", "dqn_reg": discrete_warm_start.h), padded to max_size; throws InputError for
+// unknown names.
 Graph WarmStart(std::string_view name, int max_size = kDefaultMaxGraphSize, uint64_t seed = 0);
+
+// Whether WarmStart knows `name` (the commands that take a warm start or a graph file).
+bool IsWarmStartName(std::string_view name);
 
 }  // namespace metapg

@@ -8,6 +8,7 @@
 #include "metapg/core/rng.h"
 #include "metapg/loss/loss_program.h"
 #include "metapg/nn/mlp.h"
+#include "metapg/nn/network_shapes.h"
 #include "metapg/tensor/gemm.h"
 
 namespace metapg {
@@ -48,9 +49,12 @@ std::string FunctionalHash::hex() const {
 FunctionalHash ComputeFunctionalHash(const Graph& graph, const FunctionalHashOptions& o) {
   // one oneDNN thread: the hash must not depend on how many threads the caller runs
   UseOneThreadInThisThread();
-  const Dims dims{o.batch, o.obs_dim, o.action_dim};
-  const Mlp policy({o.obs_dim, {o.hidden, o.hidden}, 2 * o.action_dim});
-  const Mlp critic({o.obs_dim + o.action_dim, {o.hidden, o.hidden}, 1});
+  const ActionSpace space = graph.action_space();
+  const bool discrete = space == ActionSpace::kDiscrete;
+  const int action = discrete ? o.num_actions : o.action_dim;
+  const Dims dims{o.batch, o.obs_dim, action};
+  const Mlp policy(PolicyShape(space, o.obs_dim, action, {o.hidden, o.hidden}));
+  const Mlp critic(CriticShape(space, o.obs_dim, action, {o.hidden, o.hidden}));
   Rng rng(DeriveSeed({o.seed, HashString("weights")}));
   std::vector<float> policy_params(policy.parameter_count());
   policy.Initialize(policy_params.data(), rng);
@@ -65,8 +69,12 @@ FunctionalHash ComputeFunctionalHash(const Graph& graph, const FunctionalHashOpt
   };
   const std::vector<float> states = fill(o.batch * o.obs_dim, 1.0);
   const std::vector<float> next_states = fill(o.batch * o.obs_dim, 1.0);
-  std::vector<float> actions(o.batch * o.action_dim);
-  for (float& a : actions) a = static_cast<float>(data_rng.Uniform(-0.95, 0.95));
+  // the batch's actions: vectors in (−0.95, 0.95), or indices below the number of actions
+  std::vector<float> actions(o.batch * ActionFloats(space, action));
+  for (float& a : actions) {
+    a = discrete ? static_cast<float>(data_rng.UniformInt(o.num_actions))
+                 : static_cast<float>(data_rng.Uniform(-0.95, 0.95));
+  }
   const std::vector<float> rewards = fill(o.batch, 1.0);
   // every third next state terminal, so that a graph reading done_t shows it. Drawn after the
   // rest (and drawing nothing), so the paper's graphs see the batch they always saw.
@@ -96,7 +104,9 @@ FunctionalHash ComputeFunctionalHash(const Graph& graph, const FunctionalHashOpt
   if (m_q1 == 0.0f && m_q2 == 0.0f) {
     return {false, "the critic loss gives both critics a zero gradient", 0};
   }
-  uint64_t h = HashString("metapg-functional-hash-v1");
+  // the spaces hash apart whatever their gradients
+  uint64_t h =
+      HashString(discrete ? "metapg-functional-hash-v1-discrete" : "metapg-functional-hash-v1");
   h = MixBlock(h, g_policy, m_policy, o.relative_quantum);
   h = m_q1 > 0.0f ? MixBlock(h, g_q1, m_q1, o.relative_quantum) : Mix64(h ^ 1);
   h = m_q2 > 0.0f ? MixBlock(h, g_q2, m_q2, o.relative_quantum) : Mix64(h ^ 2);

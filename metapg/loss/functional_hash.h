@@ -19,6 +19,7 @@ struct FunctionalHashOptions {
   int batch = 16;  // App. B
   int obs_dim = 3;
   int action_dim = 2;
+  int num_actions = 3;  // a graph for discrete actions: its networks' action axis
   int hidden = 16;
   uint64_t seed = 0x6d657461706721ULL;
   // each gradient is rounded to this fraction of its block's largest magnitude

@@ -4,6 +4,7 @@
 
 #include "metapg/core/check.h"
 #include "metapg/graph/canonical.h"
+#include "metapg/nn/network_shapes.h"
 
 namespace metapg {
 namespace {
@@ -13,7 +14,9 @@ constexpr int kCriticPass = 1;
 
 bool IsDifferentiableEdge(Op op, int slot) {
   if (op == Op::kStopGradient) return false;
-  if ((op == Op::kActionDist || op == Op::kQValue) && slot == 0) return false;  // a network
+  if ((op == Op::kActionDist || op == Op::kQValue || op == Op::kQValues) && slot == 0) {
+    return false;  // a network
+  }
   return true;
 }
 
@@ -24,16 +27,19 @@ bool IsTrainedCritic(int node) {
 // Whether node i is where pass `pass` meets the parameters it trains.
 bool IsSource(const Node& node, int pass) {
   if (pass == kPolicyPass) return node.op == Op::kActionDist;
-  return node.op == Op::kQValue && IsTrainedCritic(node.inputs[0]);
+  return (node.op == Op::kQValue || node.op == Op::kQValues) && IsTrainedCritic(node.inputs[0]);
 }
 
 }  // namespace
 
 LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims)
     : graph_(Canonicalize(graph)), policy_(policy), critic_(critic), dims_(dims) {
-  METAPG_CHECK(policy.shape().input_dim == dims.obs && policy.shape().output_dim == 2 * dims.action)
+  const ActionSpace space = graph_.action_space();
+  METAPG_CHECK(policy.shape().input_dim == dims.obs &&
+               policy.shape().output_dim == PolicyOutputDim(space, dims.action))
       << "policy network shape does not match obs " << dims.obs << ", action " << dims.action;
-  METAPG_CHECK(critic.shape().input_dim == dims.obs + dims.action && critic.shape().output_dim == 1)
+  METAPG_CHECK(critic.shape().input_dim == CriticInputDim(space, dims.obs, dims.action) &&
+               critic.shape().output_dim == CriticOutputDim(space, dims.action))
       << "critic network shape does not match";
   const std::vector<ValueType> types = Validate(graph_);
   const int n = graph_.size();
@@ -48,7 +54,7 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
     const Node& node = graph_.node(i);
     Value& v = values_[i];
     v.type = types[i];
-    if (v.type.is_tensor()) {
+    if (v.type.is_tensor() || v.type.kind == ValueKind::kActionIndex) {
       v.data = Matrix(RowsOf(v.type.shape, dims), ColsOf(v.type.shape, dims));
       v.grad = Matrix(v.data.rows(), v.data.cols());
     } else if (v.type.kind == ValueKind::kDistribution) {
@@ -59,16 +65,21 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
     }
     if (node.op == Op::kActionDist) {
       v.workspace = std::make_unique<MlpWorkspace>(policy, dims.batch);
-      v.d_net_out = Matrix(dims.batch, 2 * dims.action);
-    } else if (node.op == Op::kQValue) {
+      v.d_net_out = Matrix(dims.batch, policy.shape().output_dim);
+    } else if (node.op == Op::kQValue || node.op == Op::kQValues) {
       v.workspace = std::make_unique<MlpWorkspace>(critic, dims.batch);
-      v.net_input = Matrix(dims.batch, dims.obs + dims.action);
-      v.d_net_input = Matrix(dims.batch, dims.obs + dims.action);
+      // continuous critics read concat(state, action) (net_input); discrete ones read the
+      // state and build their output's adjoint per row (d_net_out)
+      v.net_input = Matrix(dims.batch, critic.shape().input_dim);
+      v.d_net_input = Matrix(dims.batch, critic.shape().input_dim);
+      v.d_net_out = Matrix(dims.batch, critic.shape().output_dim);
     } else if (node.op == Op::kSample) {
-      v.noise = Matrix(dims.batch, dims.action);
+      // one ε per action element, or per row for a discrete index
+      v.noise = Matrix(v.data.rows(), v.data.cols());
       sample_keys_[i] = structure[i];
     }
     for (int from : node.inputs) operands_[i].push_back(&values_[from]);
+    kernels_.push_back(&Kernel(node.op, space));
   }
 
   const int outputs[2] = {graph_.policy_loss_index(), graph_.critic_loss_index()};
@@ -141,7 +152,7 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
       noise.Fill(sample_keys_[i], std::span<float>(out.noise.data(), out.noise.size()));
     }
     OpContext context{out, operands_[i], node.inputs, binding_, {}, nullptr};
-    Kernel(node.op).forward(context);
+    kernels_[i]->forward(context);
   }
 
   // The first network application to reach a gradient buffer overwrites it; a buffer no
@@ -182,7 +193,7 @@ void LossProgram::Backward(int pass, const ParamGrads& grads, bool written[3]) {
           written[buffer] ? ParamGradWrite::kAccumulate : ParamGradWrite::kOverwrite;
       written[buffer] = true;
     }
-    Kernel(node.op).backward(context);
+    kernels_[i]->backward(context);
   }
 }
 

@@ -22,7 +22,8 @@
 
 namespace metapg {
 
-// One minibatch, row-major: states and next states [batch, obs], actions [batch, action],
+// One minibatch, row-major: states and next states [batch, obs], actions [batch, action] (a
+// discrete graph: [batch] action indices as floats),
 // rewards [batch] (already multiplied by the reward scale), and dones [batch] (1 where the
 // next state is terminal), which only a graph holding done_t reads and then requires.
 struct LossBatch {
@@ -56,8 +57,10 @@ struct LossValues {
 
 class LossProgram {
  public:
-  // `policy` maps obs -> 2·action (loc, raw scale); `critic` maps obs + action -> 1. Both
-  // must outlive the program. The graph must be valid.
+  // The networks have the shapes of nn/network_shapes.h for the graph's action space
+  // (continuous: `policy` maps obs -> 2·action (loc, raw scale), `critic` obs + action -> 1;
+  // discrete, dims.action = n actions: obs -> n logits, obs -> n values). Both must outlive
+  // the program. The graph must be valid.
   LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims);
 
   LossValues Run(const LossBatch& batch, const NetworkParams& params, NoiseSource& noise,
@@ -84,6 +87,7 @@ class LossProgram {
   const Mlp& critic_;
   Dims dims_;
   std::vector<Value> values_;
+  std::vector<const OpKernel*> kernels_;               // per node, for the graph's action space
   std::vector<std::vector<Value*>> operands_;          // per node
   std::vector<uint64_t> sample_keys_;                  // per node (samples only)
   std::vector<bool> needs_[2];                         // per pass: node takes an adjoint

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <functional>
 #include <map>
 
@@ -314,8 +315,15 @@ TEST(OpConformanceTest, EveryOpMatchesLibTorchInValueAndGradient) {
   torch::set_num_threads(1);
   const std::map<Op, Reference> references = References();
   uint64_t seed = 1;
+  const std::vector<Op>& discrete = OperationOps(ActionSpace::kDiscrete);
   for (const OpInfo& info : AllOps()) {
     if (info.role == OpRole::kInput) continue;
+    // the discrete-only ops have no continuous kernel: discrete_oracle_test.cc checks them,
+    // and every discrete kernel, with a completeness check of its own
+    if (std::find(OperationOps().begin(), OperationOps().end(), info.op) == OperationOps().end() &&
+        std::find(discrete.begin(), discrete.end(), info.op) != discrete.end()) {
+      continue;
+    }
     const bool network_op = info.op == Op::kActionDist || info.op == Op::kQValue;
     auto it = references.find(info.op);
     ASSERT_TRUE(network_op || it != references.end())

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "metapg/core/check.h"
+#include "metapg/loss/discrete_kernels.h"
 #include "metapg/nn/mlp.h"
 #include "metapg/nn/tanh_gaussian.h"
 
@@ -439,6 +440,11 @@ void LogProbBackward(OpContext& c) {
                               c.operand_needs_grad[1] ? action.grad.data() : nullptr);
 }
 
+// Discrete-only ops never type-check in a continuous graph; Kernel(op, kDiscrete) has theirs.
+void DiscreteOnly(OpContext&) {
+  METAPG_CHECK(false) << "a discrete-only op ran with the continuous kernels";
+}
+
 void OutputForward(OpContext& c) { c.out.data.data()[0] = c.in[0]->data.data()[0]; }
 void OutputBackward(OpContext& c) {
   if (c.operand_needs_grad[0]) c.in[0]->grad.data()[0] += c.out.grad.data()[0];
@@ -495,6 +501,9 @@ std::vector<OpKernel> BuildKernels() {
   add(Op::kPolicyLoss, OutputForward, OutputBackward);
   add(Op::kCriticLoss, OutputForward, OutputBackward);
   k.push_back({Op::kDone, nullptr, nullptr});  // an input: LossProgram loads it
+  add(Op::kQValues, DiscreteOnly, DiscreteOnly);
+  add(Op::kLogProbs, DiscreteOnly, DiscreteOnly);
+  add(Op::kProbs, DiscreteOnly, DiscreteOnly);
   return k;
 }
 
@@ -515,11 +524,19 @@ const std::vector<OpKernel>& Kernels() {
 
 const OpKernel& Kernel(Op op) { return Kernels()[static_cast<size_t>(op)]; }
 
+const OpKernel& Kernel(Op op, ActionSpace space) {
+  if (space == ActionSpace::kDiscrete) {
+    if (const OpKernel* discrete = DiscreteKernel(op)) return *discrete;
+  }
+  return Kernel(op);
+}
+
 int RowsOf(Shape shape, const Dims& dims) { return shape == Shape::kScalar ? 1 : dims.batch; }
 
 int ColsOf(Shape shape, const Dims& dims) {
   switch (shape) {
     case Shape::kBatchAction:
+    case Shape::kBatchActions:  // discrete: dims.action is the number of actions
       return dims.action;
     case Shape::kBatchState:
       return dims.obs;

@@ -42,13 +42,18 @@ struct OpKernel {
   KernelFn backward;  // nullptr for inputs
 };
 
+// The kernel of `op` in a graph for continuous actions (the paper's).
 const OpKernel& Kernel(Op op);
+// The kernel of `op` in a graph for `space`: for discrete actions the categorical kernels of
+// action_dist, q_value, sample and log_prob and the discrete-only ops (discrete_kernels.h),
+// the shared row for every other op.
+const OpKernel& Kernel(Op op, ActionSpace space);
 
 // Shapes a node's value takes for a batch, observation and action size.
 struct Dims {
   int batch = 0;
   int obs = 0;
-  int action = 0;
+  int action = 0;  // action dims, or the number of actions in a graph for discrete actions
 };
 int RowsOf(Shape shape, const Dims& dims);
 int ColsOf(Shape shape, const Dims& dims);

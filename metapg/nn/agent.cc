@@ -35,6 +35,8 @@ Agent::Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng,
       q1_adam_(critic_.parameter_count(), options.critic_adam),
       q2_adam_(critic_.parameter_count(), options.critic_adam) {
   METAPG_CHECK(options.tau >= 0.0f && options.tau <= 1.0f) << "tau " << options.tau;
+  METAPG_CHECK(!options.act_on_critic || space == ActionSpace::kDiscrete)
+      << "acting on the critic needs discrete actions";
   policy_.Initialize(params_[0].data(), rng);
   critic_.Initialize(params_[1].data(), rng);
   critic_.Initialize(params_[2].data(), rng);
@@ -82,6 +84,10 @@ void Agent::PolicyHead(const float* obs, int batch, ActorWorkspace& ws) const {
 }
 
 void Agent::Act(const float* obs, int batch, ActorWorkspace& ws, float* actions) const {
+  if (options_.act_on_critic) {
+    ActGreedyOnCritic(obs, batch, ws, actions);
+    return;
+  }
   PolicyHead(obs, batch, ws);
   if (space_ == ActionSpace::kDiscrete) {
     CategoricalMode(ws.loc_.data(), batch, action_dim_, actions);

@@ -26,6 +26,9 @@ struct AgentOptions {
   AdamOptions policy_adam;
   AdamOptions critic_adam;
   float tau = 0.005f;
+  // Discrete only: Act is greedy on Q1, not the policy's mode (DQN's evaluation; its training
+  // acts ε-greedily on Q1, metapg/rl/epsilon_greedy.h).
+  bool act_on_critic = false;
 };
 
 // The five parameter buffers, in the order of the graph's network inputs.
@@ -88,7 +91,7 @@ class Agent {
 
   // Deterministic evaluation action for obs [batch, obs_dim] -> actions [batch,
   // action_floats()]; batch <= ws.max_batch(). Continuous: tanh(loc) (ACME's mode());
-  // discrete: the most probable action.
+  // discrete: the most probable action, or with options().act_on_critic the greedy one on Q1.
   void Act(const float* obs, int batch, ActorWorkspace& ws, float* actions) const;
   // Training / warm-up action with ε [batch, action_floats()] ~ N(0, 1) from the caller.
   // Continuous: tanh(loc + scale·ε); discrete: the categorical sample at the uniform Φ(ε).

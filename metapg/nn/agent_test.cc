@@ -129,6 +129,14 @@ TEST(AgentTest, DiscreteAgentHasLogitsAndPerActionCriticsAndActsByIndex) {
     EXPECT_EQ(mode[i], argmax(policy_ws.output() + i * n)) << i;
     EXPECT_EQ(greedy[i], argmax(critic_ws.output() + i * n)) << i;
   }
+  AgentOptions on_critic = Small();
+  on_critic.act_on_critic = true;
+  Rng same(5);
+  const Agent dqn(obs_dim, n, on_critic, same, ActionSpace::kDiscrete);
+  std::vector<float> dqn_act(batch);
+  ActorWorkspace dqn_ws(dqn, batch);
+  dqn.Act(obs.data(), batch, dqn_ws, dqn_act.data());
+  EXPECT_EQ(dqn_act, greedy);  // same seed, same weights: Act is greedy on Q1
   // ε far below / above zero: the uniform is near 0 / 1, so the first / last action
   const std::vector<float> low(batch, -9.0f), high(batch, 9.0f);
   std::vector<float> first(batch), last(batch);

@@ -1,5 +1,5 @@
 metapg_library(metapg_rl
-  SOURCES learner.cc replay_buffer.cc evaluation.cc trainer.cc task_inputs.cc
+  SOURCES learner.cc replay_buffer.cc evaluation.cc trainer.cc task_inputs.cc epsilon_greedy.cc
   DEPS metapg_loss metapg_env)
 metapg_test(metapg_rl_test TIMEOUT 120 SOURCES evaluation_test.cc learner_test.cc replay_buffer_test.cc trainer_test.cc
   DEPS metapg_rl)

@@ -66,7 +66,7 @@ bool AllFinite(std::span<const float> v) {
 Learner::Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerOptions& options,
                  Rng& rng)
     : options_(options),
-      agent_(obs_dim, action_dim, options.agent, rng),
+      agent_(obs_dim, action_dim, options.agent, rng, graph.action_space()),
       program_(graph, agent_.policy(), agent_.critic(), Dims{options.batch, obs_dim, action_dim}),
       scaled_rewards_(options.batch, 1) {
   METAPG_CHECK(options.batch > 0) << "batch " << options.batch;

@@ -45,15 +45,18 @@ struct UpdateResult {
 
 class Learner {
  public:
-  // Initializes the agent from rng (Agent's order) and compiles the graph; throws GraphError
-  // for an invalid graph, InputError for a precision this CPU cannot run.
+  // Initializes the agent from rng (Agent's order) for the graph's action space and compiles
+  // the graph; action_dim is the networks' action axis (the number of actions for a discrete
+  // graph). Throws GraphError for an invalid graph, InputError for a precision this CPU
+  // cannot run.
   Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerOptions& options, Rng& rng);
 
   Learner(const Learner&) = delete;
   Learner& operator=(const Learner&) = delete;
 
   // One update on a minibatch of options().batch transitions, row-major: states and
-  // next_states [batch, obs], actions [batch, action], rewards [batch] (unscaled), dones
+  // next_states [batch, obs], actions [batch, action] (discrete: [batch] indices), rewards
+  // [batch] (unscaled), dones
   // [batch] (1 where the next state is terminal; required when the graph reads done_t,
   // ignored otherwise). On a
   // non-finite loss or gradient the parameters are left as they were and the result says

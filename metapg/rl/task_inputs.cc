@@ -4,7 +4,13 @@
 
 namespace metapg {
 
-GraphInputs TaskGraphInputs(const EnvSpec& spec) { return {.done = spec.can_terminate}; }
+GraphInputs TaskGraphInputs(const EnvSpec& spec) {
+  return {.done = spec.can_terminate, .action_space = spec.action_space};
+}
+
+int NetworkActionDim(const EnvSpec& spec) {
+  return spec.action_space == ActionSpace::kDiscrete ? spec.num_actions : spec.action_dim;
+}
 
 GraphInputs TaskGraphInputs(std::string_view env) { return TaskGraphInputs(FindEnv(env).spec); }
 

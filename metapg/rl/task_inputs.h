@@ -12,7 +12,12 @@
 
 namespace metapg {
 
+// Also the task's action space, which types the graph's networks and a_t.
 GraphInputs TaskGraphInputs(const EnvSpec& spec);
+
+// The width of the networks' action axis for the task: its action dims, or its number of
+// actions for a discrete task (whose action buffer holds one index).
+int NetworkActionDim(const EnvSpec& spec);
 
 // The registered task's inputs; an unknown name is the registry's InputError.
 GraphInputs TaskGraphInputs(std::string_view env);

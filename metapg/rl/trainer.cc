@@ -7,6 +7,7 @@
 #include "metapg/core/rng.h"
 #include "metapg/graph/offered_inputs.h"
 #include "metapg/loss/noise_source.h"
+#include "metapg/nn/categorical.h"
 #include "metapg/nn/tanh_gaussian.h"
 #include "metapg/rl/replay_buffer.h"
 #include "metapg/rl/task_inputs.h"
@@ -33,6 +34,13 @@ class EntropyProbe {
 
   double Estimate(const Agent& agent, const float* states, Rng& rng) {
     MlpForward(agent.policy(), agent.parameters(Network::kPolicy).data(), states, batch_, ws_);
+    if (agent.action_space() == ActionSpace::kDiscrete) {  // exact: −Σ_a π log π
+      CategoricalLogSoftmax(ws_.output(), batch_, agent.action_dim(), loc_.data());
+      CategoricalEntropy(loc_.data(), batch_, agent.action_dim(), log_prob_.data());
+      double sum = 0.0;
+      for (int i = 0; i < batch_; ++i) sum += log_prob_.data()[i];
+      return sum / batch_;
+    }
     PolicyHeadForward(ws_.output(), batch_, agent.action_dim(), loc_.data(), scale_.data());
     for (size_t i = 0; i < noise_.size(); ++i) noise_.data()[i] = static_cast<float>(rng.Normal());
     TanhGaussianSample(loc_.data(), scale_.data(), noise_.data(), static_cast<int>(loc_.size()),
@@ -67,19 +75,30 @@ SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t s
   std::unique_ptr<BatchedEnv> env = MakeBatchedEnv(
       options.env, {Seeded(DeriveSeed({seed, HashString("train-env")}), family.train)},
       options.env_options);
+  // action_dim: floats per action in the env's buffer and the replay (1 for a discrete
+  // index); the networks' action axis is NetworkActionDim (the number of actions there)
   const int obs_dim = env->obs_dim(), action_dim = env->action_dim();
   const int batch = options.learner.batch;
-  // a graph reading done_t is only trained where the task terminates (callers check files
-  // with their names first; this is the last line of defence)
+  // a graph reading done_t is only trained where the task terminates, and a graph is only
+  // trained on its action space (callers check files with their names first; this is the
+  // last line of defence)
   CheckInputsOffered(graph, TaskGraphInputs(env->spec()), "graph", options.env);
+  const EpsilonGreedyOptions& epsilon = options.epsilon_greedy;
+  if (epsilon.enabled && env->spec().action_space != ActionSpace::kDiscrete) {
+    throw InputError("train.acting: epsilon_greedy needs discrete actions; " + options.env +
+                     " has continuous ones");
+  }
+  LearnerOptions learner_options = options.learner;
+  learner_options.agent.act_on_critic = epsilon.enabled;
 
   Rng init_rng(DeriveSeed({seed, HashString("init")}));
-  Learner learner(graph, obs_dim, action_dim, options.learner, init_rng);
+  Learner learner(graph, obs_dim, NetworkActionDim(env->spec()), learner_options, init_rng);
   const Agent& agent = learner.agent();
   StreamNoise act_noise(DeriveSeed({seed, HashString("act")}));
   StreamNoise update_noise(DeriveSeed({seed, HashString("update")}));
   Rng replay_rng(DeriveSeed({seed, HashString("replay")}));
   Rng probe_rng(DeriveSeed({seed, HashString("entropy")}));
+  Rng explore_rng(DeriveSeed({seed, HashString("epsilon-greedy")}));  // drawn only if enabled
 
   const int64_t total_steps =
       static_cast<int64_t>(options.training_episodes) * env->episode_length();
@@ -100,8 +119,16 @@ SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t s
     record.episode = episode;
     int episode_updates = 0;
     for (int t = 0; t < env->episode_length(); ++t) {
-      act_noise.Fill(0, noise);
-      agent.SampleAction(obs.data(), 1, noise.data(), actor, action.data());
+      if (epsilon.enabled) {
+        if (explore_rng.Uniform(0.0, 1.0) < EpsilonAt(epsilon, result.env_steps)) {
+          action[0] = static_cast<float>(explore_rng.UniformInt(agent.action_dim()));
+        } else {
+          agent.ActGreedyOnCritic(obs.data(), 1, actor, action.data());
+        }
+      } else {
+        act_noise.Fill(0, noise);
+        agent.SampleAction(obs.data(), 1, noise.data(), actor, action.data());
+      }
       env->Step(action.data(), {next_obs.data(), &reward, &fault, &truncated, &terminated});
       ++result.env_steps;
       if (fault != kFaultNone) {

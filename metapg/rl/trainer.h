@@ -23,6 +23,7 @@
 #include "metapg/env/perturbation.h"
 #include "metapg/env/registry.h"
 #include "metapg/graph/graph.h"
+#include "metapg/rl/epsilon_greedy.h"
 #include "metapg/rl/evaluation.h"
 #include "metapg/rl/learner.h"
 
@@ -41,6 +42,9 @@ struct TrainOptions {
   PerturbationFamily family;
   bool use_registry_family = true;
   int entropy_batch = 64;  // states per entropy estimate (one per episode)
+  // Discrete tasks only: act ε-greedily on Q1 instead of sampling the policy, and evaluate
+  // greedily on Q1 (DQN).
+  EpsilonGreedyOptions epsilon_greedy;
 };
 
 // Per training episode (paper Fig. 4 diagnostics and progress).
@@ -50,7 +54,7 @@ struct EpisodeRecord {
   double episode_return = 0.0;
   // means over the episode's updates (0 before learning starts)
   double policy_loss = 0.0, critic_loss = 0.0, policy_grad_norm = 0.0;
-  // −E[log π(ã|s)] on a replay sample at the episode's end
+  // −E[log π(ã|s)] on a replay sample at the episode's end (discrete: the exact entropy)
   double policy_entropy = 0.0;
   int64_t updates = 0;  // total so far
 };

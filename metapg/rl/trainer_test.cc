@@ -149,5 +149,96 @@ TEST(TrainerTest, AGraphReadingDoneIsRefusedOnATaskThatNeverTerminates) {
   }
 }
 
+// CartPole-v1 (issue 23): terminations end episodes, discrete SAC learns with tiny networks.
+TrainOptions TinyCartpole() {
+  TrainOptions o;
+  o.env = "cartpole_v1";  // 500-step limit, terminates when the pole falls
+  o.training_episodes = 250;
+  o.min_replay_size = 500;
+  o.learner.batch = 64;
+  o.learner.agent.hidden = {32, 32};
+  o.evaluation.episodes = 5;
+  o.evaluation.sweeps = false;
+  return o;
+}
+
+TEST(TrainerTest, DiscreteSacLearnsCartpoleAndEpisodesEndAtTerminations) {
+  const SeedResult r = TrainSeed(WarmStart("sac_discrete"), TinyCartpole(), 0);
+  ASSERT_EQ(r.status, SeedStatus::kOk) << r.reason;
+  ASSERT_EQ(r.episodes.size(), 250u);
+  int64_t steps = 0;
+  int terminated = 0;
+  for (const EpisodeRecord& e : r.episodes) {
+    // +1 per step, the terminal step included: an episode's return is its length
+    const int64_t length = e.env_steps - steps;
+    steps = e.env_steps;
+    EXPECT_EQ(e.episode_return, static_cast<double>(length)) << "episode " << e.episode;
+    EXPECT_LE(length, 500);
+    terminated += length < 500;
+    EXPECT_TRUE(std::isfinite(e.policy_entropy));
+    EXPECT_LE(e.policy_entropy, std::log(2.0) + 1e-6);  // the exact entropy of 2 actions
+  }
+  EXPECT_EQ(steps, r.env_steps);
+  EXPECT_GT(terminated, 100) << "episodes end when the pole falls, not at the time limit";
+  ASSERT_EQ(r.evaluation.train.size(), 5u);
+  double mean = 0.0;
+  for (double ret : r.evaluation.train) mean += ret / 5;
+  // an untrained or constant policy falls within about 10 steps (the first episodes here)
+  EXPECT_LT(r.episodes[0].episode_return, 60.0);
+  EXPECT_GT(mean, 100.0) << "discrete SAC did not learn to balance";
+}
+
+TEST(TrainerTest, DqnActsEpsilonGreedilyAndTheSameSeedGivesTheSameRun) {
+  TrainOptions o = TinyCartpole();
+  o.training_episodes = 30;
+  o.min_replay_size = 200;
+  o.epsilon_greedy = {.enabled = true, .start = 1.0, .end = 0.05, .decay_steps = 400};
+  const SeedResult a = TrainSeed(WarmStart("dqn"), o, 2);
+  const SeedResult b = TrainSeed(WarmStart("dqn"), o, 2);
+  ASSERT_EQ(a.status, SeedStatus::kOk) << a.reason;
+  EXPECT_GT(a.updates, 0);
+  ASSERT_EQ(a.episodes.size(), b.episodes.size());
+  for (size_t i = 0; i < a.episodes.size(); ++i) {
+    EXPECT_EQ(a.episodes[i].episode_return, b.episodes[i].episode_return);
+    EXPECT_EQ(a.episodes[i].critic_loss, b.episodes[i].critic_loss);
+  }
+  EXPECT_EQ(a.evaluation.train, b.evaluation.train);
+  // acting by sampling the (distilled) policy instead is another run
+  o.epsilon_greedy.enabled = false;
+  const SeedResult c = TrainSeed(WarmStart("dqn"), o, 2);
+  EXPECT_NE(a.env_steps, c.env_steps);
+}
+
+TEST(TrainerTest, AGraphOrActingOfTheOtherActionSpaceIsRefused) {
+  TrainOptions o = TinyCartpole();
+  try {
+    TrainSeed(SacGraph(), o, 0);
+    FAIL() << "no error";
+  } catch (const GraphError& e) {
+    EXPECT_STREQ(e.what(),
+                 "graph: the graph is typed for continuous actions; the task cartpole_v1 has "
+                 "discrete actions");
+  }
+  TrainOptions pendulum = TinyPendulum();
+  pendulum.epsilon_greedy.enabled = true;
+  try {
+    TrainSeed(SacGraph(), pendulum, 0);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "train.acting: epsilon_greedy needs discrete actions; pendulum_v1 has continuous "
+                 "ones");
+  }
+}
+
+TEST(EpsilonGreedyTest, DecaysLinearlyThenStays) {
+  const EpsilonGreedyOptions o{.enabled = true, .start = 1.0, .end = 0.05, .decay_steps = 1000};
+  EXPECT_DOUBLE_EQ(EpsilonAt(o, 0), 1.0);
+  EXPECT_DOUBLE_EQ(EpsilonAt(o, 500), 0.525);
+  EXPECT_DOUBLE_EQ(EpsilonAt(o, 1000), 0.05);
+  EXPECT_DOUBLE_EQ(EpsilonAt(o, 50000), 0.05);
+  EXPECT_DOUBLE_EQ(EpsilonAt({.enabled = true, .decay_steps = 0}, 0), 0.05);
+}
+
 }  // namespace
 }  // namespace metapg
