@@ -46,11 +46,14 @@ find_package(tomlplusplus REQUIRED)
 # Python environments (metapg/env/python_env.cc) run in an embedded CPython: Debian's
 # python3-dev and pybind11-dev. Debian's interpreter, not one earlier on PATH (pyenv), so the
 # library linked is the one the package installed.
-if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python_EXECUTABLE /usr/bin/python3)
+# The fuzz sub-build has neither source: a fuzzed config must not import or load code.
+if(NOT METAPG_FUZZ)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Embed)
+  find_package(pybind11 CONFIG REQUIRED)
 endif()
-find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Embed)
-find_package(pybind11 CONFIG REQUIRED)
 
 if(METAPG_BUILD_TESTS)
   enable_testing()

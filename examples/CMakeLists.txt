@@ -12,6 +12,9 @@ function(metapg_env_plugin name)
 endfunction()
 
 metapg_env_plugin(pendulum_plugin pendulum_plugin/pendulum_plugin.cc)
+# dm_control's reacher on MuJoCo: the plugin links MuJoCo itself.
+metapg_env_plugin(reacher_plugin reacher_plugin/reacher_plugin.cc)
+target_link_libraries(reacher_plugin PRIVATE mujoco::mujoco)
 
 if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_env_sources_test

@@ -49,13 +49,19 @@ metapg_library(metapg_env
     pendulum.cc
     perturbation.cc
     perturbation_toml.cc
-    plugin_env.cc
-    python_env.cc
     registry.cc
     tolerance.cc
     walker.cc
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cc
-  DEPS metapg_core mujoco::mujoco tomlplusplus::tomlplusplus pybind11::embed ${CMAKE_DL_LIBS})
+  DEPS metapg_core mujoco::mujoco tomlplusplus::tomlplusplus)
+# plugins (dlopen) and Python environments (an embedded CPython); not in the fuzz sub-build,
+# where a fuzzed config must not load or import code (env_source.cc refuses the names there).
+if(METAPG_FUZZ)
+  target_compile_definitions(metapg_env PRIVATE METAPG_ENV_NO_SOURCES)
+else()
+  target_sources(metapg_env PRIVATE plugin_env.cc python_env.cc)
+  target_link_libraries(metapg_env PUBLIC pybind11::embed ${CMAKE_DL_LIBS})
+endif()
 
 metapg_test(metapg_env_test TIMEOUT 120
   SOURCES
@@ -92,14 +98,16 @@ metapg_test(metapg_env_source_test TIMEOUT 120
     python_env_test.cc
   DEPS metapg_env)
 if(METAPG_BUILD_TESTS)
-  add_dependencies(metapg_env_test pendulum_plugin)
+  add_dependencies(metapg_env_test pendulum_plugin reacher_plugin)
   target_compile_definitions(metapg_env_test PRIVATE
-    METAPG_PENDULUM_PLUGIN="$<TARGET_FILE:pendulum_plugin>")
-  add_dependencies(metapg_env_source_test pendulum_plugin metapg_test_plugin_faulty
+    METAPG_PENDULUM_PLUGIN="$<TARGET_FILE:pendulum_plugin>"
+    METAPG_REACHER_PLUGIN="$<TARGET_FILE:reacher_plugin>")
+  add_dependencies(metapg_env_source_test pendulum_plugin reacher_plugin metapg_test_plugin_faulty
                    metapg_test_plugin_abi_mismatch metapg_test_plugin_no_env_symbol)
   target_compile_definitions(metapg_env_source_test PRIVATE
     METAPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     METAPG_PENDULUM_PLUGIN="$<TARGET_FILE:pendulum_plugin>"
+    METAPG_REACHER_PLUGIN="$<TARGET_FILE:reacher_plugin>"
     METAPG_FAULTY_PLUGIN="$<TARGET_FILE:metapg_test_plugin_faulty>"
     METAPG_ABI_MISMATCH_PLUGIN="$<TARGET_FILE:metapg_test_plugin_abi_mismatch>"
     METAPG_NO_ENV_SYMBOL_PLUGIN="$<TARGET_FILE:metapg_test_plugin_no_env_symbol>")

@@ -341,11 +341,13 @@ INSTANTIATE_TEST_SUITE_P(AllEnvironments, ConformanceTest, testing::ValuesIn(Reg
                          });
 
 #ifdef METAPG_PENDULUM_PLUGIN
-// A task from outside passes the same suite: the example plugin (examples/pendulum_plugin).
+// Tasks from outside pass the same suite: the example plugins (examples/).
 INSTANTIATE_TEST_SUITE_P(Plugins, ConformanceTest,
-                         testing::Values(std::string("plugin:") + METAPG_PENDULUM_PLUGIN),
-                         [](const testing::TestParamInfo<std::string>&) {
-                           return std::string("pendulum_plugin");
+                         testing::Values(std::string("plugin:") + METAPG_PENDULUM_PLUGIN,
+                                         std::string("plugin:") + METAPG_REACHER_PLUGIN),
+                         [](const testing::TestParamInfo<std::string>& info) {
+                           return std::string(info.index == 0 ? "pendulum_plugin"
+                                                              : "reacher_plugin");
                          });
 #endif
 

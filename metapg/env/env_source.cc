@@ -6,6 +6,17 @@
 
 namespace metapg {
 
+#ifdef METAPG_ENV_NO_SOURCES
+// the fuzz sub-build: a fuzzed config must not load or import code.
+std::unique_ptr<EnvSource> LoadPluginSource(std::string_view name, const EnvSourceName&) {
+  throw InputError("env '" + std::string(name) + "': plugins are not built into this binary");
+}
+std::unique_ptr<EnvSource> LoadPythonSource(std::string_view name, const EnvSourceName&) {
+  throw InputError("env '" + std::string(name) +
+                   "': Python environments are not built into this binary");
+}
+#endif
+
 std::unique_ptr<EnvSource> LoadEnvSource(std::string_view name) {
   const EnvSourceName parsed = ParseEnvSourceName(name);
   switch (parsed.kind) {

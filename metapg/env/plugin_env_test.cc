@@ -158,6 +158,60 @@ TEST(PluginEnvTest, AFailingStepFaultsThatInstanceWithItsMessage) {
   EXPECT_EQ(faults[0], kFaultNone);
 }
 
+// Reacher's observation against its definition: the finger's position from the joint angles
+// (links of 0.12 m), plus to_target, is the target, which stays put within an episode at a
+// radius in [0.05, 0.2]; the reward is 1 exactly when the finger is within 0.05 + 0.01 of it.
+TEST(PluginEnvTest, ReacherObservationAndRewardFollowItsDefinition) {
+  auto env = MakeBatchedEnv(std::string("plugin:") + METAPG_REACHER_PLUGIN, {Seeded(3)},
+                            {.episode_length = 300});
+  ASSERT_EQ(env->obs_dim(), 6);
+  ASSERT_EQ(env->action_dim(), 2);
+  std::vector<float> obs(6), action(2);
+  float reward = 0;
+  uint8_t fault = 0, truncated = 0, terminated = 0;
+  Rng rng(9);
+  int rewarded = 0;
+  for (int episode = 0; episode < 4; ++episode) {
+    env->ResetAll(obs.data());
+    double target_x = 0, target_y = 0;
+    for (int t = 0; t <= env->episode_length(); ++t) {
+      const double q0 = obs[0], q1 = obs[1];
+      const double fx = 0.12 * std::cos(q0) + 0.12 * std::cos(q0 + q1);
+      const double fy = 0.12 * std::sin(q0) + 0.12 * std::sin(q0 + q1);
+      const double x = fx + obs[2], y = fy + obs[3];
+      if (t == 0) {
+        target_x = x;
+        target_y = y;
+        const double radius = std::hypot(x, y);
+        EXPECT_GE(radius, 0.05 - 1e-5);
+        EXPECT_LE(radius, 0.20 + 1e-5);
+        EXPECT_LE(std::abs(obs[1]), 160 * M_PI / 180 + 1e-5);
+      } else {
+        ASSERT_NEAR(x, target_x, 1e-5) << "step " << t;
+        ASSERT_NEAR(y, target_y, 1e-5) << "step " << t;
+        const double distance = std::hypot(obs[2], obs[3]);
+        if (std::abs(distance - 0.06) > 1e-5) {
+          EXPECT_EQ(reward, distance <= 0.06 ? 1.0f : 0.0f) << "step " << t;
+        }
+        rewarded += reward > 0;
+      }
+      if (t == env->episode_length()) break;
+      // drive the finger toward the target (J^T of the to_target vector), with noise
+      const double jx0 = -fy, jy0 = fx;
+      const double jx1 = -0.12 * std::sin(q0 + q1), jy1 = 0.12 * std::cos(q0 + q1);
+      action[0] = static_cast<float>(40 * (jx0 * obs[2] + jy0 * obs[3]) - 0.3 * obs[4] +
+                                     rng.Uniform(-0.1, 0.1));
+      action[1] = static_cast<float>(40 * (jx1 * obs[2] + jy1 * obs[3]) - 0.3 * obs[5] +
+                                     rng.Uniform(-0.1, 0.1));
+      env->Step(action.data(), {obs.data(), &reward, &fault, &truncated, &terminated});
+      ASSERT_EQ(fault, kFaultNone);
+    }
+  }
+  // the controller reaches the target, so both rewards occur
+  EXPECT_GT(rewarded, 0);
+  EXPECT_LT(rewarded, 4 * 300);
+}
+
 TEST(PluginEnvTest, ANonFiniteObservationIsAFault) {
   auto env = MakeBatchedEnv(kFaulty + ":nan_obs", {Seeded(0)});
   float obs = 0, action = 0, reward = 0;
