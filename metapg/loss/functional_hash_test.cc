@@ -209,6 +209,25 @@ TEST(FunctionalHashTest, UsingDoneIsAFunctionalChangeHoldingItUnusedIsNot) {
   EXPECT_NE(HashOf(reads_done), sac_done);
 }
 
+// Discrete graphs (issue 23) hash on a batch of action indices; each warm start is valid and
+// its own function, padding changes nothing, and the same nodes typed for the other space are
+// another function.
+TEST(FunctionalHashTest, DiscreteGraphsHashOverTheirOwnBatch) {
+  std::set<std::string> hashes;
+  for (const char* name : {"sac_discrete", "dqn", "dqn_clipped", "dqn_reg"}) {
+    const FunctionalHash h = ComputeFunctionalHash(WarmStart(name, 1));
+    ASSERT_TRUE(h.valid) << name << ": " << h.reason;
+    EXPECT_EQ(ComputeFunctionalHash(WarmStart(name, 60, 9)).value, h.value) << name;
+    hashes.insert(h.hex());
+  }
+  EXPECT_EQ(hashes.size(), 4u);
+  const Graph sac_nodes = Graph::FromNodes(SacGraph().nodes(), ActionSpace::kDiscrete);
+  const FunctionalHash discrete_sac = ComputeFunctionalHash(sac_nodes);
+  ASSERT_TRUE(discrete_sac.valid) << discrete_sac.reason;
+  EXPECT_NE(discrete_sac.value, ComputeFunctionalHash(SacGraph()).value);
+  EXPECT_EQ(hashes.count(discrete_sac.hex()), 0u);
+}
+
 TEST(FunctionalHashTest, IsDeterministic) {
   const Graph g = WarmStart("sac", 60, 9);
   EXPECT_EQ(ComputeFunctionalHash(g).value, ComputeFunctionalHash(g).value);
