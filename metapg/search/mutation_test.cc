@@ -116,5 +116,28 @@ TEST(MutationTest, DrawsDoneForATaskWithTerminations) {
               from_sac_done);
 }
 
+// Discrete graphs (issue 23): every child of a discrete warm start is a valid graph of the
+// same space, and mutation draws the discrete-only ops (q_values, log_probs, probs) there.
+TEST(MutationTest, MutatesDiscreteGraphsWithinTheirSpace) {
+  const GraphInputs cartpole = {.done = true, .action_space = ActionSpace::kDiscrete};
+  MutationOptions options;
+  options.inputs = cartpole;
+  Rng rng(77);
+  const Graph start = WarmStart("dqn", 60, 4);
+  Graph graph = start;
+  int discrete_ops = 0;
+  for (int i = 0; i < 2000; ++i) {
+    graph = Mutate(i % 20 == 0 ? start : graph, rng, options).child;
+    ASSERT_NO_THROW(Validate(graph)) << "mutation " << i;
+    ASSERT_EQ(graph.inputs(), cartpole) << "mutation " << i;
+    const std::vector<bool> live = ReachesOutput(graph);
+    for (int n = graph.num_inputs(); n < graph.size() - kNumOutputs; ++n) {
+      const Op op = graph.node(n).op;
+      discrete_ops += live[n] && (op == Op::kQValues || op == Op::kLogProbs || op == Op::kProbs);
+    }
+  }
+  EXPECT_GT(discrete_ops, 0);
+}
+
 }  // namespace
 }  // namespace metapg
