@@ -20,5 +20,5 @@ if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_env_sources_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/env_sources_test.sh $<TARGET_FILE:metapg>
                    $<TARGET_FILE:pendulum_plugin>)
-  set_tests_properties(metapg_env_sources_test PROPERTIES TIMEOUT 300)
+  set_tests_properties(metapg_env_sources_test PROPERTIES TIMEOUT 300)  # ~30 s measured under load 8
 endif()

@@ -3,13 +3,15 @@
 # `metapg train` on the Pendulum plugin and on the Python Pendulum gives the built-in
 # pendulum_v1's fitness, to the digit, on the same seeds; a tiny evolution runs on each end to
 # end; PYTHONPATH is honoured; a bad source is refused at start with one line, before the
-# store is made; and a worker running a Python env exits cleanly on SIGTERM.
+# store is made; a hang in Python is stopped by the job's time limit; and a worker running a
+# Python env exits cleanly on SIGTERM.
 # Run as `env_sources_test.sh path/to/metapg path/to/pendulum_plugin.so`.
 set -u
 metapg="$1"
 plugin="$2"
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/.." && pwd)"
+source "$root/apps/metapg/testdata/process_waits.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failures=0
@@ -72,6 +74,19 @@ rc=$?
 [ "$(echo "$out" | wc -l)" -eq 1 ] && echo "$out" | grep -q "cannot import module 'no_such_module'" ||
   fail "missing module message: $out"
 [ ! -e "$tmp/bad" ] || fail "evolve on a missing module created its --out folder"
+
+# a hang in the user's step is caught by the job's time limit: the evaluation fails with the
+# reason, the run ends, and no worker is left behind
+sed -e "s|^env = .*|env = \"python:python_envs:Sleeper sys_path=$root/metapg/env/testdata terminates=0 scale=1,*2\"|" \
+  -e 's|^evaluation_timeout_seconds = .*|evaluation_timeout_seconds = 3|' -e 's|^max_attempts = .*|max_attempts = 1|' \
+  -e 's|^generations = .*|generations = 0|' -e 's|^"env.episode_length" = .*|"env.episode_length" = 10|' \
+  -e 's|^"train.min_replay" = .*|"train.min_replay" = 16|' "$root/apps/metapg/testdata/tiny_evolution.toml" >"$tmp/hang.toml"
+"$metapg" evolve "$tmp/hang.toml" --out "$tmp/hang" >"$tmp/hang.log" 2>&1
+rc=$?
+[ "$rc" -ne 0 ] || fail "evolve on a hanging env exited 0"
+grep -q "evaluation exceeded the time limit of 3 s; worker killed" "$tmp/hang.log" ||
+  fail "a hanging env was not stopped by the time limit: $(tail -2 "$tmp/hang.log")"
+workers_gone "$tmp/hang" || fail "a worker of the hanging run is still alive"
 
 # SIGTERM: a worker of its own (as a cluster runs one) holding a job on the Python env gives
 # the job back and exits 0, with the interpreter loaded; the coordinator is ours to stop.

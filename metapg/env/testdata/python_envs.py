@@ -110,3 +110,13 @@ def breaks_at_mass(mass=1.0):
 
 def seen_environment_variable():
     return os.environ.get("METAPG_PYTHON_ENV_TEST_MARK", "")
+
+
+class Sleeper(Counter):
+    """Hangs in its first step: the job's time limit must catch it."""
+
+    def step(self, action):
+        import time
+
+        time.sleep(600)
+        return super().step(action)
