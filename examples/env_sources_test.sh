@@ -17,7 +17,7 @@ trap 'rm -rf "$tmp"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
-settings=(--preset quick --seeds 0,1 --threads 1 --set train.episodes=3 --set train.min_replay=200
+settings=(--preset quick --seeds 0,1 --set train.episodes=3 --set train.min_replay=200
           --set eval.episodes=2 --set env.episode_length=200 --set early_stop.enabled=false)
 
 # the fitness and each seed's scores of a result file, one line
@@ -27,7 +27,7 @@ scores() {
 }
 
 train() {  # name env
-  "$metapg" train --env "$2" "${settings[@]}" --json "$tmp/$1.json" >"$tmp/$1.log" 2>&1 ||
+  "$metapg" train --env "$2" "${settings[@]}" --threads 1 --json "$tmp/$1.json" >"$tmp/$1.log" 2>&1 ||
     fail "metapg train --env $2 exited $?: $(tail -3 "$tmp/$1.log")"
 }
 
@@ -42,6 +42,12 @@ train python "$python"
   fail "the plugin's fitness differs from pendulum_v1's: $(scores "$tmp/plugin.json") vs $(scores "$tmp/builtin.json")"
 [ "$(scores "$tmp/builtin.json")" = "$(scores "$tmp/python.json")" ] ||
   fail "the Python env's fitness differs from pendulum_v1's: $(scores "$tmp/python.json") vs $(scores "$tmp/builtin.json")"
+
+# two seeds on two threads share the interpreter (the GIL) and give the same results
+"$metapg" train --env "$python" "${settings[@]}" --threads 2 --json "$tmp/python2.json" >"$tmp/python2.log" 2>&1 ||
+  fail "metapg train --threads 2 on the Python env exited $?: $(tail -3 "$tmp/python2.log")"
+[ "$(scores "$tmp/python.json")" = "$(scores "$tmp/python2.json")" ] ||
+  fail "the Python env gives other results on two threads"
 
 # PYTHONPATH finds the module as it would for python3
 returns() { grep '^episode' "$1"; }
