@@ -60,8 +60,8 @@ const ParetoEntry& BestGeneralizer(const std::vector<ParetoEntry>& entries) {
 }
 
 Algorithm ResolveAlgorithm(const std::string& name) {
-  if (name == "sac") return FromGraph(name, SacGraph());
-  if (name == "sac_done") return FromGraph(name, SacDoneGraph());
+  // a warm start by name, unpadded (sac, sac_done, and the discrete ones)
+  if (IsWarmStartName(name)) return FromGraph(name, WarmStart(name, /*max_size=*/0));
   const size_t at = name.rfind('@');
   if (at != std::string::npos && fs::is_directory(name.substr(0, at))) {
     const std::string dir = name.substr(0, at), member = name.substr(at + 1);
@@ -89,8 +89,9 @@ Algorithm ResolveAlgorithm(const std::string& name) {
   }
   if (!fs::exists(name)) {
     throw InputError(name +
-                     ": not an algorithm; expected sac, sac_done, a graph file, or RUN_DIR@HASH, "
-                     "RUN_DIR@perf, RUN_DIR@gen");
+                     ": not an algorithm; expected a warm start (sac, sac_done, sac_discrete, dqn, "
+                     "dqn_clipped, dqn_reg), a graph file, or RUN_DIR@HASH, RUN_DIR@perf, "
+                     "RUN_DIR@gen");
   }
   return FromGraph(name, LoadGraphFile(name));
 }

@@ -1,7 +1,8 @@
 #pragma once
 
 // Naming the algorithm `metapg tune` and `metapg transfer` work on: "sac" (the warm start),
-// "sac_done" (SAC for a task that can terminate), a graph file, or a member of a finished evolution
+// "sac_done" (SAC for a task that can terminate), the discrete warm starts ("sac_discrete",
+// "dqn", "dqn_clipped", "dqn_reg"), a graph file, or a member of a finished evolution
 // run's meta-validated set, as RUN_DIR@HASH_PREFIX, RUN_DIR@perf (its best performer: the
 // Pareto-optimal algorithm with the highest stability-adjusted validation f_perf) or RUN_DIR@gen
 // (the best generalizer).
