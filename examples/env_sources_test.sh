@@ -49,6 +49,11 @@ train python "$python"
 [ "$(scores "$tmp/python.json")" = "$(scores "$tmp/python2.json")" ] ||
   fail "the Python env gives other results on two threads"
 
+# env list NAME shows what metapg read: spaces, time limit, bounds (reward_range x 200), sweeps
+listed=$("$metapg" env list "python:pendulum:PendulumEnv sys_path=$root/examples/python_pendulum mass=0.5,*1,2" 2>&1)
+echo "$listed" | grep -q "obs 3, actions continuous 1, 200 steps of 0.05 s, terminates, returns \[-3254.72, 0\]" &&
+  echo "$listed" | grep -q "sweep mass over mass: 3 values from 0.5 to 2" || fail "env list of the Python env: $listed"
+
 # PYTHONPATH finds the module as it would for python3
 returns() { grep '^episode' "$1"; }
 "$metapg" env rollout pendulum_v1 --policy random --episodes 2 >"$tmp/rollout_builtin.log" 2>&1

@@ -1,5 +1,6 @@
-// metapg env list | metapg env rollout NAME [--param KEY=VALUE ...] [--policy zero|random]
-//   [--episodes N] [--seed N] [--episode-length N]
+// metapg env list [NAME ...]
+// metapg env rollout NAME [--param KEY=VALUE ...] [--policy zero|random] [--episodes N]
+//   [--seed N] [--episode-length N]
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -26,27 +27,34 @@ struct RolloutOptions {
   int episode_length = 0;
 };
 
-void PrintList() {
-  for (const EnvRegistration& entry : EnvRegistry()) {
-    const EnvSpec& s = entry.spec;
-    std::printf("%s\n  %s\n", s.name.c_str(), s.description.c_str());
-    const std::string actions = s.action_space == ActionSpace::kDiscrete
-                                    ? "discrete " + std::to_string(s.num_actions)
-                                    : "continuous " + std::to_string(s.action_dim);
-    std::printf("  obs %d, actions %s, %d steps of %g s, %s, returns [%g, %g]\n", s.obs_dim,
-                actions.c_str(), s.episode_length, s.control_timestep,
-                s.can_terminate ? "terminates" : "never terminates", s.return_bounds.min,
-                s.return_bounds.max);
-    for (const ParamSpec& p : s.params) {
-      std::printf("  param %s = %g (accepted [%g, %g]): %s\n", p.name.c_str(), p.default_value,
-                  p.min_value, p.max_value, p.description.c_str());
-    }
-    for (const ParamSweep& sweep : entry.family.sweeps) {
-      std::printf("  sweep %s over %s: %zu values from %g to %g\n", sweep.name.c_str(),
-                  sweep.param.c_str(), sweep.values.size(), sweep.values.front(),
-                  sweep.values.back());
-    }
+void PrintEntry(const EnvRegistration& entry) {
+  const EnvSpec& s = entry.spec;
+  std::printf("%s\n  %s\n", s.name.c_str(), s.description.c_str());
+  const std::string actions = s.action_space == ActionSpace::kDiscrete
+                                  ? "discrete " + std::to_string(s.num_actions)
+                                  : "continuous " + std::to_string(s.action_dim);
+  std::printf("  obs %d, actions %s, %d steps of %g s, %s, returns [%g, %g]\n", s.obs_dim,
+              actions.c_str(), s.episode_length, s.control_timestep,
+              s.can_terminate ? "terminates" : "never terminates", s.return_bounds.min,
+              s.return_bounds.max);
+  for (const ParamSpec& p : s.params) {
+    std::printf("  param %s = %g (accepted [%g, %g]): %s\n", p.name.c_str(), p.default_value,
+                p.min_value, p.max_value, p.description.c_str());
   }
+  for (const ParamSweep& sweep : entry.family.sweeps) {
+    std::printf("  sweep %s over %s: %zu values from %g to %g\n", sweep.name.c_str(),
+                sweep.param.c_str(), sweep.values.size(), sweep.values.front(),
+                sweep.values.back());
+  }
+}
+
+// Every registered environment, or the named ones: a plugin: or python: name shows what
+// metapg read from the task.
+void PrintList(const std::vector<std::string>& names) {
+  if (names.empty()) {
+    for (const EnvRegistration& entry : EnvRegistry()) PrintEntry(entry);
+  }
+  for (const std::string& name : names) PrintEntry(FindEnv(name));
 }
 
 EnvParams ParseParams(const std::vector<std::string>& items) {
@@ -140,7 +148,10 @@ void AddEnvCommand(CLI::App& app) {
   CLI::App* env = app.add_subcommand("env", "list the environments and roll them out");
   env->require_subcommand(1);
   CLI::App* list = env->add_subcommand("list", "names, dimensions, parameters and sweeps");
-  list->callback([] { PrintList(); });
+  auto names = std::make_shared<std::vector<std::string>>();
+  list->add_option("names", *names,
+                   "only these (also plugin:PATH.so[:NAME] and python:MODULE:FACTORY names)");
+  list->callback([names] { PrintList(*names); });
 
   auto options = std::make_shared<RolloutOptions>();
   CLI::App* rollout =
