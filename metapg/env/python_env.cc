@@ -177,8 +177,12 @@ class PythonEnv final : public ExternalEnv {
       try {
         envs_.push_back(Create(*task_, params(i)));
       } catch (const py::error_already_set& e) {
-        throw InputError("env '" + this->spec().name + "': " + task_->factory_name + " with " +
-                         ParamsToString(params(i)) + " failed: " + LastLine(e));
+        const std::string message = "env '" + this->spec().name + "': " + task_->factory_name +
+                                    " with " + ParamsToString(params(i)) +
+                                    " failed: " + LastLine(e);
+        // the objects made so far go while the GIL is held, not when the members unwind
+        envs_.clear();
+        throw InputError(message);
       }
     }
   }

@@ -254,5 +254,18 @@ TEST(PythonEnvTest, BadInputIsAOneLineErrorAtLoad) {
               {"'/no/such/dir' does not exist"});
 }
 
+TEST(PythonEnvTest, AFactoryThatFailsForOneInstanceIsAnInputErrorAndLeavesNoObjects) {
+  // mass 10 is in no sweep, so only the batch meets it; the first instance was made already
+  try {
+    MakeBatchedEnv(TestEnv("breaks_at_mass mass=1"), {Seeded(0), Seeded(1, {{"mass", 10.0}})});
+    ADD_FAILURE() << "the batch was made";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ValueError: mass 10 is too heavy"), std::string::npos)
+        << e.what();
+  }
+  // the interpreter is still usable
+  EXPECT_EQ(MakeBatchedEnv(TestEnv("breaks_at_mass mass=1"), {Seeded(0)})->obs_dim(), 1);
+}
+
 }  // namespace
 }  // namespace metapg
