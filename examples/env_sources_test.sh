@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The examples of docs/ENVIRONMENTS.md "Your own task" train as the built-in task they port:
 # `metapg train` on the Pendulum plugin and on the Python Pendulum gives the built-in
-# pendulum_v1's fitness, to the digit, on the same seeds; a tiny evolution runs on each end to
+# pendulum_v1's fitness, to the digit, on the same seeds, and the Python CartPole (discrete,
+# terminating) cartpole_v1's; a tiny evolution runs on each end to
 # end; PYTHONPATH is honoured; a bad source is refused at start with one line, before the
 # store is made; a hang in Python is stopped by the job's time limit; and a worker running a
 # Python env exits cleanly on SIGTERM.
@@ -42,6 +43,23 @@ train python "$python"
   fail "the plugin's fitness differs from pendulum_v1's: $(scores "$tmp/plugin.json") vs $(scores "$tmp/builtin.json")"
 [ "$(scores "$tmp/builtin.json")" = "$(scores "$tmp/python.json")" ] ||
   fail "the Python env's fitness differs from pendulum_v1's: $(scores "$tmp/python.json") vs $(scores "$tmp/builtin.json")"
+
+# discrete actions and terminations: the Python CartPole trains as cartpole_v1 does, with
+# cartpole_v1's sweeps written out (LogSymmetricSweep's values, to the double)
+pl=0.125,0.25,0.3333333333333333,*0.5,0.75,1,2
+cm=0.25,0.5,0.6666666666666666,*1,1.5,2,4
+cartpole="python:cartpole:CartPoleEnv sys_path=$root/examples/python_cartpole length=$pl masscart=$cm return_bounds=0,500"
+discrete=(--graph sac_discrete --preset quick --seeds 0,1 --threads 1 --set train.episodes=5
+          --set train.min_replay=100 --set eval.episodes=2 --set early_stop.enabled=false)
+"$metapg" train --env cartpole_v1 "${discrete[@]}" --json "$tmp/cartpole_builtin.json" >"$tmp/cb.log" 2>&1 ||
+  fail "train on cartpole_v1 exited $?: $(tail -3 "$tmp/cb.log")"
+"$metapg" train --env "$cartpole" "${discrete[@]}" --json "$tmp/cartpole_python.json" >"$tmp/cp.log" 2>&1 ||
+  fail "train on the Python CartPole exited $?: $(tail -3 "$tmp/cp.log")"
+# the sweeps' names differ (Gymnasium's length and masscart): compare without them
+unnamed() { scores "$1" | sed -E 's/"(name|param)": "[^"]*"//g'; }
+[ -n "$(unnamed "$tmp/cartpole_builtin.json")" ] &&
+  [ "$(unnamed "$tmp/cartpole_builtin.json")" = "$(unnamed "$tmp/cartpole_python.json")" ] ||
+  fail "the Python CartPole's fitness differs from cartpole_v1's"
 
 # two seeds on two threads share the interpreter (the GIL) and give the same results
 "$metapg" train --env "$python" "${settings[@]}" --threads 2 --json "$tmp/python2.json" >"$tmp/python2.log" 2>&1 ||

@@ -75,6 +75,62 @@ TEST(PythonEnvTest, PendulumEqualsBuiltin) {
   EXPECT_NE(std::count(python.faults.begin(), python.faults.end(), kFaultNonFiniteAction), 0);
 }
 
+// Discrete actions and terminations: examples/python_cartpole against the built-in
+// cartpole_v1, random actions (some invalid indices), each terminated instance reset.
+std::vector<float> RollDiscrete(const std::string& name, std::vector<EnvInstanceConfig> instances,
+                                int steps, uint64_t action_seed) {
+  auto env = MakeBatchedEnv(name, std::move(instances));
+  const int n = env->num_instances(), dim = env->obs_dim();
+  std::vector<float> obs(n * dim), actions(n), rewards(n);
+  std::vector<uint8_t> faults(n), truncated(n), terminated(n);
+  Rng rng(action_seed);
+  std::vector<float> trace;
+  env->ResetAll(obs.data());
+  for (int t = 0; t < steps; ++t) {
+    for (float& a : actions) {
+      a = rng.Bernoulli(0.02) ? 7.0f : static_cast<float>(rng.UniformInt(2));
+    }
+    env->Step(actions.data(),
+              {obs.data(), rewards.data(), faults.data(), truncated.data(), terminated.data()});
+    trace.insert(trace.end(), obs.begin(), obs.end());
+    for (int i = 0; i < n; ++i) {
+      trace.push_back(rewards[i]);
+      trace.push_back(faults[i]);
+      trace.push_back(terminated[i]);
+      trace.push_back(truncated[i]);
+      if (terminated[i] || truncated[i]) env->Reset(i, obs.data() + i * dim);
+    }
+  }
+  return trace;
+}
+
+TEST(PythonEnvTest, CartpoleEqualsBuiltinWithDiscreteActionsAndTerminations) {
+  const std::string name = "python:cartpole:CartPoleEnv sys_path=" + kSource +
+                           "/examples/python_cartpole length=0.5 masscart=1 "
+                           "return_bounds=0,500";
+  const EnvRegistration& e = FindEnv(name);
+  EXPECT_EQ(e.spec.action_space, ActionSpace::kDiscrete);
+  EXPECT_EQ(e.spec.num_actions, 2);
+  EXPECT_TRUE(e.spec.can_terminate);
+  EXPECT_EQ(e.spec.episode_length, 500);
+  // the names differ: cartpole_v1's parameters are pole_half_length and cart_mass
+  std::vector<EnvInstanceConfig> builtin = {Seeded(1), Seeded(2, {{"pole_half_length", 0.25}}),
+                                            Seeded(3, {{"cart_mass", 2.0}})};
+  std::vector<EnvInstanceConfig> python = {Seeded(1), Seeded(2, {{"length", 0.25}}),
+                                           Seeded(3, {{"masscart", 2.0}})};
+  const std::vector<float> a = RollDiscrete("cartpole_v1", builtin, 700, 5);
+  const std::vector<float> b = RollDiscrete(name, python, 700, 5);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "value " << i;
+  // random actions end many episodes early: the termination path was exercised
+  int terminations = 0;
+  for (size_t step = 0; step < 700; ++step) {
+    const size_t row = step * (3 * 4 + 3 * 4);
+    for (int inst = 0; inst < 3; ++inst) terminations += a[row + 3 * 4 + inst * 4 + 2] == 1.0f;
+  }
+  EXPECT_GT(terminations, 10);
+}
+
 TEST(PythonEnvTest, SpecComesFromTheEnvironment) {
   const EnvRegistration& e = FindEnv(kPendulum);
   EXPECT_EQ(e.spec.name, kPendulum);
@@ -250,6 +306,9 @@ TEST(PythonEnvTest, BadInputIsAOneLineErrorAtLoad) {
               {"unexpected keyword argument 'unknown_keyword'"});
   ExpectError(TestEnv("breaks_at_mass mass=1,*2,10"),
               {"mass=10", "ValueError: mass 10 is too heavy"});
+  // reward_range (1, 1) gives no usable bounds
+  ExpectError("python:cartpole:CartPoleEnv sys_path=" + kSource + "/examples/python_cartpole",
+              {"no fitness bounds", "(1.0, 1.0)"});
   ExpectError("python:python_envs:counter sys_path=/no/such/dir",
               {"'/no/such/dir' does not exist"});
 }
