@@ -100,6 +100,7 @@ metapg_test(metapg_env_source_test TIMEOUT 120
 if(METAPG_BUILD_TESTS)
   add_dependencies(metapg_env_test pendulum_plugin reacher_plugin)
   target_compile_definitions(metapg_env_test PRIVATE
+    METAPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     METAPG_PENDULUM_PLUGIN="$<TARGET_FILE:pendulum_plugin>"
     METAPG_REACHER_PLUGIN="$<TARGET_FILE:reacher_plugin>")
   add_dependencies(metapg_env_source_test pendulum_plugin reacher_plugin metapg_test_plugin_faulty

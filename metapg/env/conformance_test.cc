@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "metapg/core/check.h"
@@ -341,13 +342,28 @@ INSTANTIATE_TEST_SUITE_P(AllEnvironments, ConformanceTest, testing::ValuesIn(Reg
                          });
 
 #ifdef METAPG_PENDULUM_PLUGIN
-// Tasks from outside pass the same suite: the example plugins (examples/).
-INSTANTIATE_TEST_SUITE_P(Plugins, ConformanceTest,
-                         testing::Values(std::string("plugin:") + METAPG_PENDULUM_PLUGIN,
-                                         std::string("plugin:") + METAPG_REACHER_PLUGIN),
+// Tasks from outside pass the same suite: the example plugins and Python envs (examples/).
+const std::vector<std::pair<std::string, std::string>>& ExternalTasks() {
+  static const std::vector<std::pair<std::string, std::string>> tasks = {
+      {"pendulum_plugin", std::string("plugin:") + METAPG_PENDULUM_PLUGIN},
+      {"reacher_plugin", std::string("plugin:") + METAPG_REACHER_PLUGIN},
+      {"python_pendulum", "python:pendulum:PendulumEnv sys_path=" METAPG_SOURCE_DIR
+                          "/examples/python_pendulum mass=0.5,*1,2 length=*1,2"},
+      {"python_cartpole", "python:cartpole:CartPoleEnv sys_path=" METAPG_SOURCE_DIR
+                          "/examples/python_cartpole length=*0.5,1 return_bounds=0,500"},
+  };
+  return tasks;
+}
+
+std::vector<std::string> ExternalTaskNames() {
+  std::vector<std::string> names;
+  for (const auto& [label, name] : ExternalTasks()) names.push_back(name);
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(External, ConformanceTest, testing::ValuesIn(ExternalTaskNames()),
                          [](const testing::TestParamInfo<std::string>& info) {
-                           return std::string(info.index == 0 ? "pendulum_plugin"
-                                                              : "reacher_plugin");
+                           return ExternalTasks().at(info.index).first;
                          });
 #endif
 

@@ -377,9 +377,12 @@ class PythonSource final : public EnvSource {
                        ": no time limit: the env has no spec.max_episode_steps; give "
                        "episode_length=N in the name");
     }
-    if (py::hasattr(probe, "dt")) {
+    // seconds a step: MuJoCo and Pendulum envs call it dt, CartPole tau; 0 when unknown (it
+    // is only shown).
+    for (const char* attribute : {"dt", "tau"}) {
+      if (spec.control_timestep > 0 || !py::hasattr(probe, attribute)) continue;
       try {
-        spec.control_timestep = py::cast<double>(py::float_(probe.attr("dt")));
+        spec.control_timestep = py::cast<double>(py::float_(probe.attr(attribute)));
       } catch (const py::error_already_set&) {
       }
     }
