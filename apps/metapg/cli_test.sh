@@ -82,14 +82,18 @@ a=$(grep '^episode' <<<"$a"); b=$(grep '^episode' <<<"$b"); c=$(grep '^episode' 
 # a graph for continuous actions (sac, the default) is refused on a discrete task at start, by
 # train and by an experiment config; a discrete warm start trains there.
 refusal="the graph is typed for continuous actions; the task cartpole_v1 has discrete actions"
-err=$("$metapg" train --env cartpole_v1 --preset quick 2>&1); rc=$?
+err=$("$metapg" train --graph sac --env cartpole_v1 --preset quick 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "train cartpole_v1: exit $rc, expected 2"
 grep -qF "$refusal" <<<"$err" || fail "train cartpole_v1: message '$err'"
-printf '[experiment]\nenv = "cartpole_v1"\npreset = "quick"\n' >"$tmp/discrete.toml"
+printf '[experiment]\nenv = "cartpole_v1"\npreset = "quick"\nwarm_start = "sac"\n' >"$tmp/discrete.toml"
 err=$("$metapg" evolve "$tmp/discrete.toml" --out "$tmp/discrete_run" 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "evolve cartpole_v1: exit $rc, expected 2"
 grep -qF "$refusal" <<<"$err" || fail "evolve cartpole_v1: message '$err'"
 [ ! -e "$tmp/discrete_run" ] || fail "evolve cartpole_v1: wrote $tmp/discrete_run before refusing"
+# without --graph a discrete task trains discrete SAC
+out=$("$metapg" train --env cartpole_v1 --preset quick --seeds 0 --set train.episodes=3 --set eval.sweeps=false 2>&1) ||
+  fail "train cartpole_v1 exited $?: $out"
+grep -qF "training 'sac_discrete' on cartpole_v1" <<<"$out" || fail "train cartpole_v1 default graph: $out"
 out=$("$metapg" train --graph dqn --env cartpole_v1 --preset quick --seeds 0 --set train.episodes=3 \
   --set train.acting=epsilon_greedy --set eval.sweeps=false 2>&1) || fail "train dqn cartpole_v1 exited $?: $out"
 grep -qF "status ok" <<<"$out" || fail "train dqn cartpole_v1: $out"

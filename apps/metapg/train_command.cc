@@ -31,7 +31,7 @@ namespace metapg::cli {
 namespace {
 
 struct TrainArgs {
-  std::string graph = "sac";
+  std::string graph;  // empty: the task's SAC (sac, or sac_discrete on a discrete task)
   std::string env = "pendulum";
   std::string preset = "paper";
   std::string seeds;
@@ -140,12 +140,16 @@ void Run(const TrainArgs& args) {
   if (const std::string reason = NeverLearnsReason(options); !reason.empty()) {
     std::fprintf(stderr, "warning: %s\n", reason.c_str());
   }
-  const bool warm_start = IsWarmStartName(args.graph);
-  const Graph graph = warm_start ? WarmStart(args.graph) : LoadGraphFile(args.graph);
+  const std::string name = !args.graph.empty() ? args.graph
+                           : TaskGraphInputs(args.env).action_space == ActionSpace::kDiscrete
+                               ? "sac_discrete"
+                               : "sac";
+  const bool warm_start = IsWarmStartName(name);
+  const Graph graph = warm_start ? WarmStart(name) : LoadGraphFile(name);
   Validate(graph);
-  CheckInputsOffered(graph, TaskGraphInputs(args.env), args.graph, args.env);
+  CheckInputsOffered(graph, TaskGraphInputs(args.env), name, args.env);
 
-  std::printf("training '%s' on %s (%s preset), seeds %s\n", args.graph.c_str(), args.env.c_str(),
+  std::printf("training '%s' on %s (%s preset), seeds %s\n", name.c_str(), args.env.c_str(),
               args.preset.c_str(), GetSetting(options, "seeds").c_str());
   for (const SettingInfo& s : TrainingSettings()) {
     std::printf("  %-24s %s\n", std::string(s.key).c_str(), GetSetting(options, s.key).c_str());
@@ -169,7 +173,9 @@ void Run(const TrainArgs& args) {
 void AddTrainCommand(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
   CLI::App* train = app.add_subcommand("train", "train agents with a loss graph and score it");
-  train->add_option("--graph", args->graph, "a graph file, or 'sac' (default)");
+  train->add_option("--graph", args->graph,
+                    "a graph file or a warm start (default: sac, or sac_discrete on a discrete "
+                    "task)");
   train->add_option("--env", args->env, "environment (see `metapg env list`)");
   train->add_option("--preset", args->preset, "paper (Tables 2-3, default) or quick")
       ->check(CLI::IsMember({"paper", "quick"}));

@@ -159,8 +159,8 @@ std::vector<ConfigField> BuildFields() {
             METAPG_FIELD(evolution.max_graph_size), AtLeast(1)),
       Field(kExp, "warm_start",
             "graph of the initial population (\"sac\"; \"sac_done\" on a task that can "
-            "terminate; \"sac_discrete\", \"dqn\", \"dqn_clipped\" or \"dqn_reg\" on a "
-            "discrete one)",
+            "terminate; \"sac_discrete\" (the default there), \"dqn\", \"dqn_clipped\" or "
+            "\"dqn_reg\" on a discrete one)",
             METAPG_FIELD(evolution.warm_start),
             Known([](const std::string& s) { WarmStart(s, /*max_size=*/0); })),
       Field(kExp, "node_mutation_probability",

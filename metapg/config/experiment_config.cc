@@ -298,6 +298,11 @@ ExperimentConfig ParseExperimentConfig(std::string_view toml_text, std::string_v
   config.training = PresetOptions(config.preset, config.env);
   if (sections[1]) ParseTraining(source, *sections[1], config, given);
   if (sections[2]) ParseFields(source, "workers", *sections[2], config, given);
+  // the warm start a config leaves out follows the task's actions: SAC, or discrete SAC
+  if (GivenAt(given, "experiment.warm_start") == nullptr &&
+      TaskGraphInputs(config.env).action_space == ActionSpace::kDiscrete) {
+    config.evolution.warm_start = "sac_discrete";
+  }
   CheckAcrossFields(source, config, given);
   return config;
 }

@@ -299,6 +299,24 @@ TEST(ExperimentConfigErrorTest, AWarmStartReadingDoneOnATaskThatNeverTerminates)
               "input");
 }
 
+// issue 23: a discrete task's default warm start is discrete SAC; SAC named on it is refused
+TEST(ExperimentConfigTest, TheDefaultWarmStartFollowsTheTasksActions) {
+  EXPECT_EQ(
+      ParseExperimentConfig("[experiment]\nenv = \"cartpole_v1\"\n", "d.toml").evolution.warm_start,
+      "sac_discrete");
+  EXPECT_EQ(
+      ParseExperimentConfig("[experiment]\nenv = \"pendulum\"\n", "c.toml").evolution.warm_start,
+      "sac");
+  EXPECT_EQ(
+      ParseExperimentConfig("[experiment]\nenv = \"cartpole_v1\"\nwarm_start = \"dqn\"\n", "q.toml")
+          .evolution.warm_start,
+      "dqn");
+  ExpectError("[experiment]\nenv = \"cartpole_v1\"\nwarm_start = \"sac\"\n", 3,
+              "experiment.warm_start",
+              "warm start 'sac': the graph is typed for continuous actions; the task cartpole_v1 "
+              "has discrete actions");
+}
+
 TEST(ExperimentConfigErrorTest, ValidationSeedsOverlapTrainingSeeds) {
   ExpectError("[experiment]\nvalidation_seeds = [2, 1000]\n", 2, "experiment.validation_seeds",
               "validation seed 2 is also a training seed");
