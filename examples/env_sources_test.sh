@@ -61,6 +61,15 @@ unnamed() { scores "$1" | sed -E 's/"(name|param)": "[^"]*"//g'; }
   [ "$(unnamed "$tmp/cartpole_builtin.json")" = "$(unnamed "$tmp/cartpole_python.json")" ] ||
   fail "the Python CartPole's fitness differs from cartpole_v1's"
 
+# an exception in step fails that seed's training with the traceback's last line in its
+# result, and the run goes on to score the candidate
+"$metapg" train --env "python:python_envs:counter sys_path=$root/metapg/env/testdata fail_at=5 scale=1,*2 terminates=0" \
+  --preset quick --seeds 0,1 --threads 1 --set train.episodes=3 --set train.min_replay=10 --set eval.episodes=1 \
+  --json "$tmp/raises.json" >"$tmp/raises.log" 2>&1 || fail "train on a raising env exited $?: $(tail -3 "$tmp/raises.log")"
+reason=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['seeds'][1]['reason'])" "$tmp/raises.json" 2>&1)
+echo "$reason" | grep -q "env_error (.*step: ZeroDivisionError: the counter broke at step 5)" ||
+  fail "the raising env's reason: $reason"
+
 # two seeds on two threads share the interpreter (the GIL) and give the same results
 "$metapg" train --env "$python" "${settings[@]}" --threads 2 --json "$tmp/python2.json" >"$tmp/python2.log" 2>&1 ||
   fail "metapg train --threads 2 on the Python env exited $?: $(tail -3 "$tmp/python2.log")"
