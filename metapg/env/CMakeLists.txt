@@ -59,7 +59,7 @@ metapg_library(metapg_env
 if(METAPG_FUZZ)
   target_compile_definitions(metapg_env PRIVATE METAPG_ENV_NO_SOURCES)
 else()
-  target_sources(metapg_env PRIVATE plugin_env.cc python_env.cc)
+  target_sources(metapg_env PRIVATE plugin_env.cc python_env.cc python_values.cc)
   target_link_libraries(metapg_env PUBLIC pybind11::embed ${CMAKE_DL_LIBS})
 endif()
 
