@@ -37,9 +37,9 @@ std::unique_ptr<EnvSource> LoadPluginSource(std::string_view name, const EnvSour
 std::unique_ptr<EnvSource> LoadPythonSource(std::string_view name, const EnvSourceName& parsed);
 
 // The keyword parts every source shares: each keyword must name a declared parameter (numbers
-// only); a single value replaces its training value (and default), a sweep replaces the declared sweeps
-// (all of them, when any is given) and trains at its marked value; return_bounds replaces the
-// spec's. Then checks the family against the spec.
+// only); a single value replaces its training value (and default), a sweep replaces the declared
+// sweeps (all of them, when any is given) and trains at its marked value; return_bounds replaces
+// the spec's. Then checks the family against the spec.
 void ApplyKeywords(const EnvSourceName& parsed, EnvSpec& spec, PerturbationFamily& family);
 
 }  // namespace metapg

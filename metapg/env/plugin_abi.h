@@ -71,10 +71,10 @@ typedef struct metapg_plugin_sweep {
 typedef struct metapg_plugin_env {
   const char* description;
   int obs_dim;
-  int action_dim;      /* 1 for a discrete task */
-  int num_actions;     /* 0: continuous actions; n > 0: discrete, indices 0..n-1 */
-  int episode_length;  /* the time limit in steps */
-  int can_terminate;   /* 1 when an episode can end in a terminal state before the limit */
+  int action_dim;     /* 1 for a discrete task */
+  int num_actions;    /* 0: continuous actions; n > 0: discrete, indices 0..n-1 */
+  int episode_length; /* the time limit in steps */
+  int can_terminate;  /* 1 when an episode can end in a terminal state before the limit */
   double control_timestep;
   /* episode returns are clipped to [return_min, return_max] and mapped to [0, 1] for fitness */
   double return_min;
@@ -90,8 +90,7 @@ typedef struct metapg_plugin_env {
   /* Writes a new instance to *env. params: num_params values in declaration order. */
   int (*create)(const double* params, void** env, char* error, size_t error_size);
   /* Starts an episode; writes obs_dim floats to obs. */
-  int (*reset)(void* env, uint64_t seed, int has_seed, float* obs, char* error,
-               size_t error_size);
+  int (*reset)(void* env, uint64_t seed, int has_seed, float* obs, char* error, size_t error_size);
   /* One step: writes obs_dim floats to obs, the reward, and *terminated (0 or 1). */
   int (*step)(void* env, const float* action, float* obs, double* reward, int* terminated,
               char* error, size_t error_size);
