@@ -28,7 +28,6 @@
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/loss/torch_sac_reference.h"
-#include "metapg/nn/tanh_gaussian_vector.h"
 #include "metapg/rl/learner.h"
 #include "metapg/tensor/gemm.h"
 #include "metapg/tensor/precision.h"
@@ -134,43 +133,8 @@ void BenchOurs(benchmark::State& state, const Preset& p, Precision precision, do
   }
 }
 
-// A change to the update measured against its baseline in the same loop, interleaved so that
-// load from other processes hits both alike: two identical learners, one updating with the
-// change and one without (`baseline` installs the "without" for its scope). Reports the
-// change's updates/s and its ratio to the baseline's.
-template <typename Baseline>
-void BenchAgainstBaseline(benchmark::State& state, const Preset& p, Precision precision) {
-  UseOneThreadInThisThread();
-  Rng rng_a(1), rng_b(1);
-  Learner with(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_a);
-  Learner without(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_b);
-  const Batches b(p, 2);
-  StreamNoise noise_a(3), noise_b(3);
-  using Clock = std::chrono::steady_clock;
-  double with_s = 0.0, without_s = 0.0;
-  int i = 0;
-  for (auto _ : state) {
-    const int k = i++ % Batches::kCount;
-    const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(
-        with.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_a));
-    const auto t1 = Clock::now();
-    {
-      Baseline baseline;
-      benchmark::DoNotOptimize(
-          without.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_b));
-    }
-    const auto t2 = Clock::now();
-    with_s += std::chrono::duration<double>(t1 - t0).count();
-    without_s += std::chrono::duration<double>(t2 - t1).count();
-  }
-  state.counters["with_up/s"] = i / with_s;
-  state.counters["without_up/s"] = i / without_s;
-  state.counters["speedup"] = without_s / with_s;
-}
-
-// A reduced precision against f32, interleaved update by update in one loop (as
-// BenchAgainstBaseline), so that the ratio holds on a loaded machine too.
+// A reduced precision against f32, interleaved update by update in one loop, so that load from
+// other processes hits both alike and the ratio holds on a loaded machine too.
 void BenchPrecisionAgainstF32(benchmark::State& state, const Preset& p, Precision precision) {
   UseOneThreadInThisThread();
   Rng rng_a(1), rng_b(1);
@@ -474,13 +438,6 @@ int Main(int argc, char** argv) {
         benchmark::RegisterBenchmark(
             Name(p, "interleaved_vs_f32", precision).c_str(),
             [p, precision](benchmark::State& s) { BenchPrecisionAgainstF32(s, p, precision); })
-            ->UseRealTime();
-        // the float vector head of reduced-precision updates against the double one
-        benchmark::RegisterBenchmark(
-            Name(p, "vector_head_vs_double", precision).c_str(),
-            [p, precision](benchmark::State& s) {
-              BenchAgainstBaseline<vector_head::ScopedDoubleHeadForBenchmark>(s, p, precision);
-            })
             ->UseRealTime();
       }
       benchmark::RegisterBenchmark(

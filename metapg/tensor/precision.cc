@@ -93,10 +93,10 @@ std::string PrecisionRefusal(Precision precision, std::string_view kernel,
   // what runs here instead: bf16 where the kernel is native, else f32
   const bool native = kind == Bf16KernelClass::kNativeDotProduct;
   if (native) {
-    // measured on AMD Zen 5 (docs/PERFORMANCE.md): bf16x3 0.55x f32's updates/s, bf16 1.4x
+    // measured on AMD Zen 5 (docs/PERFORMANCE.md): bf16x3 0.6x f32's updates/s, bf16 1.4x
     reason += ", and oneDNN picks '" + std::string(kernel) +
               "' here (AVX512_BF16 without AMX), where the three bf16 passes are slower than "
-              "f32 (0.55x on AMD Zen 5)";
+              "f32 (0.6x on AMD Zen 5)";
   } else if (kind == Bf16KernelClass::kNone) {
     reason += ", and oneDNN has no bf16 matmul here";
   } else {

@@ -118,9 +118,4 @@ ProductEngine* CurrentProductEngine();
 // fixed_shapes() of the calling thread's engine; false with none installed.
 bool ProductShapesFixed();
 
-// Whether the calling thread's products run in a reduced precision (an engine other than f32
-// is installed): the update's element-wise math may then take faster float forms (the
-// tanh-Gaussian head, nn/tanh_gaussian_vector.h), since its products round more than those do.
-bool ReducedPrecisionInstalled();
-
 }  // namespace metapg
