@@ -33,14 +33,29 @@ source "$here/testdata/process_waits.sh"
   || fail "uninterrupted run exited $?: $(tail -3 "$tmp/reference.log")"
 summary "$tmp/reference.log" >/dev/null || fail "no summary line: $(tail -3 "$tmp/reference.log")"
 
-# one Ctrl-C while a generation-1 (or later) evaluation runs
-"$metapg" evolve "$config" --out "$tmp/once" >"$tmp/once.log" 2>&1 &
-pid=$!
-wait_for "$tmp/once" "select count(*) >= 3 and sum(state = 'running') >= 1 from jobs where phase = 'train'" 60 \
-  || fail "the run to interrupt made no progress"
-running=$(query "$tmp/once" "select id from jobs where state = 'running' order by id")
-kill -INT $pid
-wait $pid; rc=$?
+# one Ctrl-C while a generation-1 (or later) evaluation runs. An evaluation can finish between
+# the check that one runs and the signal (seen on a loaded machine: "put 0 running evaluation(s)
+# back"); then nothing was running to requeue, and the run is tried again, up to three times.
+for attempt in 1 2 3; do
+  [ $attempt -gt 1 ] && { workers_gone "$tmp/once" || fail "workers outlived attempt $((attempt - 1))"; }
+  rm -rf "$tmp/once"
+  "$metapg" evolve "$config" --out "$tmp/once" >"$tmp/once.log" 2>&1 &
+  pid=$!
+  running=""
+  for _ in $(seq 1 600); do
+    if [ "$(query "$tmp/once" "select count(*) >= 3 from jobs where phase = 'train'")" = "1" ]; then
+      running=$(query "$tmp/once" "select id from jobs where state = 'running' order by id")
+      [ -n "$running" ] && break
+    fi
+    kill -0 $pid 2>/dev/null || break
+    sleep 0.1
+  done
+  [ -n "$running" ] || fail "the run to interrupt made no progress"
+  kill -INT $pid
+  wait $pid; rc=$?
+  grep -q '^interrupted: .* put 0 running evaluation' "$tmp/once.log" || break
+  [ $attempt -lt 3 ] && echo "note: the evaluations seen running finished before the Ctrl-C (attempt $attempt); again"
+done
 [ $rc -eq 130 ] || fail "after Ctrl-C: exit $rc, expected 130"
 line=$(grep '^interrupted:' "$tmp/once.log")
 [ "$(grep -c '^interrupted:' "$tmp/once.log")" -eq 1 ] || fail "expected one 'interrupted:' line: $(tail -3 "$tmp/once.log")"
