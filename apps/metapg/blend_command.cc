@@ -22,6 +22,7 @@
 #include "metapg/loss/functional_hash.h"
 #include "metapg/rl/task_inputs.h"
 #include "metapg/search/algorithm_source.h"
+#include "metapg/search/evaluate_job.h"
 #include "metapg/tensor/precision.h"
 
 namespace metapg::cli {
@@ -35,7 +36,7 @@ struct BlendArgs {
   std::string out;
   std::string env = "pendulum";
   std::string preset = "quick";
-  std::string seeds;  // default: the run's validation seeds, or the default S_valid
+  std::string seeds;  // default: the run's validation seeds (as meta-validation derives them)
   int threads = -1;
   std::vector<std::string> settings;
 };
@@ -87,8 +88,9 @@ void Run(const BlendArgs& args) {
   std::vector<ParetoEntry> front;
   if (!run.empty()) {
     const RunResults results = ReadRunResults(run);
-    options = results.config.training;
-    options.seeds = results.config.evolution.validation_seeds;
+    // exactly meta-validation's: its seeds derived from the experiment's, its settings
+    options = PhaseOptions(results.config, EvaluationPhase::kValidate);
+    options.threads = 0;
     env = results.config.env;
     for (const ParetoEntry& e : results.entries) {
       if (e.on_front) front.push_back(e);

@@ -30,6 +30,26 @@ while IFS=, read -r w hash perf gen rest; do
   [ "$got" = "$want" ] || fail "w = $w: fitness $got, train gives $want"
 done <"$tmp/b/curve.csv"
 
+# on a run: the ends of the curve are meta-validation's own scores, to the digit (the run's
+# training settings and validation seeds, derived as meta-validation derives them)
+"$metapg" evolve "$(dirname "$0")/testdata/tiny_evolution.toml" --out "$tmp/run" >"$tmp/run.log" 2>&1 ||
+  fail "tiny evolution failed: $(tail -3 "$tmp/run.log")"
+"$metapg" blend "$tmp/run@perf" sac --weights 0,0.5,1 --out "$tmp/rb" >"$tmp/rb.log" 2>&1 ||
+  fail "blend on a run failed: $(tail -3 "$tmp/rb.log")"
+validation() {  # hash: valid_perf,valid_gen from pareto.csv, 4 decimals
+  awk -F, -v h="$1" '$2 == h { printf "%.4f,%.4f", $5, $6 }' "$tmp/run/pareto.csv"
+}
+end_fitness() {  # weight: perf,gen from curve.csv, 4 decimals
+  awk -F, -v w="$1" '$1 == w { printf "%.4f,%.4f", $3, $4 }' "$tmp/rb/curve.csv"
+}
+best=$(awk -F, 'NR > 1 && $4 == 1 { print $2 }' "$tmp/run/pareto.csv" | head -1)
+[ -n "$(validation 1026355a98c4388d)" ] || fail "the warm start is not in pareto.csv"
+[ "$(end_fitness 0)" = "$(validation 1026355a98c4388d)" ] ||
+  fail "w = 0 (SAC) scores $(end_fitness 0), meta-validation $(validation 1026355a98c4388d)"
+[ "$(end_fitness 1)" = "$(validation "$best")" ] ||
+  fail "w = 1 ($best) scores $(end_fitness 1), meta-validation $(validation "$best")"
+grep -q "^1,$best,.*,on$" "$tmp/rb/curve.csv" || fail "w = 1 is not placed on the front: $(cat "$tmp/rb/curve.csv")"
+
 for bad in 0.3 1.5 x; do
   err=$("$metapg" blend sac sac --weights "$bad" --out "$tmp/bad" "${tiny[@]}" 2>&1)
   rc=$?
