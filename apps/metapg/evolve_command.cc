@@ -165,7 +165,8 @@ void RequirePrecisionForLocalWorkers(ExperimentConfig config, int workers_arg, b
   } else if (!PrecisionUnsupportedReason(precision).empty()) {
     std::printf(
         "note: this machine could not train engine.precision = \"%s\" (no native "
-        "kernel for it in oneDNN here); coordinating only, it trains nothing: the workers must have "
+        "kernel for it in oneDNN here); coordinating only, it trains nothing: the workers must "
+        "have "
         "it\n",
         ToString(precision).c_str());
   }
