@@ -7,6 +7,7 @@
 
 #include "metapg/core/error.h"
 #include "metapg/env/registry.h"
+#include "metapg/rl/evaluation.h"  // EvalActions
 #include "metapg/tensor/cpu_isa.h"
 #include "metapg/tensor/precision.h"  // ParsePrecision; support is checked where training starts
 
@@ -169,7 +170,7 @@ std::vector<Setting> BuildSettings() {
       [](auto& o, auto v) { o.train.learner.agent.tau = ParseDouble("agent.tau", v, 0, 1); },
       [](auto& o) { return Num(o.train.learner.agent.tau); });
   add(
-      "eval.episodes", "N_eval: deterministic evaluation episodes per configuration (20)",
+      "eval.episodes", "N_eval: evaluation episodes per configuration (20)",
       [](auto& o, auto v) { o.train.evaluation.episodes = ParseInt("eval.episodes", v, 1); },
       [](auto& o) { return std::to_string(o.train.evaluation.episodes); });
   add(
@@ -265,6 +266,18 @@ std::vector<Setting> BuildSettings() {
         o.train.epsilon_greedy.decay_steps = ParseInt("train.epsilon_steps", v, 0);
       },
       [](auto& o) { return std::to_string(o.train.epsilon_greedy.decay_steps); });
+  // issue 22; appended for the same reason
+  add(
+      "eval.policy",
+      "how the evaluation episodes act: mode (tanh(mean), or the most probable action; ACME's "
+      "evaluator) or sample (actions drawn from π as in training, seeded)",
+      [](auto& o, auto v) {
+        if (v != "mode" && v != "sample") Bad("eval.policy", v, "mode or sample");
+        o.train.evaluation.actions = v == "sample" ? EvalActions::kSample : EvalActions::kMode;
+      },
+      [](auto& o) {
+        return std::string(o.train.evaluation.actions == EvalActions::kSample ? "sample" : "mode");
+      });
   return s;
 }
 

@@ -97,6 +97,20 @@ TEST(TrainingSettingsTest, DiscreteTasksHaveTheirOwnPresets) {
   EXPECT_NO_THROW(PresetOptions("quick", "pendulum_v1"));
 }
 
+TEST(TrainingSettingsTest, SampledEvaluationIsASetting) {
+  CandidateOptions o = PresetOptions("paper", "pendulum");
+  EXPECT_EQ(GetSetting(o, "eval.policy"), "mode") << "ACME's evaluator by default";
+  ApplySetting(o, "eval.policy", "sample");
+  EXPECT_EQ(o.train.evaluation.actions, EvalActions::kSample);
+  EXPECT_EQ(GetSetting(o, "eval.policy"), "sample");
+  try {
+    ApplySetting(o, "eval.policy", "stochastic");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "setting 'eval.policy': got 'stochastic', expected mode or sample");
+  }
+}
+
 TEST(TrainingSettingsTest, EpsilonGreedyActingIsASetting) {
   CandidateOptions o = PresetOptions("quick", "cartpole_v1");
   ApplySettings(

@@ -16,7 +16,7 @@ constexpr int kMaxInstancesPerBatch = 120;
 // Runs configs [first, last) × episodes in one batch; appends their returns to `result`.
 void EvaluateBatch(const Agent& agent, const std::string& env_name,
                    const std::vector<EnvParams>& configs, size_t first, size_t last, int episodes,
-                   const EnvOptions& env_options, uint64_t seed,
+                   const EnvOptions& env_options, uint64_t seed, EvalActions how,
                    std::vector<std::vector<double>>& result) {
   std::vector<EnvInstanceConfig> instances;
   for (size_t c = first; c < last; ++c) {
@@ -37,9 +37,17 @@ void EvaluateBatch(const Agent& agent, const std::string& env_name,
   std::vector<bool> done(n, false);
   int running = n;
   ActorWorkspace ws(agent, n);
+  // one stream per batch: the batches' composition is fixed, so each episode's noise is too.
+  Rng noise_rng(DeriveSeed({seed, HashString("eval-noise"), first}));
+  std::vector<float> noise(how == EvalActions::kSample ? actions.size() : 0);
   env->ResetAll(obs.data());
   for (int t = 0; t < env->episode_length() && running > 0; ++t) {
-    agent.Act(obs.data(), n, ws, actions.data());
+    if (how == EvalActions::kSample) {
+      for (float& x : noise) x = static_cast<float>(noise_rng.Normal());
+      agent.SampleAction(obs.data(), n, noise.data(), ws, actions.data());
+    } else {
+      agent.Act(obs.data(), n, ws, actions.data());
+    }
     env->Step(actions.data(),
               {obs.data(), rewards.data(), faults.data(), truncated.data(), terminated.data()});
     for (int i = 0; i < n; ++i) {
@@ -66,12 +74,13 @@ void EvaluateBatch(const Agent& agent, const std::string& env_name,
 std::vector<std::vector<double>> EvaluateConfigs(const Agent& agent, const std::string& env_name,
                                                  const std::vector<EnvParams>& configs,
                                                  int episodes, const EnvOptions& env_options,
-                                                 uint64_t seed) {
+                                                 uint64_t seed, EvalActions actions) {
   std::vector<std::vector<double>> result(configs.size());
   const size_t per_batch = std::max<size_t>(1, kMaxInstancesPerBatch / std::max(episodes, 1));
   for (size_t first = 0; first < configs.size(); first += per_batch) {
     const size_t last = std::min(configs.size(), first + per_batch);
-    EvaluateBatch(agent, env_name, configs, first, last, episodes, env_options, seed, result);
+    EvaluateBatch(agent, env_name, configs, first, last, episodes, env_options, seed, actions,
+                  result);
   }
   return result;
 }
@@ -81,13 +90,13 @@ EvaluationReturns EvaluatePolicy(const Agent& agent, const std::string& env_name
                                  uint64_t seed) {
   EvaluationReturns result;
   result.train = EvaluateConfigs(agent, env_name, {family.train}, options.episodes, options.env,
-                                 DeriveSeed({seed, HashString("eval-train")}))[0];
+                                 DeriveSeed({seed, HashString("eval-train")}), options.actions)[0];
   if (!options.sweeps) return result;
   const EnvSpec& spec = FindEnv(env_name).spec;
   for (size_t s = 0; s < family.sweeps.size(); ++s) {
     result.sweeps.push_back(EvaluateConfigs(
         agent, env_name, SweepConfigs(spec, family, family.sweeps[s]), options.episodes,
-        options.env, DeriveSeed({seed, HashString("eval-sweep"), s})));
+        options.env, DeriveSeed({seed, HashString("eval-sweep"), s}), options.actions));
   }
   return result;
 }

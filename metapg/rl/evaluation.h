@@ -1,9 +1,10 @@
 #pragma once
 
 // Evaluation of a trained policy (paper §3.1, FACTS §7.6): N_eval episodes with the
-// deterministic action tanh(loc) on the training configuration and on every configuration
-// of every sweep. The episodes of a sweep (configurations × episodes) run as one batch
-// through the policy network and the batched environment, each with its own seed.
+// deterministic action tanh(loc) (ACME's evaluator, FACTS §5) or, as a setting, actions
+// sampled from π, on the training configuration and on every configuration of every sweep. The
+// episodes of a sweep (configurations × episodes) run as one batch through the policy network and
+// the batched environment, each with its own seed.
 
 #include <cstdint>
 #include <string>
@@ -23,9 +24,15 @@ struct EvaluationReturns {
   std::vector<std::vector<std::vector<double>>> sweeps;  // [sweep][configuration][episode]
 };
 
+// How the evaluated agent acts: the policy's mode (tanh(loc); discrete: the most probable
+// action, or greedy on Q1 for ε-greedy agents), or a sample of π as in training (issue 22
+// tests whether the paper evaluated this way).
+enum class EvalActions { kMode, kSample };
+
 struct EvaluationOptions {
   int episodes = 20;   // N_eval (paper §4.1)
   bool sweeps = true;  // also the generalization sweeps
+  EvalActions actions = EvalActions::kMode;
   EnvOptions env;
 };
 
@@ -33,10 +40,12 @@ EvaluationReturns EvaluatePolicy(const Agent& agent, const std::string& env_name
                                  const PerturbationFamily& family, const EvaluationOptions& options,
                                  uint64_t seed);
 
-// Returns of `episodes` deterministic episodes for each configuration, in one batch.
+// Returns of `episodes` episodes for each configuration, in one batch. With kSample the
+// noise of every step comes from `seed` too, so the returns are a function of it.
 std::vector<std::vector<double>> EvaluateConfigs(const Agent& agent, const std::string& env_name,
                                                  const std::vector<EnvParams>& configs,
                                                  int episodes, const EnvOptions& env_options,
-                                                 uint64_t seed);
+                                                 uint64_t seed,
+                                                 EvalActions actions = EvalActions::kMode);
 
 }  // namespace metapg

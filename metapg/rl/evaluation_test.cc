@@ -81,5 +81,32 @@ TEST(EvaluationTest, AnEpisodeThatNeverTerminatesRunsToTheTimeLimit) {
   }
 }
 
+// Sampled evaluation (eval.policy = sample) draws its actions from π with noise from the
+// evaluation seed: the zero policy's π is N(0, softplus(0)) squashed, so its episodes differ
+// from the mode's (action 0), repeat exactly under one seed, and change with another.
+TEST(EvaluationTest, SampledEvaluationIsSeededAndDiffersFromTheMode) {
+  auto agent = ZeroPolicy("pendulum");
+  const EnvOptions options = {.episode_length = 40};
+  const std::vector<EnvParams> configs = {{}, {{"mass", 2.0}}};
+  const auto mode = EvaluateConfigs(*agent, "pendulum", configs, 3, options, 5);
+  const auto sampled =
+      EvaluateConfigs(*agent, "pendulum", configs, 3, options, 5, EvalActions::kSample);
+  const auto again =
+      EvaluateConfigs(*agent, "pendulum", configs, 3, options, 5, EvalActions::kSample);
+  const auto other =
+      EvaluateConfigs(*agent, "pendulum", configs, 3, options, 6, EvalActions::kSample);
+  ASSERT_EQ(sampled.size(), 2u);
+  for (size_t c = 0; c < configs.size(); ++c) {
+    ASSERT_EQ(sampled[c].size(), 3u);
+    for (int e = 0; e < 3; ++e) {
+      EXPECT_NE(sampled[c][e], mode[c][e]) << "config " << c << " episode " << e;
+      EXPECT_EQ(sampled[c][e], again[c][e]) << "config " << c << " episode " << e;
+      EXPECT_NE(sampled[c][e], other[c][e]) << "config " << c << " episode " << e;
+    }
+  }
+  // the episodes of one batch get different noise.
+  EXPECT_NE(sampled[0][0] - mode[0][0], sampled[0][1] - mode[0][1]);
+}
+
 }  // namespace
 }  // namespace metapg

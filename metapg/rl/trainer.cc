@@ -88,6 +88,11 @@ SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t s
     throw InputError("train.acting: epsilon_greedy needs discrete actions; " + options.env +
                      " has continuous ones");
   }
+  if (epsilon.enabled && options.evaluation.actions == EvalActions::kSample) {
+    throw InputError(
+        "eval.policy: sample draws from π, which ε-greedy acting (train.acting) does not act "
+        "with; use eval.policy=mode (greedy on Q1)");
+  }
   LearnerOptions learner_options = options.learner;
   learner_options.agent.act_on_critic = epsilon.enabled;
 
