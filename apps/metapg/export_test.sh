@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end test of `metapg graph export`: SAC's exported losses drive a few steps of a
-# CleanRL-style SAC update under Debian's python3-torch (the loop of docs/EXPORT.md), and bad
+# CleanRL-style SAC update under Debian's python3-torch (the loop of docs/EXPORT.md), DQN's and
+# discrete SAC's a CleanRL-style DQN update, and bad
 # input fails as the other graph subcommands do. The numerics are held to the interpreter's
 # in metapg/export/pytorch_export_test.cc.
 set -u
@@ -92,6 +93,82 @@ from_pair = sac_loss.losses(loc_scale_policy, *args[1:], data, 0.99, noise=noise
 assert all(torch.allclose(x, y, rtol=1e-6) for x, y in zip(from_dict, from_pair)), \
     "a (loc, scale) policy reads differently"
 assert any(not torch.equal(a, b) for a, b in zip(target_before, qf1_target.parameters()))
+PY
+
+# Discrete actions: the exported DQN and discrete SAC in a CleanRL-style DQN loop (logits
+# and per-action Q heads on the state, actions as indices, SB3's dones), docs/EXPORT.md.
+for g in dqn sac_discrete; do
+  "$metapg" graph export $g --out "$tmp/${g}_loss.py" >/dev/null || fail "export $g exited $?"
+done
+grep -q '^    L_Q = E\[0.5·(r_t + (y1 − y1·d_t)·γ − Q1(s_t, a_t))²\]$' "$tmp/dqn_loss.py" ||
+  fail "the docstring lacks DQN's critic loss"
+"$python" - "$tmp" <<'PY' || fail "the discrete loop failed"
+import collections, copy, sys
+import torch
+sys.path.insert(0, sys.argv[1])
+import dqn_loss, sac_discrete_loss
+
+torch.manual_seed(0)
+obs, n, batch_size = 4, 2, 32
+
+def mlp(out):  # states -> [batch, out]
+    return torch.nn.Sequential(torch.nn.Linear(obs, 16), torch.nn.ReLU(), torch.nn.Linear(16, out))
+
+def batch_of(actions_dtype=torch.int64):
+    return {"states": torch.randn(batch_size, obs), "next_states": torch.randn(batch_size, obs),
+            "actions": torch.randint(0, n, (batch_size,)).to(actions_dtype),
+            "rewards": torch.ones(batch_size), "dones": (torch.rand(batch_size) < 0.2).float()}
+
+for module in (dqn_loss, sac_discrete_loss):
+    actor, qf1, qf2 = mlp(n), mlp(n), mlp(n)
+    qf1_target, qf2_target = copy.deepcopy(qf1), copy.deepcopy(qf2)
+    q_optimizer = torch.optim.Adam(list(qf1.parameters()) + list(qf2.parameters()), lr=1e-3)
+    actor_optimizer = torch.optim.Adam(actor.parameters(), lr=1e-3)
+    for step in range(5):
+        data = batch_of()
+        loss_pi, loss_q = module.losses(actor, qf1, qf2, qf1_target, qf2_target, data, 0.99)
+        q_optimizer.zero_grad(set_to_none=True)
+        actor_optimizer.zero_grad(set_to_none=True)
+        loss_q.backward()
+        assert all(p.grad is None or not p.grad.any() for p in actor.parameters()), \
+            "loss_q trained the actor"
+        assert all(p.grad is not None and p.grad.any() for p in qf1.parameters()), \
+            "loss_q missed Q1"
+        critic_grads = [p.grad.clone() for p in qf1.parameters()]
+        loss_pi.backward()
+        assert all(p.grad is not None and p.grad.any() for p in actor.parameters()), \
+            "loss_pi missed the actor"
+        assert all(torch.equal(g, p.grad) for g, p in zip(critic_grads, qf1.parameters())), \
+            "loss_pi trained a critic"
+        q_optimizer.step()
+        actor_optimizer.step()
+        assert torch.isfinite(loss_pi) and torch.isfinite(loss_q)
+        if step % 2 == 1:  # a hard target copy, as CleanRL's DQN does
+            qf1_target.load_state_dict(qf1.state_dict())
+    assert all(p.grad is None for p in qf1_target.parameters()), "a target critic took a gradient"
+
+    # SB3's ReplayBufferSamples (actions [batch, 1] int64, rewards and dones [batch, 1]) and a
+    # dict of float indices read as the int64 dict does, given the same noise.
+    Samples = collections.namedtuple(
+        "ReplayBufferSamples", "observations actions next_observations dones rewards")
+    sb3 = Samples(data["states"], data["actions"].reshape(-1, 1), data["next_states"],
+                  data["dones"].reshape(-1, 1), data["rewards"].reshape(-1, 1))
+    floats = dict(data, actions=data["actions"].float())
+    noise = [torch.randn(batch_size) for _ in range(module.NUM_SAMPLES)]
+    args = (actor, qf1, qf2, qf1_target, qf2_target)
+    from_dict = module.losses(*args, data, 0.99, noise=noise)
+    for other in (sb3, floats):
+        assert all(torch.equal(x, y) for x, y in zip(from_dict, module.losses(*args, other, 0.99, noise=noise))), \
+            "SB3 samples or float indices read differently"
+    # the dones cut the bootstrap: all terminal differs from none terminal
+    ends = module.losses(*args, dict(data, dones=torch.ones(batch_size)), 0.99, noise=noise)[1]
+    goes_on = module.losses(*args, dict(data, dones=torch.zeros(batch_size)), 0.99, noise=noise)[1]
+    assert not torch.equal(ends, goes_on), "dones do not reach the critic loss"
+    try:
+        module.losses(*args, dict(data, actions=data["actions"].float() + 0.5), 0.99)
+        raise AssertionError("fractional actions were accepted")
+    except ValueError as e:
+        assert "action indices" in str(e), e
 PY
 
 # bad input: exit 2 naming the file, as the other graph subcommands

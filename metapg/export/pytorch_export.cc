@@ -144,6 +144,12 @@ std::string_view PythonForm(Op op) {
       return "torch.atan({0})";
     case Op::kTanh:
       return "torch.tanh({0})";
+    case Op::kQValues:
+      return "_q_values({0}, {1})";
+    case Op::kLogProbs:
+      return "{0}";  // a categorical distribution is log π(·|s) already
+    case Op::kProbs:
+      return "torch.exp({0})";
     default:
       break;
   }
@@ -151,8 +157,26 @@ std::string_view PythonForm(Op op) {
   return "";
 }
 
-// The helper text an op needs, or empty.
-std::string_view HelperOf(Op op) {
+// The helper text an op needs in a graph for `space`, or empty. The ops whose numbers follow
+// the space keep one Python form and get the space's helper: the one place the export is
+// adapted to the action space, as Kernel(op, space) is for the interpreter.
+std::string_view HelperOf(Op op, ActionSpace space) {
+  if (space == ActionSpace::kDiscrete) {
+    switch (op) {
+      case Op::kActionDist:
+        return text::kCategoricalActionDist;
+      case Op::kQValue:
+        return text::kCategoricalQValue;
+      case Op::kQValues:
+        return text::kCategoricalQValues;
+      case Op::kSample:
+        return text::kCategoricalSample;
+      case Op::kLogProb:
+        return text::kCategoricalLogProb;
+      default:
+        break;
+    }
+  }
   switch (op) {
     case Op::kDiv:
       return text::kDiv;
@@ -198,7 +222,8 @@ constexpr size_t kMaxCommentBytes = 72;
 
 class Exporter {
  public:
-  explicit Exporter(const Graph& graph) : graph_(Canonicalize(graph)), types_(Validate(graph_)) {
+  explicit Exporter(const Graph& graph)
+      : graph_(Canonicalize(graph)), types_(Validate(graph_)), space_(graph_.action_space()) {
     int samples = 0;
     sample_number_.assign(graph_.size(), -1);
     for (int i = 0; i < graph_.size(); ++i) {
@@ -215,26 +240,37 @@ class Exporter {
         << "Source: " << options.source << "\n\n";
     std::istringstream equations(PrintEquations(graph_));
     for (std::string line; std::getline(equations, line);) out << "    " << line << "\n";
-    out << "\nCall losses(...) from a SAC-style training loop: docs/EXPORT.md, and losses'\n"
+    const bool discrete = space_ == ActionSpace::kDiscrete;
+    out << "\nCall losses(...) from a " << (discrete ? "DQN- or discrete-SAC-style" : "SAC-style")
+        << " training loop: docs/EXPORT.md, and losses'\n"
            "docstring for the interfaces of the networks and the batch. Every op is written in\n"
            "the numerically safe form metapg's interpreter computes (metapg/graph/op.cc).\n"
            "\"\"\"\n";
     out << text::kImports;
     out << "NUM_SAMPLES = " << num_samples_
-        << "  # reparameterized samples; noise[k] is the epsilon of sample k\n";
+        << (discrete ? "  # sampled actions; noise[k] is the epsilon of sample k\n"
+                     : "  # reparameterized samples; noise[k] is the epsilon of sample k\n");
     // the canonical graph holds done_t only when a loss reads it
     const bool dones = graph_.inputs().done;
     std::string entry(text::kEntryPoint);
+    entry = ReplaceAll(entry, "{networks_doc}",
+                       discrete ? text::kDiscreteNetworksDoc : text::kContinuousNetworksDoc);
+    entry = ReplaceAll(entry, "{actions_doc}", discrete ? text::kDiscreteActionsDoc : "");
+    entry = ReplaceAll(entry, "{noise_doc}",
+                       discrete ? text::kDiscreteNoiseDoc : text::kContinuousNoiseDoc);
+    entry = ReplaceAll(entry, "{actions_field}", discrete ? text::kDiscreteActionsField : "");
     entry = ReplaceAll(entry, "{dones_doc}", dones ? text::kDonesDoc : "");
     entry = ReplaceAll(entry, "{dones_field}", dones ? text::kDonesField : "");
     entry = ReplaceAll(entry, "{dones_arg}", dones ? text::kDonesArg : "");
     out << entry << "\n" << policy << "\n" << critic;
-    out << text::kPlumbing;
+    out << ReplaceAll(std::string(text::kPlumbing), "{noise_like}",
+                      discrete ? text::kDiscreteNoiseLike : text::kContinuousNoiseLike);
+    if (discrete) out << text::kActionIndices;
     if (dones) out << text::kBatchDones;
     out << "\n\n# ---- ops (metapg/graph/op.cc) " << std::string(60, '-') << "\n";
     std::set<std::string_view> emitted;
     for (int i = graph_.num_inputs(); i < graph_.size(); ++i) {
-      const std::string_view helper = HelperOf(graph_.node(i).op);
+      const std::string_view helper = HelperOf(graph_.node(i).op, space_);
       if (!helper.empty() && emitted.insert(helper).second) out << helper;
     }
     return out.str();
@@ -254,7 +290,8 @@ class Exporter {
     std::string name = Name(from);
     if (Info(graph_.node(i).op).rule == TypeRule::kElementwise &&
         types_[from].shape == Shape::kBatch &&
-        (types_[i].shape == Shape::kBatchAction || types_[i].shape == Shape::kBatchState)) {
+        (types_[i].shape == Shape::kBatchAction || types_[i].shape == Shape::kBatchState ||
+         types_[i].shape == Shape::kBatchActions)) {
       name += ".unsqueeze(-1)";
     }
     return name;
@@ -295,6 +332,7 @@ class Exporter {
 
   Graph graph_;
   std::vector<ValueType> types_;
+  ActionSpace space_;
   std::vector<int> sample_number_;
   int num_samples_ = 0;
 };
@@ -303,12 +341,6 @@ class Exporter {
 
 std::string ExportPytorch(const Graph& graph, const PytorchExportOptions& options) {
   Validate(graph);  // a GraphError names the node before the canonical form is taken
-  if (graph.action_space() == ActionSpace::kDiscrete) {
-    // the module's interface (policy logits, per-action critics) is issue 23's part 6
-    throw InputError(options.source +
-                     ": exporting a graph for discrete actions is not supported "
-                     "yet; metapg graph export writes graphs for continuous actions");
-  }
   return Exporter(graph).Module(options);
 }
 

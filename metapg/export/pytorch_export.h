@@ -10,6 +10,11 @@
 // form of its kernel (metapg/loss/op_kernels.cc), and the gradient routing is the
 // interpreter's: loss_pi.backward() reaches the policy's parameters only, loss_q.backward()
 // those of q1 and q2 only, the target critics never (docs/EXPORT.md).
+//
+// A graph for continuous actions takes ACME's tanh-Gaussian policy and critics
+// q(states, actions); one for discrete actions a policy of n logits, critics q(states) with a
+// value per action and actions as indices, as the interpreter's categorical kernels
+// (metapg/loss/discrete_kernels.cc). The graph's action space picks the helpers, nothing else.
 
 #include <string>
 

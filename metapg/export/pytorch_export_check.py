@@ -65,6 +65,13 @@ class Critic(Mlp):
         return super().forward(torch.cat([states, actions], -1))
 
 
+class DiscreteCritic(Mlp):
+    """q(states) -> [batch, n], a value per action (the interpreter's discrete critic)."""
+
+    def forward(self, states):
+        return super().forward(states)
+
+
 def load_module(path):
     spec = importlib.util.spec_from_file_location(os.path.basename(path)[:-3], path)
     module = importlib.util.module_from_spec(spec)
@@ -80,19 +87,29 @@ def run_case(directory, case):
     exported = load_module(os.path.join(directory, case["module"]))
     obs, act, batch_size = case["obs"], case["action"], case["batch"]
     hidden = case["hidden"]
-    policy = Mlp([obs] + hidden + [2 * act], case["policy"])
-    critics = {name: Critic([obs + act] + hidden + [1], case[name])
-               for name in ("q1", "q2", "q1_target", "q2_target")}
+    critic_names = ("q1", "q2", "q1_target", "q2_target")
+    if case["discrete"]:  # act is the number of actions: n logits, n values, an index per row
+        policy = Mlp([obs] + hidden + [act], case["policy"])
+        critics = {name: DiscreteCritic([obs] + hidden + [act], case[name])
+                   for name in critic_names}
+        # as Stable-Baselines3 stores them: [batch, 1] int64
+        actions = torch.tensor(case["actions"], dtype=torch.int64).reshape(batch_size, 1)
+        noise_shape = (batch_size,)
+    else:
+        policy = Mlp([obs] + hidden + [2 * act], case["policy"])
+        critics = {name: Critic([obs + act] + hidden + [1], case[name]) for name in critic_names}
+        actions = tensor(case["actions"], (batch_size, act))
+        noise_shape = (batch_size, act)
     networks = {"policy": policy, **critics}
     batch = {
         "states": tensor(case["states"], (batch_size, obs)),
         "next_states": tensor(case["next_states"], (batch_size, obs)),
-        "actions": tensor(case["actions"], (batch_size, act)),
+        "actions": actions,
         "rewards": tensor(case["rewards"], (batch_size,)),
     }
     if "dones" in case:  # the module reads done_t
         batch["dones"] = tensor(case["dones"], (batch_size, 1))
-    noise = [tensor(n, (batch_size, act)) for n in case["noise"]]
+    noise = [tensor(n, noise_shape) for n in case["noise"]]
     assert exported.NUM_SAMPLES == len(noise), "the module and the interpreter count samples apart"
 
     loss_pi, loss_q = exported.losses(policy, critics["q1"], critics["q2"], critics["q1_target"],

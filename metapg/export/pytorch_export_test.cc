@@ -1,6 +1,7 @@
 // The exported PyTorch code computes what the interpreter computes: for SAC, the quick
 // preset's Pareto front and the next graphs of its run (testdata/), a graph where
-// stop-gradients and ties matter, and graphs made by the mutation code, the test writes a
+// stop-gradients and ties matter, and graphs made by the mutation code, and for discrete
+// actions the four discrete warm starts, a graph by hand and mutated ones, the test writes a
 // fixture from C++ (tiny networks' weights, a batch, the noise of every sample, the exported
 // modules), runs them under Debian's python3-torch (pytorch_export_check.py), and compares
 // both losses and every parameter gradient with the interpreter's, and the routing: what
@@ -25,8 +26,10 @@
 #include "metapg/core/rng.h"
 #include "metapg/graph/canonical.h"
 #include "metapg/graph/graph_file.h"
+#include "metapg/graph/graph_inputs.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/loss/loss_program.h"
+#include "metapg/nn/network_shapes.h"
 #include "metapg/search/mutation.h"
 
 namespace metapg {
@@ -37,6 +40,7 @@ using nlohmann::json;
 
 // Tiny networks and batch (the test is about the ops, not the sizes).
 constexpr int kBatch = 6, kObs = 3, kAction = 2;
+constexpr int kNumActions = 3;  // discrete: every action is taken in the batch
 const std::vector<int> kHidden = {8};
 constexpr float kDiscount = 0.99f;
 
@@ -76,8 +80,11 @@ bool AllFinite(const std::vector<float>& v) {
 }
 
 Computed RunInterpreter(const Case& c, uint64_t seed) {
-  const Mlp policy({kObs, kHidden, 2 * kAction});
-  const Mlp critic({kObs + kAction, kHidden, 1});
+  const ActionSpace space = c.graph.action_space();
+  const bool discrete = space == ActionSpace::kDiscrete;
+  const int action = discrete ? kNumActions : kAction;  // action dims, or the number of actions
+  const Mlp policy(PolicyShape(space, kObs, action, kHidden));
+  const Mlp critic(CriticShape(space, kObs, action, kHidden));
   Rng rng(seed);
   // weights and biases all drawn (metapg's initializer zeroes biases; the test wants them).
   const std::vector<float> p = Draw(policy.parameter_count(), rng, -0.7, 0.7);
@@ -87,11 +94,18 @@ Computed RunInterpreter(const Case& c, uint64_t seed) {
   const std::vector<float> t2 = Draw(critic.parameter_count(), rng, -0.7, 0.7);
   const std::vector<float> s = Draw(kBatch * kObs, rng, -2, 2);
   const std::vector<float> s1 = Draw(kBatch * kObs, rng, -2, 2);
-  std::vector<float> a = Draw(kBatch * kAction, rng, -1, 1);
-  // actions in both clipped tails of log_prob, and on the clip itself
-  a[0] = 1.0f;
-  a[3] = -0.9995f;
-  a[5] = 0.999f;
+  std::vector<float> a;
+  if (discrete) {  // indices; rows 0-2 take each action, the others are drawn
+    for (int i = 0; i < kBatch; ++i) {
+      a.push_back(static_cast<float>(i < kNumActions ? i : rng.UniformInt(kNumActions)));
+    }
+  } else {
+    a = Draw(kBatch * kAction, rng, -1, 1);
+    // actions in both clipped tails of log_prob, and on the clip itself
+    a[0] = 1.0f;
+    a[3] = -0.9995f;
+    a[5] = 0.999f;
+  }
   const std::vector<float> r = Draw(kBatch, rng, 0, 5);
   // drawn last, so the other inputs are what they were before dones existed
   std::vector<float> d(kBatch);
@@ -100,7 +114,7 @@ Computed RunInterpreter(const Case& c, uint64_t seed) {
   d[1] = 0.0f;
 
   Computed out;
-  LossProgram program(c.graph, policy, critic, {kBatch, kObs, kAction});
+  LossProgram program(c.graph, policy, critic, {kBatch, kObs, action});
   out.grad_policy.resize(p.size());
   out.grad_q1.resize(q1.size());
   out.grad_q2.resize(q2.size());
@@ -121,7 +135,7 @@ Computed RunInterpreter(const Case& c, uint64_t seed) {
     noises.push_back(std::vector<float>(e.data(), e.data() + e.size()));
   }
   out.fixture = {{"name", c.name},    {"module", c.name + ".py"},
-                 {"obs", kObs},       {"action", kAction},
+                 {"obs", kObs},       {"action", action},
                  {"batch", kBatch},   {"hidden", kHidden},
                  {"policy", p},       {"q1", q1},
                  {"q2", q2},          {"q1_target", t1},
@@ -129,6 +143,7 @@ Computed RunInterpreter(const Case& c, uint64_t seed) {
                  {"next_states", s1}, {"actions", a},
                  {"rewards", r},      {"gamma", kDiscount},
                  {"noise", noises}};
+  out.fixture["discrete"] = discrete;
   // only a module that reads done_t takes the batch's dones
   if (program.reads_done()) out.fixture["dones"] = d;
   return out;
@@ -142,27 +157,32 @@ std::set<Op> LiveOps(const Graph& graph) {
   return ops;
 }
 
-// Graphs from the mutation code: random walks from SAC with a fixed seed (restarted every
-// kWalkLength mutations, so they stay near graphs that train), keeping each graph whose live
-// ops add to what the cases so far exercise, where both losses reach the parameters they
-// train (so gradients flow through the new ops), and whose interpreter results are finite
-// (a non-finite loss is a divergence, scored as such; nothing to compare).
+// Graphs from the mutation code: random walks from the warm start `start` with a fixed seed
+// (restarted every kWalkLength mutations, so they stay near graphs that train), keeping each
+// graph whose live ops add to what the cases so far exercise, where both losses reach the
+// parameters they train (so gradients flow through the new ops), and whose interpreter
+// results are finite (a non-finite loss is a divergence, scored as such; nothing to
+// compare). Stops once `covered` holds every op of `wanted`.
 constexpr int kWalkLength = 40;
-std::vector<Case> MutatedCases(std::set<Op>& covered, int max_cases) {
+std::vector<Case> MutatedCases(std::string_view start, const std::set<Op>& wanted,
+                               std::set<Op>& covered, int max_cases) {
   std::vector<Case> cases;
   Rng rng(20261215);
-  const Graph sac = WarmStart("sac", kDefaultMaxGraphSize, 7);
-  Graph graph = sac;
+  const Graph warm_start = WarmStart(start, kDefaultMaxGraphSize, 7);
+  const std::string prefix = start == "sac" ? "mutated_" : "mutated_" + std::string(start) + "_";
+  MutationOptions options;
+  options.inputs = warm_start.inputs();  // the paper's ten for sac; with done_t if it reads it
+  Graph graph = warm_start;
   for (int step = 0; step < 20000 && static_cast<int>(cases.size()) < max_cases; ++step) {
-    graph = Mutate(step % kWalkLength == 0 ? sac : graph, rng).child;
+    graph = Mutate(step % kWalkLength == 0 ? warm_start : graph, rng, options).child;
     const std::set<Op> ops = LiveOps(graph);
     if (std::includes(covered.begin(), covered.end(), ops.begin(), ops.end())) continue;
-    Case c{"mutated_" + std::to_string(step), graph};
+    Case c{prefix + std::to_string(step), graph};
     const Computed computed = RunInterpreter(c, step);
     if (!computed.finite || !computed.trains_both) continue;
     covered.insert(ops.begin(), ops.end());
     cases.push_back(std::move(c));
-    if (covered.size() == static_cast<size_t>(Op::kCount)) break;
+    if (std::includes(covered.begin(), covered.end(), wanted.begin(), wanted.end())) break;
   }
   return cases;
 }
@@ -211,6 +231,17 @@ std::vector<Case> EvolvedCases() {
   return cases;
 }
 
+// Every op a graph for `space` can hold: the inputs of a task that terminates, the
+// operations mutation draws for the space, and the outputs.
+std::set<Op> SpaceOps(ActionSpace space) {
+  std::set<Op> ops;
+  for (Op op : InputOps({.done = true, .action_space = space})) ops.insert(op);
+  for (Op op : OperationOps(space)) ops.insert(op);
+  ops.insert(Op::kPolicyLoss);
+  ops.insert(Op::kCriticLoss);
+  return ops;
+}
+
 // The largest difference seen over every compared quantity (printed, for the record).
 double worst_seen = 0.0;
 
@@ -240,30 +271,10 @@ void ExpectGradient(const std::vector<float>& ours, const json& theirs, const st
   EXPECT_LE(WorstRelative(ours, theirs), kTolerance) << what;
 }
 
-TEST(PytorchExportTest, SacFrontAndMutatedGraphsMatchTheInterpreter) {
-  std::vector<Case> cases = {{"sac", WarmStart("sac", kDefaultMaxGraphSize, 1)},
-                             {"sac_done", WarmStart("sac_done", kDefaultMaxGraphSize, 1)},
-                             StopGradientAndTieCase()};
-  const std::vector<Case> evolved = EvolvedCases();
-  ASSERT_TRUE(std::any_of(evolved.begin(), evolved.end(),
-                          [](const Case& c) { return c.name.starts_with("quick_front_"); }))
-      << "no front graph in " << METAPG_EXPORT_TESTDATA;
-  cases.insert(cases.end(), evolved.begin(), evolved.end());
-  std::set<Op> covered;
-  for (const Case& c : cases) {
-    const std::set<Op> ops = LiveOps(c.graph);
-    covered.insert(ops.begin(), ops.end());
-  }
-  const std::vector<Case> mutated = MutatedCases(covered, 40);
-  cases.insert(cases.end(), mutated.begin(), mutated.end());
-  // every op a continuous graph can hold (graphs for discrete actions are refused: below)
-  for (const OpInfo& info : AllOps()) {
-    const bool continuous = info.role != OpRole::kOperation ||
-                            std::count(OperationOps().begin(), OperationOps().end(), info.op);
-    if (!continuous) continue;
-    EXPECT_TRUE(covered.count(info.op)) << "no exported graph exercises " << info.name;
-  }
-
+// Exports every case, runs the modules under python3-torch on the interpreter's fixture and
+// compares both losses, every parameter gradient and the routing. `what` names the cases in
+// the printed summary.
+void ExpectPytorchMatchesTheInterpreter(const std::vector<Case>& cases, const std::string& what) {
   // one directory per process (worktrees may run this test at once); kept if a check fails
   const fs::path dir =
       fs::temp_directory_path() / ("metapg_pytorch_export_test." + std::to_string(getpid()));
@@ -288,6 +299,7 @@ TEST(PytorchExportTest, SacFrontAndMutatedGraphsMatchTheInterpreter) {
   ASSERT_TRUE(results_file) << "no results.json";
   const json results = json::parse(results_file)["results"];
 
+  worst_seen = 0.0;
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const Computed& ours = computed.at(c.name);
@@ -311,10 +323,95 @@ TEST(PytorchExportTest, SacFrontAndMutatedGraphsMatchTheInterpreter) {
     }
   }
   std::printf(
-      "compared %zu exported graphs (SAC, sac_done, 1 by hand, %zu evolved, %zu mutated): worst "
-      "relative difference %.3g (tolerance %.3g)\n",
-      cases.size(), evolved.size(), mutated.size(), worst_seen, kTolerance);
+      "compared %zu exported graphs (%s): worst relative difference %.3g (tolerance %.3g)\n",
+      cases.size(), what.c_str(), worst_seen, kTolerance);
   if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+TEST(PytorchExportTest, SacFrontAndMutatedGraphsMatchTheInterpreter) {
+  std::vector<Case> cases = {{"sac", WarmStart("sac", kDefaultMaxGraphSize, 1)},
+                             {"sac_done", WarmStart("sac_done", kDefaultMaxGraphSize, 1)},
+                             StopGradientAndTieCase()};
+  const std::vector<Case> evolved = EvolvedCases();
+  ASSERT_TRUE(std::any_of(evolved.begin(), evolved.end(),
+                          [](const Case& c) { return c.name.starts_with("quick_front_"); }))
+      << "no front graph in " << METAPG_EXPORT_TESTDATA;
+  cases.insert(cases.end(), evolved.begin(), evolved.end());
+  std::set<Op> covered;
+  for (const Case& c : cases) {
+    const std::set<Op> ops = LiveOps(c.graph);
+    covered.insert(ops.begin(), ops.end());
+  }
+  std::set<Op> wanted;
+  for (const OpInfo& info : AllOps()) wanted.insert(info.op);
+  const std::vector<Case> mutated = MutatedCases("sac", wanted, covered, 40);
+  cases.insert(cases.end(), mutated.begin(), mutated.end());
+  // every op a continuous graph can hold (graphs for discrete actions: the next test)
+  for (Op op : SpaceOps(ActionSpace::kContinuous)) {
+    EXPECT_TRUE(covered.count(op)) << "no exported graph exercises " << Info(op).name;
+  }
+  ExpectPytorchMatchesTheInterpreter(cases, "SAC, sac_done, 1 by hand, " +
+                                                std::to_string(evolved.size()) + " evolved, " +
+                                                std::to_string(mutated.size()) + " mutated");
+}
+
+// A discrete graph where a sampled action index reaches both losses (through log π, Q1 and,
+// in L_Q, the critics' parameters), where stop-gradients and ties change gradients, and
+// where a [batch] value broadcasts over [batch, actions]:
+//   L_π = E[sg(log π(ã|s))·(log π(ã|s) − Q1(s, ã))] + E[max_last(π(·|s)·sg(Q2(s, a)))]
+//         + E[log π(a|s)]
+//   L_Q = E[(sg(Q1(s, a)) − Q2(s, a))²] + E[min(sg(Q1(s, a)), Q1(s, a))]
+//         + E[(Q2(s, ã) − (r + γ·min_last(Qtarg2(s', ·))))²]
+Case DiscreteSampleAndTieCase() {
+  Graph g = Graph::WithInputs({.done = true, .action_space = ActionSpace::kDiscrete});
+  const int dist = g.Add(Op::kActionDist, {In(Op::kPolicy), In(Op::kState)});
+  const int sample = g.Add(Op::kSample, {dist});
+  const int log_pi = g.Add(Op::kLogProb, {dist, sample});
+  const int q1_pi = g.Add(Op::kQValue, {In(Op::kQ1), In(Op::kState), sample});
+  const int weighted =
+      g.Add(Op::kMul2, {g.Add(Op::kStopGradient, {log_pi}), g.Add(Op::kSub, {log_pi, q1_pi})});
+  const int q2 = g.Add(Op::kQValue, {In(Op::kQ2), In(Op::kState), In(Op::kAction)});
+  const int per_action =
+      g.Add(Op::kMul2, {g.Add(Op::kProbs, {dist}), g.Add(Op::kStopGradient, {q2})});
+  const int log_pi_taken = g.Add(Op::kLogProb, {dist, In(Op::kAction)});
+  const int policy_loss =
+      g.Add(Op::kAdd3, {g.Add(Op::kMeanAll, {weighted}),
+                        g.Add(Op::kMeanAll, {g.Add(Op::kMaxLast, {per_action})}),
+                        g.Add(Op::kMeanAll, {log_pi_taken})});
+  const int q1 = g.Add(Op::kQValue, {In(Op::kQ1), In(Op::kState), In(Op::kAction)});
+  const int sg_q1 = g.Add(Op::kStopGradient, {q1});
+  const int fit = g.Add(Op::kMeanAll, {g.Add(Op::kSquaredDiff, {sg_q1, q2})});
+  const int tie_q = g.Add(Op::kMeanAll, {g.Add(Op::kMin2, {sg_q1, q1})});
+  const int next =
+      g.Add(Op::kMinLast, {g.Add(Op::kQValues, {In(Op::kQTarget2), In(Op::kNextState)})});
+  const int target =
+      g.Add(Op::kAdd2, {In(Op::kReward), g.Add(Op::kMul2, {In(Op::kDiscount), next})});
+  const int q2_pi = g.Add(Op::kQValue, {In(Op::kQ2), In(Op::kState), sample});
+  const int sampled_fit = g.Add(Op::kMeanAll, {g.Add(Op::kSquaredDiff, {q2_pi, target})});
+  g.AddOutputs(policy_loss, g.Add(Op::kAdd3, {fit, tie_q, sampled_fit}));
+  return {"discrete_samples_and_ties", g};
+}
+
+TEST(PytorchExportTest, DiscreteWarmStartsAndMutatedGraphsMatchTheInterpreter) {
+  std::vector<Case> cases;
+  for (const char* name : {"sac_discrete", "dqn", "dqn_clipped", "dqn_reg"}) {
+    cases.push_back({name, WarmStart(name, kDefaultMaxGraphSize, 1)});
+  }
+  cases.push_back(DiscreteSampleAndTieCase());
+  std::set<Op> covered;
+  for (const Case& c : cases) {
+    ASSERT_EQ(c.graph.action_space(), ActionSpace::kDiscrete) << c.name;
+    const std::set<Op> ops = LiveOps(c.graph);
+    covered.insert(ops.begin(), ops.end());
+  }
+  const std::set<Op> wanted = SpaceOps(ActionSpace::kDiscrete);
+  const std::vector<Case> mutated = MutatedCases("sac_discrete", wanted, covered, 40);
+  cases.insert(cases.end(), mutated.begin(), mutated.end());
+  for (Op op : wanted) {
+    EXPECT_TRUE(covered.count(op)) << "no exported discrete graph exercises " << Info(op).name;
+  }
+  ExpectPytorchMatchesTheInterpreter(
+      cases, "4 discrete warm starts, 1 by hand, " + std::to_string(mutated.size()) + " mutated");
 }
 
 TEST(PytorchExportTest, ExportsTheLiveGraphOnlyAndDeterministically) {
@@ -351,15 +448,23 @@ TEST(PytorchExportTest, InvalidGraphIsAGraphError) {
   EXPECT_THROW(ExportPytorch(graph), GraphError);
 }
 
-TEST(PytorchExportTest, AGraphForDiscreteActionsIsRefusedWithOneLine) {
-  try {
-    ExportPytorch(WarmStart("dqn"), {.source = "dqn"});
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "dqn: exporting a graph for discrete actions is not supported yet; metapg graph "
-                 "export writes graphs for continuous actions");
-  }
+TEST(PytorchExportTest, ADiscreteModuleTakesLogitsPerActionCriticsAndIndices) {
+  const std::string dqn = ExportPytorch(WarmStart("dqn"), {.source = "dqn"});
+  EXPECT_NE(dqn.find("policy(states) -> [batch, n]: the logits of the n actions"),
+            std::string::npos);
+  EXPECT_NE(dqn.find("q(states) -> [batch, n], each action's value"), std::string::npos);
+  EXPECT_NE(dqn.find("    a_t = _action_indices(a_t)\n"), std::string::npos);
+  EXPECT_NE(dqn.find("def _q_values(q, states):"), std::string::npos);
+  EXPECT_NE(dqn.find("torch.log_softmax(logits.double(), -1)"), std::string::npos);
+  // the tanh-Gaussian's text is not in it, nor the continuous interface
+  EXPECT_EQ(dqn.find("_ATANH_CLIP"), std::string::npos);
+  EXPECT_EQ(dqn.find("q(states, actions)"), std::string::npos);
+  EXPECT_NE(dqn.find("L_Q = E[0.5·(r_t + (y1 − y1·d_t)·γ − Q1(s_t, a_t))²]"), std::string::npos)
+      << dqn;
+  // and a continuous module holds none of the discrete text
+  const std::string sac = ExportPytorch(WarmStart("sac"), {.source = "sac"});
+  EXPECT_EQ(sac.find("_action_indices"), std::string::npos);
+  EXPECT_EQ(sac.find("logits"), std::string::npos);
 }
 
 }  // namespace

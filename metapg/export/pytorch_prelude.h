@@ -20,7 +20,9 @@ import torch.nn.functional as F
 
 // The entry point. Both loss functions take the same arguments, in this order; the markers
 // {dones_doc}, {dones_field} and {dones_arg} are empty unless the graph reads done_t
-// (kDones* below), so a graph of the paper's tasks exports as it always did.
+// (kDones* below), so a graph of the paper's tasks exports as it always did. The action
+// space fills {networks_doc}, {actions_doc}, {noise_doc} and {actions_field} (kContinuous*
+// and kDiscrete* below).
 inline constexpr std::string_view kEntryPoint = R"PY(
 
 def losses(policy, q1, q2, q1_target, q2_target, batch, gamma, noise=None, generator=None):
@@ -34,20 +36,16 @@ def losses(policy, q1, q2, q1_target, q2_target, batch, gamma, noise=None, gener
     read the same noise (each is evaluated on its own graph, so the forward pass of a node
     both use runs twice).
 
-    policy(states) -> [batch, 2 * action_dim]: columns [0, A) the Gaussian's loc, [A, 2A)
-        its raw scale (scale = softplus(raw) + 1e-3); or a pair (loc, scale) [batch, A] each.
-        The distribution is ACME's tanh-squashed Gaussian.
-    q1, q2, q1_target, q2_target: q(states, actions) -> [batch] or [batch, 1].
+{networks_doc}
         All five are torch.nn.Modules for the routing above (a plain function's parameters
         cannot be frozen), the targets modules of their own.
     batch: a mapping with "states", "actions", "rewards", "next_states", or an object with
         Stable-Baselines3's names (observations, actions, rewards, next_observations).
-        Rewards [batch] or [batch, 1], already multiplied by any reward scale.{dones_doc}
+        Rewards [batch] or [batch, 1], already multiplied by any reward scale.{actions_doc}{dones_doc}
     gamma: the discount, a float or a 0-dim tensor.
-    noise: optional list of NUM_SAMPLES tensors [batch, A], the epsilon ~ N(0, 1) of each
-        reparameterized sample in order; drawn with torch.randn(generator=generator) if None.
+{noise_doc}
     """
-    s_t, s_tp1, a_t, r_t = _batch_fields(batch){dones_field}
+    s_t, s_tp1, a_t, r_t = _batch_fields(batch){actions_field}{dones_field}
     gamma = torch.as_tensor(gamma, dtype=s_t.dtype, device=s_t.device)
     eps = _Noise(noise, generator)
     with _frozen(q1, q2, q1_target, q2_target):
@@ -66,6 +64,48 @@ inline constexpr std::string_view kDonesField = R"PY(
     done_t = _batch_dones(batch, s_t))PY";
 inline constexpr std::string_view kDonesArg = ", done_t";
 
+// The markers of kEntryPoint and kPlumbing that follow the action space. Continuous: ACME's
+// tanh-Gaussian and critics of (state, action), exactly the text of before discrete actions.
+inline constexpr std::string_view kContinuousNetworksDoc =
+    R"PY(    policy(states) -> [batch, 2 * action_dim]: columns [0, A) the Gaussian's loc, [A, 2A)
+        its raw scale (scale = softplus(raw) + 1e-3); or a pair (loc, scale) [batch, A] each.
+        The distribution is ACME's tanh-squashed Gaussian.
+    q1, q2, q1_target, q2_target: q(states, actions) -> [batch] or [batch, 1].)PY";
+inline constexpr std::string_view kContinuousNoiseDoc =
+    R"PY(    noise: optional list of NUM_SAMPLES tensors [batch, A], the epsilon ~ N(0, 1) of each
+        reparameterized sample in order; drawn with torch.randn(generator=generator) if None.)PY";
+inline constexpr std::string_view kContinuousNoiseLike = "dist[0]";
+
+// Discrete: a categorical policy over n logits, critics with one value per action (a DQN
+// head), actions as indices.
+inline constexpr std::string_view kDiscreteNetworksDoc =
+    R"PY(    policy(states) -> [batch, n]: the logits of the n actions; the distribution is
+        Categorical(softmax(logits)).
+    q1, q2, q1_target, q2_target: q(states) -> [batch, n], each action's value (a DQN head).)PY";
+inline constexpr std::string_view kDiscreteActionsDoc = R"PY(
+        Actions [batch] or [batch, 1] action indices in [0, n): integers, or floats holding
+        whole numbers (Stable-Baselines3 stores them as [batch, 1]).)PY";
+inline constexpr std::string_view kDiscreteNoiseDoc =
+    R"PY(    noise: optional list of NUM_SAMPLES tensors [batch], the epsilon ~ N(0, 1) of each
+        sampled action in order (the action is the index at the uniform Phi(epsilon)); drawn
+        with torch.randn(generator=generator) if None.)PY";
+inline constexpr std::string_view kDiscreteActionsField = R"PY(
+    a_t = _action_indices(a_t))PY";
+inline constexpr std::string_view kDiscreteNoiseLike = "dist[..., 0]";
+
+// Emitted for a graph for discrete actions.
+inline constexpr std::string_view kActionIndices = R"PY(
+
+def _action_indices(actions):
+    """The batch's actions as int64 indices [batch]; floats must hold whole numbers."""
+    actions = torch.as_tensor(actions).reshape(-1)
+    if actions.is_floating_point():
+        if not torch.equal(actions, torch.round(actions)):
+            raise ValueError("batch actions: expected action indices (whole numbers)")
+        actions = actions.long()
+    return actions
+)PY";
+
 // Emitted for a graph that reads done_t.
 inline constexpr std::string_view kBatchDones = R"PY(
 
@@ -75,7 +115,8 @@ def _batch_dones(batch, like):
     return torch.as_tensor(dones, device=like.device).reshape(-1).to(like.dtype)
 )PY";
 
-// Always emitted: the plumbing of `losses`.
+// Always emitted: the plumbing of `losses`. {noise_like} is a tensor of the shape of one
+// sample's noise, read from its distribution (kContinuousNoiseLike, kDiscreteNoiseLike).
 inline constexpr std::string_view kPlumbing = R"PY(
 
 # ---- plumbing ----------------------------------------------------------------------------
@@ -106,9 +147,9 @@ class _Noise:
         if self._given is not None:
             return self._given[k]
         if k not in self._drawn:
-            loc = dist[0]
+            like = {noise_like}
             self._drawn[k] = torch.randn(
-                loc.shape, generator=self._generator, dtype=loc.dtype, device=loc.device)
+                like.shape, generator=self._generator, dtype=like.dtype, device=like.device)
         return self._drawn[k]
 
 
@@ -270,6 +311,55 @@ def _discounted_cumsum(x, d):
         acc = x[..., i] + d * acc
         out.append(acc)
     return torch.stack(out[::-1], -1)
+)PY";
+
+// The discrete forms of the ops whose numbers follow the action space (the continuous ones
+// above), as metapg/loss/discrete_kernels.cc computes them: a distribution is log pi(.|s)
+// [batch, n] and an action an int64 index [batch].
+inline constexpr std::string_view kCategoricalActionDist = R"PY(
+
+def _action_dist(policy, states):
+    """pi(.|s) as log pi(.|s) [batch, n]: the log-softmax of the logits, in double."""
+    logits = policy(states)
+    return torch.log_softmax(logits.double(), -1).to(logits.dtype)
+)PY";
+
+inline constexpr std::string_view kCategoricalQValue = R"PY(
+
+def _q_value(q, states, actions):
+    """Q(s, a) [batch]: the critic's value of each row's action."""
+    return torch.gather(q(states), -1, actions.unsqueeze(-1)).squeeze(-1)
+)PY";
+
+inline constexpr std::string_view kCategoricalQValues = R"PY(
+
+def _q_values(q, states):
+    """Q(s, .) [batch, n]: the critic's value of every action."""
+    values = q(states)
+    if values.dim() != 2:
+        raise ValueError(f"q(states): expected [batch, n] values, got {list(values.shape)}")
+    return values
+)PY";
+
+inline constexpr std::string_view kCategoricalSample = R"PY(
+
+def _sample(log_pi, eps):
+    """The action index at the uniform u = Phi(eps) (below 1 - 1e-7, rounded to float32): the
+    smallest j with pi_0 + ... + pi_j > u * (pi_0 + ... + pi_(n-1)), else the last, in double.
+    A discrete draw passes no gradient back."""
+    with torch.no_grad():
+        u = torch.clamp(0.5 * torch.erfc(-eps.double() / math.sqrt(2.0)), max=1.0 - 1e-7)
+        u = u.to(torch.float32).double()
+        probs = torch.exp(log_pi.double())
+        below = torch.cumsum(probs[..., :-1], -1) <= (u * probs.sum(-1)).unsqueeze(-1)
+        return below.sum(-1)
+)PY";
+
+inline constexpr std::string_view kCategoricalLogProb = R"PY(
+
+def _log_prob(log_pi, actions):
+    """log pi(a|s) [batch] of each row's action."""
+    return torch.gather(log_pi, -1, actions.unsqueeze(-1)).squeeze(-1)
 )PY";
 
 }  // namespace metapg::pytorch_text

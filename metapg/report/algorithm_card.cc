@@ -126,12 +126,9 @@ std::vector<Download> CardDownloads(const AlgorithmData& a) {
   std::vector<Download> downloads = {
       {GraphFileName(a), "graph file (JSON)", "application/json", GraphToJson(a.graph)},
       {stem + ".dot", "drawing (Graphviz DOT)", "text/vnd.graphviz", PrintDot(a.graph)},
-      {stem + ".txt", "equations", "text/plain", PrintEquations(a.graph)}};
-  // the PyTorch export covers graphs for continuous actions only so far (issue 23, part 6)
-  if (a.graph.action_space() == ActionSpace::kContinuous) {
-    downloads.push_back({stem + ".py", "PyTorch losses (docs/EXPORT.md)", "text/x-python",
-                         ExportPytorch(a.graph, {.source = GraphFileName(a)})});
-  }
+      {stem + ".txt", "equations", "text/plain", PrintEquations(a.graph)},
+      {stem + ".py", "PyTorch losses (docs/EXPORT.md)", "text/x-python",
+       ExportPytorch(a.graph, {.source = GraphFileName(a)})}};
   return downloads;
 }
 

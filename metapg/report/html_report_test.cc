@@ -10,6 +10,7 @@
 #include "metapg/export/pytorch_export.h"
 #include "metapg/fitness/candidate.h"
 #include "metapg/fitness/training_settings.h"
+#include "metapg/graph/warm_start.h"
 #include "metapg/report/algorithm_card.h"
 #include "metapg/report/report_charts.h"
 #include "metapg/report/tiny_run_for_test.h"
@@ -153,6 +154,26 @@ TEST(HtmlReportTest, EachCardOffersItsLossesAsPytorchCode) {
       EXPECT_EQ(d.text, ExportPytorch(a.graph, {.source = downloads.front().file_name}));
     }
     EXPECT_EQ(python, 1) << a.hash;
+  }
+}
+
+// A discrete run's cards offer the module too, with the categorical interface
+// (docs/EXPORT.md): the warm start's, and an evolved DQN loss's.
+TEST(HtmlReportTest, ADiscreteCardOffersItsLossesAsPytorchCode) {
+  for (const char* name : {"sac_discrete", "dqn_reg"}) {
+    AlgorithmData a;
+    a.hash = "0123456789abcdef";
+    a.warm_start = std::string(name) == "sac_discrete";
+    a.graph = WarmStart(name);
+    const std::vector<Download> downloads = CardDownloads(a);
+    ASSERT_EQ(downloads.size(), 4u) << name;
+    const Download& python = downloads.back();
+    EXPECT_EQ(python.mime, "text/x-python") << name;
+    EXPECT_EQ(python.file_name,
+              std::string(a.warm_start ? "warm_start_" : "algorithm_") + "0123456789ab.py");
+    EXPECT_EQ(python.text, ExportPytorch(a.graph, {.source = downloads.front().file_name}));
+    EXPECT_NE(python.text.find("policy(states) -> [batch, n]: the logits"), std::string::npos)
+        << name;
   }
 }
 
