@@ -330,10 +330,12 @@ void Show(const ShowArgs& args) {
     if (!args.tune_dir.empty()) sac = ReadTuneDir(args.tune_dir);
     std::printf("%s", RunComparisonMarkdown(config, results, sac).c_str());
     if (!args.csv.empty()) {
-      std::ofstream(args.csv) << ScoreTableCsv(RunComparisonRows(results, sac));
+      std::ofstream(args.csv) << ScoreTableCsv(
+          RunComparisonRows(results, sac, config.evolution.warm_start));
       std::printf("\nwrote %s\n", args.csv.c_str());
     }
-    ThrowIfFailed(ScoreTableFailures(RunComparisonRows(results, sac)), dir + " --tables");
+    ThrowIfFailed(ScoreTableFailures(RunComparisonRows(results, sac, config.evolution.warm_start)),
+                  dir + " --tables");
     return;
   }
   const bool all = args.all;

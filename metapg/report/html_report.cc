@@ -103,7 +103,8 @@ std::string ComparisonTable(const ReportData& d) {
   std::ostringstream out;
   out << "<h3 id=\"comparison\">The paper's comparison (Table 1 layout)</h3>\n<table "
          "class=\"comparison\"><tr><th>algorithm</th><th>f_perf</th><th>f_gen</th></tr>\n";
-  const std::vector<ScoreRow> rows = RunComparisonRows(d.pareto, d.tuned_sac);
+  const std::vector<ScoreRow> rows =
+      RunComparisonRows(d.pareto, d.tuned_sac, d.config.evolution.warm_start);
   for (const ScoreRow& row : rows) {
     out << "<tr><td>" << HtmlEscape(row.label) << "</td>";
     if (IsFailed(row.validation)) {  // no score, whatever the store keeps for ranking
@@ -315,7 +316,8 @@ FailureTally WriteHtmlReport(ExperimentStore& store, const std::string& out_path
     fs::remove(temporary, error);
     throw InputError(out_path + ": cannot write the report");
   }
-  return ScoreTableFailures(RunComparisonRows(data.pareto, data.tuned_sac));
+  return ScoreTableFailures(
+      RunComparisonRows(data.pareto, data.tuned_sac, data.config.evolution.warm_start));
 }
 
 }  // namespace metapg

@@ -72,6 +72,13 @@ TEST(HtmlReportTest, ComparesWithTunedSacInThePapersTableAndBesideTheParetoSet) 
   EXPECT_EQ(Count(html, "id=\"comparison\""), 1);
   EXPECT_NE(html.find("<td>warm-start SAC"), std::string::npos);
   EXPECT_EQ(html.find("SAC HPT"), std::string::npos);  // no tune given
+  {  // a discrete run's table names its warm start by what it is (run_tables.h)
+    ReportData dqn = data;
+    dqn.config.evolution.warm_start = "dqn";
+    const std::string dqn_html = RenderHtmlReport(dqn, BuildCharts(dqn), FakeAssets());
+    EXPECT_NE(dqn_html.find("<td>warm-start DQN"), std::string::npos);
+    EXPECT_EQ(dqn_html.find("<td>warm-start SAC"), std::string::npos);
+  }
 
   // a tune's two validated configurations, as `metapg tune` stores them
   StoredTune tune;

@@ -1,11 +1,22 @@
 #include "metapg/search/run_tables.h"
 
+#include "metapg/graph/warm_start.h"
 #include "metapg/search/algorithm_source.h"
 
 namespace metapg {
 
+std::string WarmStartAlgorithmName(std::string_view warm_start) {
+  if (warm_start == "sac" || warm_start == "sac_done") return "SAC";
+  if (warm_start == "sac_discrete") return "discrete SAC";
+  if (warm_start == "dqn") return "DQN";
+  if (warm_start == "dqn_clipped") return "DQNClipped";  // Co-Reyes et al.'s names
+  if (warm_start == "dqn_reg") return "DQNReg";
+  return std::string(warm_start);
+}
+
 std::vector<ScoreRow> RunComparisonRows(const std::vector<ParetoEntry>& entries,
-                                        const std::optional<StoredTune>& tuned_sac) {
+                                        const std::optional<StoredTune>& tuned_sac,
+                                        std::string_view warm_start) {
   std::vector<ScoreRow> rows;
   const bool any_front = [&] {
     for (const ParetoEntry& e : entries) {
@@ -27,7 +38,7 @@ std::vector<ScoreRow> RunComparisonRows(const std::vector<ParetoEntry>& entries,
   }
   for (const ParetoEntry& e : entries) {
     if (!e.warm_start) continue;
-    std::string label = "warm-start SAC";
+    std::string label = "warm-start " + WarmStartAlgorithmName(warm_start);
     if (e.on_front) label += " (Pareto-optimal";
     if (e.on_front && e.functional_hash == best_perf) label += ", best performer";
     if (e.on_front && e.functional_hash == best_gen) label += ", best generalizer";
@@ -35,8 +46,11 @@ std::vector<ScoreRow> RunComparisonRows(const std::vector<ParetoEntry>& entries,
     rows.push_back({label, e.validation});
   }
   if (tuned_sac) {
-    rows.push_back({"SAC HPT Perf", tuned_sac->result.best_perf_validation});
-    rows.push_back({"SAC HPT Gen", tuned_sac->result.best_gen_validation});
+    // a tune of a graph file or a run's algorithm keeps the paper's label
+    const std::string& tuned = tuned_sac->spec.algorithm;
+    const std::string name = IsWarmStartName(tuned) ? WarmStartAlgorithmName(tuned) : "SAC";
+    rows.push_back({name + " HPT Perf", tuned_sac->result.best_perf_validation});
+    rows.push_back({name + " HPT Gen", tuned_sac->result.best_gen_validation});
   }
   return rows;
 }
@@ -51,7 +65,7 @@ std::string RunComparisonMarkdown(const ExperimentConfig& run_config,
   std::string out = ScoreTableMarkdown(
       "Training environment: " + run_config.env + " (preset " + run_config.preset +
           "); mean ± s.e.m. over the validation seeds (" + seeds + ")",
-      RunComparisonRows(entries, tuned_sac));
+      RunComparisonRows(entries, tuned_sac, run_config.evolution.warm_start));
   if (tuned_sac) {
     if (tuned_sac->config.env != run_config.env) {
       out += "\nNote: the SAC tune ran on " + tuned_sac->config.env + ", not " + run_config.env +

@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "metapg/search/comparison_table.h"
@@ -16,8 +17,18 @@
 
 namespace metapg {
 
+// The algorithm a warm start is, as the tables name it: "SAC" for the paper's SAC (and for
+// sac_done, SAC with terminations), "discrete SAC", "DQN", "DQNClipped", "DQNReg"; any other
+// name as given.
+std::string WarmStartAlgorithmName(std::string_view warm_start);
+
+// `warm_start` is the run's (experiment.warm_start): its row is "warm-start SAC" for SAC runs,
+// as in the paper's tables, "warm-start DQN" for a DQN run, and so on. The tune's rows are
+// named by the algorithm it tuned where that is a warm start ("SAC HPT Perf", "DQN HPT
+// Perf"), "SAC HPT" otherwise.
 std::vector<ScoreRow> RunComparisonRows(const std::vector<ParetoEntry>& entries,
-                                        const std::optional<StoredTune>& tuned_sac);
+                                        const std::optional<StoredTune>& tuned_sac,
+                                        std::string_view warm_start);
 
 // Markdown with a title naming the environment, and a note when the tune's validation seeds
 // or experiment seed differ from the run's (its numbers then do not compare like for like).
