@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "metapg/config/config_fields.h"
+#include "metapg/config/warmup_check.h"
 #include "metapg/core/error.h"
 #include "metapg/fitness/training_settings.h"
 #include "metapg/graph/warm_start.h"
@@ -41,12 +44,37 @@ void ExpectError(const std::string& text, int line, const std::string& key,
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 }
 
+// Every experiment file under configs/quick and configs/paper, relative to the source tree,
+// sorted: a new preset file is checked without being listed here.
+std::vector<std::string> PresetFiles() {
+  std::vector<std::string> files;
+  for (const char* dir : {"configs/quick", "configs/paper"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(kSourceDir + "/" + dir)) {
+      if (entry.path().extension() == ".toml") {
+        files.push_back(std::string(dir) + "/" + entry.path().filename().string());
+      }
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 TEST(ExperimentConfigTest, EveryPresetFileParses) {
-  for (const char* preset : kPresets) {
+  const std::vector<std::string> files = PresetFiles();
+  for (const char* listed : kPresets) {
+    EXPECT_TRUE(std::count(files.begin(), files.end(), listed)) << listed;
+  }
+  for (const char* discrete : {"configs/quick/cartpole_v1.toml", "configs/paper/cartpole_v1.toml",
+                               "configs/paper/acrobot_v1.toml"}) {
+    EXPECT_TRUE(std::count(files.begin(), files.end(), discrete)) << discrete;
+  }
+  for (const std::string& preset : files) {
     SCOPED_TRACE(preset);
     const ExperimentConfig c = LoadPreset(preset);
     EXPECT_EQ(c.source, kSourceDir + "/" + preset);
     EXPECT_EQ(c.training.train.env, c.env);
+    // what `metapg evolve` checks before it opens a store: the replay's warm-up can be left
+    EXPECT_EQ(NeverLearnsReason(c.training), "");
     // the paper files train in bf16 on the matrix engine (docs/PERFORMANCE.md), the quick
     // one in f32 on any CPU.
     EXPECT_EQ(c.training.train.learner.precision,
@@ -83,6 +111,35 @@ TEST(ExperimentConfigTest, PaperFilesHoldThePaperNumbers) {
   EXPECT_EQ(walker.env, "walker_walk");
   EXPECT_EQ(walker.training.train.learner.batch, 128);
   EXPECT_EQ(walker.training.train.training_episodes, 225);
+}
+
+// configs/paper/{cartpole_v1,acrobot_v1}.toml (issue 23): the paper's scale (10 + 10 seeds,
+// population 1,000, 10 repeats) from the discrete SAC warm start, with exactly the discrete
+// paper preset's training settings.
+TEST(ExperimentConfigTest, DiscretePaperFilesHoldThePaperScaleAndTheDiscretePreset) {
+  for (const char* env : {"cartpole_v1", "acrobot_v1"}) {
+    SCOPED_TRACE(env);
+    const ExperimentConfig c = LoadPreset("configs/paper/" + std::string(env) + ".toml");
+    EXPECT_EQ(c.env, env);
+    EXPECT_EQ(c.preset, "paper");
+    EXPECT_EQ(c.evolution.warm_start, "sac_discrete");
+    EXPECT_EQ(c.evolution.population, 1000);
+    EXPECT_EQ(c.evolution.offspring, 1000);
+    EXPECT_EQ(c.evolution.max_graph_size, 60);
+    EXPECT_EQ(c.evolution.repeats, 10);
+    EXPECT_EQ(c.evolution.validation_seeds,
+              (std::vector<uint64_t>{1000, 1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009}));
+    EXPECT_EQ(c.training.seeds, (std::vector<uint64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+    EXPECT_EQ(c.training.train.evaluation.episodes, 20);
+    EXPECT_TRUE(c.training.train.evaluation.sweeps);
+    EXPECT_EQ(c.training.train.training_episodes, 1000);
+    EXPECT_EQ(c.training.train.learner.batch, 64);
+    EXPECT_EQ(c.training.train.min_replay_size, 1000);
+    EXPECT_EQ(c.training.train.learner.agent.hidden, (std::vector<int>{256, 256}));
+    ExperimentConfig preset_only = c;
+    preset_only.training = PresetOptions("paper", c.env);
+    EXPECT_EQ(ConfigDifferences(preset_only, c), std::vector<std::string>{});
+  }
 }
 
 TEST(ExperimentConfigTest, QuickFileIsScaledDown) {
