@@ -147,14 +147,14 @@ void Run(const TrainArgs& args) {
   const bool warm_start = IsWarmStartName(name);
   const Graph graph = warm_start ? WarmStart(name) : LoadGraphFile(name);
   Validate(graph);
-  CheckInputsOffered(graph, TaskGraphInputs(args.env), name, args.env);
+  CheckInputsOffered(graph, TaskGraphInputs(args.env, options.train.trainer), name, args.env);
 
   std::printf("training '%s' on %s (%s preset), seeds %s\n", name.c_str(), args.env.c_str(),
               args.preset.c_str(), GetSetting(options, "seeds").c_str());
   for (const SettingInfo& s : TrainingSettings()) {
     std::printf("  %-24s %s\n", std::string(s.key).c_str(), GetSetting(options, s.key).c_str());
   }
-  Progress progress(static_cast<int>(options.seeds.size()), options.train.training_episodes,
+  Progress progress(static_cast<int>(options.seeds.size()), RecordsPerSeed(options.train),
                     SeedThreads(options, options.seeds.size()));
   const CandidateResult result = EvaluateCandidate(
       graph, options,

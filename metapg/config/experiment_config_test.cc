@@ -386,7 +386,7 @@ TEST(ExperimentConfigErrorTest, ValidationSeedsOverlapTrainingSeeds) {
 TEST(ExperimentConfigErrorTest, UnknownEnvPresetOrWarmStart) {
   ExpectError("[experiment]\nseed = 1\nenv = \"pendulun\"\n", 3, "experiment.env", "pendulum");
   ExpectError("[experiment]\npreset = \"fast\"\n", 2, "experiment.preset", "paper, quick");
-  ExpectError("[experiment]\nwarm_start = \"ppo\"\n", 2, "experiment.warm_start", "sac");
+  ExpectError("[experiment]\nwarm_start = \"trpo\"\n", 2, "experiment.warm_start", "sac");
 }
 
 TEST(ExperimentConfigErrorTest, MissingFile) {

@@ -3,9 +3,11 @@
 #include <charconv>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "metapg/core/error.h"
+#include "metapg/core/trainer_family.h"
 #include "metapg/env/registry.h"
 #include "metapg/rl/evaluation.h"  // EvalActions
 #include "metapg/tensor/cpu_isa.h"
@@ -278,6 +280,92 @@ std::vector<Setting> BuildSettings() {
       [](auto& o) {
         return std::string(o.train.evaluation.actions == EvalActions::kSample ? "sample" : "mode");
       });
+  // the on-policy family (issue 24); appended for the same reason. The rollout.* keys are read
+  // by the on-policy trainer only and default to CleanRL's ppo.py.
+  add(
+      "train.family",
+      "the trainer: off_policy (a replay buffer, the paper's) or on_policy (rollouts of "
+      "rollout.envs x rollout.steps, then epochs of minibatches: PPO's loop; settings rollout.*, "
+      "float32 updates, unscaled rewards)",
+      [](auto& o, auto v) {
+        const std::optional<TrainerFamily> family = TrainerFamilyFromName(v);
+        if (!family) Bad("train.family", v, "off_policy or on_policy");
+        o.train.trainer = *family;
+      },
+      [](auto& o) { return std::string(ToString(o.train.trainer)); });
+  add(
+      "rollout.total_steps", "on-policy: environment steps per seed (CleanRL ppo.py: 500000)",
+      [](auto& o, auto v) {
+        o.train.on_policy.total_steps =
+            ParseInt("rollout.total_steps", v, 1, std::numeric_limits<int64_t>::max());
+      },
+      [](auto& o) { return std::to_string(o.train.on_policy.total_steps); });
+  add(
+      "rollout.envs", "on-policy: environments stepped side by side (4)",
+      [](auto& o, auto v) { o.train.on_policy.envs = ParseInt("rollout.envs", v, 1, 4096); },
+      [](auto& o) { return std::to_string(o.train.on_policy.envs); });
+  add(
+      "rollout.steps", "on-policy: steps per environment and rollout (128)",
+      [](auto& o, auto v) { o.train.on_policy.steps = ParseInt("rollout.steps", v, 1, 1 << 20); },
+      [](auto& o) { return std::to_string(o.train.on_policy.steps); });
+  add(
+      "rollout.epochs", "on-policy: passes over each rollout (4)",
+      [](auto& o, auto v) { o.train.on_policy.epochs = ParseInt("rollout.epochs", v, 1); },
+      [](auto& o) { return std::to_string(o.train.on_policy.epochs); });
+  add(
+      "rollout.minibatches",
+      "on-policy: minibatches per pass, random rows of the rollout splitting it evenly (4)",
+      [](auto& o, auto v) {
+        o.train.on_policy.minibatches = ParseInt("rollout.minibatches", v, 1);
+      },
+      [](auto& o) { return std::to_string(o.train.on_policy.minibatches); });
+  add(
+      "rollout.gae_lambda", "on-policy: λ of the GAE advantages adv_t and returns ret_t (0.95)",
+      [](auto& o, auto v) {
+        o.train.on_policy.gae_lambda = ParseDouble("rollout.gae_lambda", v, 0, 1);
+      },
+      [](auto& o) { return Num(o.train.on_policy.gae_lambda); });
+  add(
+      "rollout.clip_coef", "on-policy: the graphs' input eps, PPO's clip coefficient (0.2)",
+      [](auto& o, auto v) {
+        o.train.on_policy.clip_epsilon = ParseDouble("rollout.clip_coef", v, 0, 10);
+      },
+      [](auto& o) { return Num(o.train.on_policy.clip_epsilon); });
+  add(
+      "rollout.max_grad_norm",
+      "on-policy: clip the gradients of all networks together to this L2 norm; 0 does not clip "
+      "(0.5)",
+      [](auto& o, auto v) {
+        o.train.on_policy.max_grad_norm = ParseDouble("rollout.max_grad_norm", v, 0, 1e9);
+      },
+      [](auto& o) { return Num(o.train.on_policy.max_grad_norm); });
+  add(
+      "rollout.anneal_lr", "on-policy: anneal the learning rate linearly to 0 over the run (true)",
+      [](auto& o, auto v) { o.train.on_policy.anneal_lr = ParseBool("rollout.anneal_lr", v); },
+      [](auto& o) { return std::string(o.train.on_policy.anneal_lr ? "true" : "false"); });
+  add(
+      "rollout.learning_rate", "on-policy: Adam learning rate of policy and v (2.5e-4)",
+      [](auto& o, auto v) {
+        o.train.on_policy.learning_rate =
+            static_cast<float>(ParseDouble("rollout.learning_rate", v, 0, 1));
+      },
+      [](auto& o) { return Num(o.train.on_policy.learning_rate); });
+  add(
+      "rollout.adam_epsilon", "on-policy: Adam's ε (CleanRL: 1e-5)",
+      [](auto& o, auto v) {
+        o.train.on_policy.adam_epsilon =
+            static_cast<float>(ParseDouble("rollout.adam_epsilon", v, 0, 1));
+      },
+      [](auto& o) { return Num(o.train.on_policy.adam_epsilon); });
+  add(
+      "rollout.hidden", "on-policy: hidden layer sizes of policy and v, tanh (64,64)",
+      [](auto& o, auto v) {
+        o.train.on_policy.hidden.clear();
+        for (long long h : ParseIntList("rollout.hidden", v, 1)) {
+          o.train.on_policy.hidden.push_back(static_cast<int>(h));
+        }
+      },
+      [](auto& o) { return Join(o.train.on_policy.hidden); });
   return s;
 }
 

@@ -128,6 +128,39 @@ TEST(TrainingSettingsTest, EpsilonGreedyActingIsASetting) {
   }
 }
 
+// issue 24: one setting picks the trainer family; the rollout keys default to CleanRL's ppo.py
+// whatever the preset, so `--set train.family=on_policy` alone trains with its defaults.
+TEST(TrainingSettingsTest, TheTrainerFamilyIsOneSettingAndRolloutKeysDefaultToCleanRl) {
+  for (const char* preset : {"paper", "quick"}) {
+    CandidateOptions o = PresetOptions(preset, "cartpole_v1");
+    EXPECT_EQ(GetSetting(o, "train.family"), "off_policy");
+    ApplySetting(o, "train.family", "on_policy");
+    EXPECT_EQ(o.train.trainer, TrainerFamily::kOnPolicy);
+    const OnPolicyOptions& p = o.train.on_policy;
+    EXPECT_EQ(p.total_steps, 500000);
+    EXPECT_EQ(p.envs, 4);
+    EXPECT_EQ(p.steps, 128);
+    EXPECT_EQ(p.epochs, 4);
+    EXPECT_EQ(p.minibatches, 4);
+    EXPECT_FLOAT_EQ(p.learning_rate, 2.5e-4f);
+    EXPECT_FLOAT_EQ(p.adam_epsilon, 1e-5f);
+    EXPECT_FLOAT_EQ(p.gae_lambda, 0.95f);
+    EXPECT_FLOAT_EQ(p.clip_epsilon, 0.2f);
+    EXPECT_FLOAT_EQ(p.max_grad_norm, 0.5f);
+    EXPECT_TRUE(p.anneal_lr);
+    EXPECT_EQ(p.hidden, (std::vector<int>{64, 64}));
+    EXPECT_FLOAT_EQ(o.train.learner.discount, 0.99f);
+  }
+  CandidateOptions o;
+  ApplySetting(o, "rollout.gae_lambda", "1");
+  ApplySetting(o, "rollout.hidden", "32");
+  EXPECT_FLOAT_EQ(o.train.on_policy.gae_lambda, 1.0f);
+  EXPECT_EQ(o.train.on_policy.hidden, (std::vector<int>{32}));
+  EXPECT_EQ(ErrorOf("train.family", "ppo"),
+            "setting 'train.family': got 'ppo', expected off_policy or on_policy");
+  EXPECT_NE(ErrorOf("rollout.gae_lambda", "2").find("[0, 1]"), std::string::npos);
+}
+
 TEST(TrainingSettingsTest, PresetsFollowThePaperAndScaleItDown) {
   const CandidateOptions paper = PresetOptions("paper", "walker_walk");
   EXPECT_EQ(paper.train.learner.batch, 128);

@@ -20,9 +20,12 @@ int Graph::num_inputs() const {
 GraphInputs Graph::inputs() const {
   GraphInputs inputs;
   inputs.action_space = action_space_;
+  int on_policy_held = 0;  // the on-policy inputs come as a set: all of them, or none
   for (int i = kNumInputs; i < num_inputs(); ++i) {
     if (nodes_[i].op == Op::kDone) inputs.done = true;
+    if (Offers({.on_policy = true}, nodes_[i].op)) ++on_policy_held;
   }
+  inputs.on_policy = on_policy_held == static_cast<int>(OnPolicyInputOps().size());
   return inputs;
 }
 

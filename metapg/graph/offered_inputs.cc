@@ -15,9 +15,11 @@ void CheckInputsOffered(const Graph& graph, const GraphInputs& offered, std::str
   const std::vector<bool> used = ReachesOutput(graph);
   for (int i = kNumInputs; i < graph.num_inputs(); ++i) {
     if (!used[i] || Offers(offered, graph.node(i).op)) continue;
-    throw GraphError(std::string(source) + ": " + NodeLabel(graph, i) + ": the task " +
-                     std::string(task) + " does not offer this input; it offers " +
-                     ToString(offered));
+    const bool on_policy_input = Offers({.on_policy = true}, graph.node(i).op);
+    throw GraphError(
+        std::string(source) + ": " + NodeLabel(graph, i) + ": the task " + std::string(task) +
+        " does not offer this input; it offers " + ToString(offered) +
+        (on_policy_input ? " (the on-policy inputs need train.family=on_policy)" : ""));
   }
 }
 

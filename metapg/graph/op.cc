@@ -143,6 +143,31 @@ std::vector<OpInfo> BuildTable() {
       Operation(Op::kProbs, "probs", 1, R::kPerAction, kOrdered, "{0.0}(·|{0.1})", P::kAtom,
                 "discrete actions: π(a|s) for every action a, the softmax of the policy's "
                 "logits; Σ_a π(a|s)·f(a) is sum_last(probs·f)"),
+
+      Input(Op::kValueNet, "v", "V", ValueType::ValueNetwork(),
+            "on-policy: the state-value network (trained by L_Q with the critics)"),
+      Input(Op::kLogProbOld, "logp_old_t", "logπ_old", batch,
+            "on-policy: log π_old(a_t|s_t), the behaviour policy's log-probability of a_t, "
+            "recorded at rollout"),
+      Input(Op::kValueOld, "v_old_t", "V_old", batch,
+            "on-policy: V_old(s_t), the value network's output recorded at rollout"),
+      Input(Op::kAdvantage, "adv_t", "Â_t", batch,
+            "on-policy: the trainer's GAE(γ, λ) advantage of (s_t, a_t), unnormalized; a "
+            "truncation bootstraps from V_old(s_t+1), a termination does not"),
+      Input(Op::kReturn, "ret_t", "R_t", batch,
+            "on-policy: the trainer's return target Â_t + V_old(s_t)"),
+      Input(Op::kClipEpsilon, "eps", "ε", ValueType::Tensor(Shape::kScalar),
+            "on-policy: the clip coefficient ε (rollout.clip_coef)"),
+      Operation(Op::kStateValue, "state_value", 2, R::kStateValue, kOrdered, "{0}({1})", P::kAtom,
+                "on-policy: the state-value network applied to a state, [batch]"),
+      Operation(Op::kClipRatio, "clip_ratio", 2, R::kClipScalar, kOrdered, "clip({0}, 1 ± {1})",
+                P::kAtom,
+                "on-policy: clamp to [1 − e, 1 + e] (PPO's ratio clip); gradient 1 strictly "
+                "inside, 0 outside (to e: −1 below, +1 above)"),
+      Operation(Op::kClipEpsilonRange, "clip_eps", 2, R::kClipScalar, kOrdered, "clip({0}, ±{1})",
+                P::kAtom,
+                "on-policy: clamp to [−e, e] (PPO's value clip); gradient 1 strictly inside, 0 "
+                "outside (to e: −1 below, +1 above)"),
   };
 }
 
@@ -192,29 +217,26 @@ std::optional<Op> OpFromName(std::string_view name) {
 
 namespace {
 bool IsDiscreteOnly(Op op) { return op == Op::kQValues || op == Op::kLogProbs || op == Op::kProbs; }
+bool IsOnPolicyOnly(Op op) {
+  return op == Op::kStateValue || op == Op::kClipRatio || op == Op::kClipEpsilonRange;
+}
+
+std::vector<Op> Operations(bool discrete, bool on_policy) {
+  std::vector<Op> result;
+  for (const OpInfo& info : Table()) {
+    if (info.role != OpRole::kOperation) continue;
+    if (!discrete && IsDiscreteOnly(info.op)) continue;
+    if (!on_policy && IsOnPolicyOnly(info.op)) continue;
+    result.push_back(info.op);
+  }
+  return result;
+}
 }  // namespace
 
-const std::vector<Op>& OperationOps(ActionSpace space) {
-  static const std::vector<Op> ops[2] = {
-      [] {
-        std::vector<Op> result;
-        for (const OpInfo& info : Table()) {
-          if (info.role == OpRole::kOperation && !IsDiscreteOnly(info.op)) {
-            result.push_back(info.op);
-          }
-        }
-        return result;
-      }(),
-      [] {
-        std::vector<Op> result;
-        for (const OpInfo& info : Table()) {
-          if (info.role == OpRole::kOperation) {
-            result.push_back(info.op);
-          }
-        }
-        return result;
-      }()};
-  return ops[space == ActionSpace::kDiscrete ? 1 : 0];
+const std::vector<Op>& OperationOps(ActionSpace space, bool on_policy) {
+  static const std::vector<Op> ops[4] = {Operations(false, false), Operations(true, false),
+                                         Operations(false, true), Operations(true, true)};
+  return ops[(space == ActionSpace::kDiscrete ? 1 : 0) + (on_policy ? 2 : 0)];
 }
 
 ValueType InputType(Op op, ActionSpace space) {
@@ -266,6 +288,11 @@ bool SlotAccepts(Op op, int slot, ValueType type) {
                        : type == ValueType::Tensor(Shape::kBatchState);
     case R::kPerAction:
       return type == ValueType::Distribution(ActionSpace::kDiscrete);
+    case R::kStateValue:
+      return slot == 0 ? type.kind == ValueKind::kValueNetwork
+                       : type == ValueType::Tensor(Shape::kBatchState);
+    case R::kClipScalar:
+      return slot == 0 ? type.is_tensor() : type.is_scalar();
   }
   return false;
 }
@@ -316,6 +343,12 @@ TypeCheck CheckTypes(Op op, std::span<const ValueType> operands) {
                                            " needs discrete actions")};
       case R::kLoss:
         return {std::nullopt, Expected(slot, got, "a scalar")};
+      case R::kStateValue:
+        return {std::nullopt,
+                Expected(slot, got,
+                         slot == 0 ? "the state-value network v (on-policy)" : "[batch, state]")};
+      case R::kClipScalar:
+        return {std::nullopt, Expected(slot, got, slot == 0 ? "a tensor" : "a scalar")};
       case R::kInput:
         break;
     }
@@ -340,7 +373,10 @@ TypeCheck CheckTypes(Op op, std::span<const ValueType> operands) {
     case R::kUnary:
     case R::kScanLast:
     case R::kDiscountedScan:
+    case R::kClipScalar:
       return {operands[0], ""};
+    case R::kStateValue:
+      return {ValueType::Tensor(Shape::kBatch), ""};
     case R::kReduceLast:
       return {
           ValueType::Tensor(operands[0].shape == Shape::kBatch ? Shape::kScalar : Shape::kBatch),

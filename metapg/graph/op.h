@@ -81,6 +81,17 @@ enum class Op : int {
   kQValues,
   kLogProbs,
   kProbs,
+  // the on-policy trainer's inputs (graph_inputs.h) and the ops over them, appended for the
+  // same reason
+  kValueNet,
+  kLogProbOld,
+  kValueOld,
+  kAdvantage,
+  kReturn,
+  kClipEpsilon,
+  kStateValue,
+  kClipRatio,
+  kClipEpsilonRange,
   kCount,
 };
 
@@ -106,6 +117,9 @@ enum class TypeRule {
   // discrete actions only
   kQValues,    // (critic network (a value per action), [batch, state]) -> [batch, actions]
   kPerAction,  // categorical distribution -> [batch, actions]
+  // on-policy only
+  kStateValue,  // (state-value network, [batch, state]) -> [batch]
+  kClipScalar,  // (tensor, scalar) -> the tensor's shape
 };
 
 // Binding strength of an op's printed form, for parentheses.
@@ -138,8 +152,11 @@ std::span<const OpInfo> AllOps();
 std::optional<Op> OpFromName(std::string_view name);
 // The ops random generation and mutation may place in a graph of `space`: every kOperation
 // row, less the discrete-only ones (q_values, log_probs, probs) for continuous actions, so
-// that continuous graphs draw from exactly the paper's list, in its order.
-const std::vector<Op>& OperationOps(ActionSpace space = ActionSpace::kContinuous);
+// that continuous graphs draw from exactly the paper's list, in its order; and less the
+// on-policy ones (state_value, clip_ratio, clip_eps) unless `on_policy`, so that the
+// off-policy lists do not change.
+const std::vector<Op>& OperationOps(ActionSpace space = ActionSpace::kContinuous,
+                                    bool on_policy = false);
 
 // The type of input `op` in a graph for `space`: the networks and a_t follow the space (a
 // categorical policy, critics with a value per action, a discrete action index); the other

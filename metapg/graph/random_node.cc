@@ -8,10 +8,12 @@ std::optional<Node> RandomOpNode(std::span<const ValueType> earlier_types, Rng& 
                                  const RandomNodeOptions& options) {
   // a graph's space shows in its network and action types (value_type.h)
   ActionSpace space = ActionSpace::kContinuous;
+  bool on_policy = false;  // an on-policy graph holds v
   for (const ValueType& type : earlier_types) {
     if (type.action_space() == ActionSpace::kDiscrete) space = ActionSpace::kDiscrete;
+    if (type.kind == ValueKind::kValueNetwork) on_policy = true;
   }
-  const std::vector<Op>& ops = OperationOps(space);
+  const std::vector<Op>& ops = OperationOps(space, on_policy);
   std::vector<int> candidates;
   std::vector<ValueType> operand_types;
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {

@@ -13,6 +13,8 @@ std::string ToString(ValueType type) {
       return discrete ? "critic network (a value per action)" : "critic network";
     case ValueKind::kActionIndex:
       return "discrete action";
+    case ValueKind::kValueNetwork:
+      return "state-value network";
     case ValueKind::kTensor:
       break;
   }

@@ -21,6 +21,8 @@ enum class ValueKind {
   kCriticNetwork,
   // one discrete action index per row ([batch]); not a tensor, so no arithmetic takes it
   kActionIndex,
+  // the on-policy trainer's state-value network v(s) (graph_inputs.h), appended
+  kValueNetwork,
 };
 
 // Shape classes of tensors: scalar, [batch], [batch, action] (a continuous action vector),
@@ -44,6 +46,7 @@ struct ValueType {
   static ValueType CriticNetwork(ActionSpace space = ActionSpace::kContinuous) {
     return {ValueKind::kCriticNetwork, Shape::kScalar, space};
   }
+  static ValueType ValueNetwork() { return {ValueKind::kValueNetwork, Shape::kScalar}; }
   // An action of the space: a [batch, action] tensor, or a discrete action index.
   static ValueType Action(ActionSpace space) {
     if (space == ActionSpace::kDiscrete) {

@@ -3,6 +3,7 @@
 #include "metapg/core/check.h"
 #include "metapg/core/rng.h"
 #include "metapg/graph/discrete_warm_start.h"
+#include "metapg/graph/on_policy_warm_start.h"
 #include "metapg/graph/random_node.h"
 
 namespace metapg {
@@ -93,8 +94,8 @@ Graph PadGraph(const Graph& graph, int max_size, uint64_t seed) {
 }
 
 bool IsWarmStartName(std::string_view name) {
-  for (std::string_view known :
-       {"sac", "sac_done", "sac_discrete", "dqn", "dqn_clipped", "dqn_reg"}) {
+  for (std::string_view known : {"sac", "sac_done", "sac_discrete", "dqn", "dqn_clipped", "dqn_reg",
+                                 "ppo", "ppo_continuous", "a2c"}) {
     if (name == known) return true;
   }
   return false;
@@ -107,8 +108,12 @@ Graph WarmStart(std::string_view name, int max_size, uint64_t seed) {
   if (name == "dqn") return PadGraph(DqnGraph(), max_size, seed);
   if (name == "dqn_clipped") return PadGraph(DqnClippedGraph(), max_size, seed);
   if (name == "dqn_reg") return PadGraph(DqnRegGraph(), max_size, seed);
+  if (name == "ppo") return PadGraph(PpoGraph(), max_size, seed);
+  if (name == "ppo_continuous") return PadGraph(PpoContinuousGraph(), max_size, seed);
+  if (name == "a2c") return PadGraph(A2cGraph(), max_size, seed);
   throw InputError("unknown warm start '" + std::string(name) +
-                   "'; known: sac, sac_done, sac_discrete, dqn, dqn_clipped, dqn_reg");
+                   "'; known: sac, sac_done, sac_discrete, dqn, dqn_clipped, dqn_reg, ppo, "
+                   "ppo_continuous, a2c");
 }
 
 }  // namespace metapg

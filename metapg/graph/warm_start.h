@@ -29,8 +29,8 @@ Graph SacDoneGraph();
 Graph PadGraph(const Graph& graph, int max_size, uint64_t seed);
 
 // A warm start by name ("sac", "sac_done"; for discrete actions "sac_discrete", "dqn",
-// "dqn_clipped", "dqn_reg": discrete_warm_start.h), padded to max_size; throws InputError for
-// unknown names.
+// "dqn_clipped", "dqn_reg": discrete_warm_start.h; on-policy "ppo", "ppo_continuous", "a2c":
+// on_policy_warm_start.h), padded to max_size; throws InputError for unknown names.
 Graph WarmStart(std::string_view name, int max_size = kDefaultMaxGraphSize, uint64_t seed = 0);
 
 // Whether WarmStart knows `name` (the commands that take a warm start or a graph file).

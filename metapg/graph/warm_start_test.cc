@@ -23,7 +23,7 @@ TEST(WarmStartTest, PaddingIsUnconnectedToTheOutputs) {
   EXPECT_EQ(live_ops, SacGraph().size() - kNumInputs - kNumOutputs);
 }
 
-TEST(WarmStartTest, UnknownNamesAreInputErrors) { EXPECT_THROW(WarmStart("ppo"), InputError); }
+TEST(WarmStartTest, UnknownNamesAreInputErrors) { EXPECT_THROW(WarmStart("trpo"), InputError); }
 
 }  // namespace
 }  // namespace metapg

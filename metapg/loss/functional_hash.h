@@ -7,6 +7,12 @@
 // Q1 and Q2 are quantized and hashed. In the batch, every third next state is terminal
 // (done_t = 1), for the graphs that read done_t. Graphs that differ only in form get the same hash,
 // because they compute bit for bit the same gradients.
+//
+// A graph holding the on-policy inputs (graph_inputs.h) is probed on a rollout: the batch is
+// one environment's steps in time order with episode ends inside (the terminations above and
+// a truncation), behaviour log-probabilities that put ratios on both sides of PPO's clip,
+// rollout values, and GAE advantages and returns over those ends; v's gradient joins the hash.
+// Off-policy graphs see exactly the batch they always saw.
 
 #include <cstdint>
 #include <string>

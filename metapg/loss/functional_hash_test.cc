@@ -228,6 +228,41 @@ TEST(FunctionalHashTest, DiscreteGraphsHashOverTheirOwnBatch) {
   EXPECT_EQ(hashes.count(discrete_sac.hex()), 0u);
 }
 
+// On-policy graphs (issue 24) hash on a rollout probe: each warm start is valid, padding
+// changes nothing, the value loss shows (PPO without value clipping is another function), and
+// a graph without v's parameters in its critic loss is invalid with a reason.
+TEST(FunctionalHashTest, OnPolicyGraphsHashOverARolloutProbe) {
+  std::set<std::string> hashes;
+  for (const char* name : {"ppo", "ppo_continuous", "a2c"}) {
+    const FunctionalHash h = ComputeFunctionalHash(WarmStart(name, 1));
+    ASSERT_TRUE(h.valid) << name << ": " << h.reason;
+    EXPECT_EQ(ComputeFunctionalHash(WarmStart(name, 60, 5)).value, h.value) << name;
+    hashes.insert(h.hex());
+  }
+  EXPECT_EQ(hashes.size(), 3u);
+
+  // L_Q = 0.5·0.5·E[(V − R)²]: PPO's critic loss without the clipped branch
+  Graph unclipped = WarmStart("ppo", 1);
+  const int critic_output = unclipped.critic_loss_index();
+  const int outer = unclipped.node(critic_output).inputs[0];
+  const int inner = unclipped.node(outer).inputs[0];
+  const int mean = unclipped.node(inner).inputs[0];
+  const int max = unclipped.node(mean).inputs[0];
+  ASSERT_EQ(unclipped.node(max).op, Op::kMax2);
+  unclipped.mutable_nodes()[mean].inputs[0] = unclipped.node(max).inputs[0];
+  const FunctionalHash h = ComputeFunctionalHash(unclipped);
+  ASSERT_TRUE(h.valid) << h.reason;
+  EXPECT_EQ(hashes.count(h.hex()), 0u) << "the probe's values leave the clip range";
+
+  // the critic loss reading only the rollout's returns trains nothing
+  Graph no_value = WarmStart("ppo", 1);
+  const int critic_source = no_value.node(no_value.critic_loss_index()).inputs[0];
+  no_value.mutable_nodes()[critic_source] = {Op::kMeanAll, {no_value.input_index(Op::kReturn)}};
+  const FunctionalHash invalid = ComputeFunctionalHash(no_value);
+  EXPECT_FALSE(invalid.valid);
+  EXPECT_NE(invalid.reason.find("v"), std::string::npos) << invalid.reason;
+}
+
 TEST(FunctionalHashTest, IsDeterministic) {
   const Graph g = WarmStart("sac", 60, 9);
   EXPECT_EQ(ComputeFunctionalHash(g).value, ComputeFunctionalHash(g).value);

@@ -1,6 +1,7 @@
 #include "metapg/loss/loss_program.h"
 
 #include <cstring>
+#include <utility>
 
 #include "metapg/core/check.h"
 #include "metapg/graph/canonical.h"
@@ -14,7 +15,8 @@ constexpr int kCriticPass = 1;
 
 bool IsDifferentiableEdge(Op op, int slot) {
   if (op == Op::kStopGradient) return false;
-  if ((op == Op::kActionDist || op == Op::kQValue || op == Op::kQValues) && slot == 0) {
+  if ((op == Op::kActionDist || op == Op::kQValue || op == Op::kQValues || op == Op::kStateValue) &&
+      slot == 0) {
     return false;  // a network
   }
   return true;
@@ -27,13 +29,21 @@ bool IsTrainedCritic(int node) {
 // Whether node i is where pass `pass` meets the parameters it trains.
 bool IsSource(const Node& node, int pass) {
   if (pass == kPolicyPass) return node.op == Op::kActionDist;
+  if (node.op == Op::kStateValue) return true;  // v is trained by L_Q
   return (node.op == Op::kQValue || node.op == Op::kQValues) && IsTrainedCritic(node.inputs[0]);
+}
+
+// The gradient buffer a critic-pass source writes: 1 Q1, 2 Q2, 3 v.
+int CriticBuffer(const Node& node) {
+  if (node.op == Op::kStateValue) return 3;
+  return node.inputs[0] == static_cast<int>(Op::kQ1) ? 1 : 2;
 }
 
 }  // namespace
 
-LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims)
-    : graph_(Canonicalize(graph)), policy_(policy), critic_(critic), dims_(dims) {
+LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims,
+                         const Mlp* value)
+    : graph_(Canonicalize(graph)), policy_(policy), critic_(critic), dims_(dims), value_(value) {
   const ActionSpace space = graph_.action_space();
   METAPG_CHECK(policy.shape().input_dim == dims.obs &&
                policy.shape().output_dim == PolicyOutputDim(space, dims.action))
@@ -73,6 +83,11 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
       v.net_input = Matrix(dims.batch, critic.shape().input_dim);
       v.d_net_input = Matrix(dims.batch, critic.shape().input_dim);
       v.d_net_out = Matrix(dims.batch, critic.shape().output_dim);
+    } else if (node.op == Op::kStateValue) {
+      METAPG_CHECK(value != nullptr && value->shape().input_dim == dims.obs &&
+                   value->shape().output_dim == 1)
+          << "the graph applies v: the program needs a value network obs -> 1";
+      v.workspace = std::make_unique<MlpWorkspace>(*value, dims.batch);
     } else if (node.op == Op::kSample) {
       // one ε per action element, or per row for a discrete index
       v.noise = Matrix(v.data.rows(), v.data.cols());
@@ -112,17 +127,20 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
       }
     }
     reaches_[pass] = needs_[pass][outputs[pass]];
-    // a source writes its network's gradient buffer: 0 policy, 1 Q1, 2 Q2.
+    // a source writes its network's gradient buffer: 0 policy, 1 Q1, 2 Q2, 3 v.
     grad_buffer_[pass].assign(n, -1);
     for (int i = num_inputs; i < n; ++i) {
       const Node& node = graph_.node(i);
       if (!IsSource(node, pass)) continue;
-      grad_buffer_[pass][i] =
-          pass == kPolicyPass ? 0 : (node.inputs[0] == static_cast<int>(Op::kQ1) ? 1 : 2);
+      grad_buffer_[pass][i] = pass == kPolicyPass ? 0 : CriticBuffer(node);
+      if (pass == kCriticPass && node.op == Op::kStateValue && needs_[pass][i]) {
+        reaches_value_ = true;
+      }
     }
   }
   binding_.policy = &policy_;
   binding_.critic = &critic_;
+  binding_.value = value_;
 }
 
 LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params, NoiseSource& noise,
@@ -141,8 +159,25 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
     Matrix& m = values_[done_index_].data;
     std::memcpy(m.data(), batch.dones, m.size() * sizeof(float));
   }
+  // the on-policy columns, each where the graph holds its input
+  const std::pair<Op, const float*> columns[] = {{Op::kLogProbOld, batch.log_probs_old},
+                                                 {Op::kValueOld, batch.values_old},
+                                                 {Op::kAdvantage, batch.advantages},
+                                                 {Op::kReturn, batch.returns}};
+  for (const auto& [op, source] : columns) {
+    const int index = graph_.input_index(op);
+    if (index < 0) continue;
+    METAPG_CHECK(source != nullptr)
+        << "the graph reads " << Info(op).name << ", the batch has none";
+    Matrix& m = values_[index].data;
+    std::memcpy(m.data(), source, m.size() * sizeof(float));
+  }
+  if (const int eps = graph_.input_index(Op::kClipEpsilon); eps >= 0) {
+    values_[eps].data.data()[0] = batch.clip_epsilon;
+  }
   binding_.policy_params = params.policy;
   binding_.critic_params = {params.q1, params.q2, params.qtarg1, params.qtarg2};
+  binding_.value_params = params.value;
 
   const int n = graph_.size();
   for (int i = num_inputs_; i < n; ++i) {
@@ -157,17 +192,20 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
 
   // The first network application to reach a gradient buffer overwrites it; a buffer no
   // application reaches is zeroed here (saves clearing ~0.8 MB per update at paper sizes).
-  bool written[3] = {false, false, false};
+  bool written[4] = {false, false, false, false};
   Backward(kPolicyPass, grads, written);
   Backward(kCriticPass, grads, written);
   if (!written[0]) std::memset(grads.policy, 0, policy_.parameter_count() * sizeof(float));
   if (!written[1]) std::memset(grads.q1, 0, critic_.parameter_count() * sizeof(float));
   if (!written[2]) std::memset(grads.q2, 0, critic_.parameter_count() * sizeof(float));
+  if (!written[3] && value_ != nullptr && grads.value != nullptr) {
+    std::memset(grads.value, 0, value_->parameter_count() * sizeof(float));
+  }
   return {values_[graph_.policy_loss_index()].data.data()[0],
           values_[graph_.critic_loss_index()].data.data()[0]};
 }
 
-void LossProgram::Backward(int pass, const ParamGrads& grads, bool written[3]) {
+void LossProgram::Backward(int pass, const ParamGrads& grads, bool written[4]) {
   if (!reaches_[pass]) return;
   const int n = graph_.size();
   for (int i = 0; i < n; ++i) {
@@ -177,7 +215,7 @@ void LossProgram::Backward(int pass, const ParamGrads& grads, bool written[3]) {
   }
   const int output = pass == kPolicyPass ? graph_.policy_loss_index() : graph_.critic_loss_index();
   values_[output].grad.data()[0] = 1.0f;
-  float* const buffers[3] = {grads.policy, grads.q1, grads.q2};
+  float* const buffers[4] = {grads.policy, grads.q1, grads.q2, grads.value};
   for (int i = output; i >= num_inputs_; --i) {
     if (!needs_[pass][i]) continue;
     const Node& node = graph_.node(i);

@@ -7,7 +7,8 @@
 //
 // Gradient routing (DESIGN): L_π's gradient reaches the policy parameters only — through
 // the critics into sampled actions, never into the critics' parameters; L_Q's gradient
-// reaches the parameters of Q1 and Q2 only; the target critics receive nothing.
+// reaches the parameters of Q1 and Q2 (and of the on-policy value network v) only; the
+// target critics receive nothing.
 
 #include <array>
 #include <cstdint>
@@ -26,6 +27,9 @@ namespace metapg {
 // discrete graph: [batch] action indices as floats),
 // rewards [batch] (already multiplied by the reward scale), and dones [batch] (1 where the
 // next state is terminal), which only a graph holding done_t reads and then requires.
+// A graph holding the on-policy inputs also reads the rollout's columns for the same rows
+// ([batch] each: logp_old_t, v_old_t, adv_t, ret_t) and the clip coefficient; it requires
+// those it reads.
 struct LossBatch {
   const float* states = nullptr;
   const float* next_states = nullptr;
@@ -33,6 +37,11 @@ struct LossBatch {
   const float* rewards = nullptr;
   float discount = 0.99f;
   const float* dones = nullptr;
+  const float* log_probs_old = nullptr;
+  const float* values_old = nullptr;
+  const float* advantages = nullptr;
+  const float* returns = nullptr;
+  float clip_epsilon = 0.2f;
 };
 
 struct NetworkParams {
@@ -41,13 +50,16 @@ struct NetworkParams {
   const float* q2 = nullptr;
   const float* qtarg1 = nullptr;
   const float* qtarg2 = nullptr;
+  const float* value = nullptr;  // on-policy graphs only
 };
 
-// Gradient buffers, each the size of its network's parameters; Run overwrites them.
+// Gradient buffers, each the size of its network's parameters; Run overwrites them (value:
+// only when the program has a value network).
 struct ParamGrads {
   float* policy = nullptr;
   float* q1 = nullptr;
   float* q2 = nullptr;
+  float* value = nullptr;
 };
 
 struct LossValues {
@@ -60,8 +72,10 @@ class LossProgram {
   // The networks have the shapes of nn/network_shapes.h for the graph's action space
   // (continuous: `policy` maps obs -> 2·action (loc, raw scale), `critic` obs + action -> 1;
   // discrete, dims.action = n actions: obs -> n logits, obs -> n values). Both must outlive
-  // the program. The graph must be valid.
-  LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims);
+  // the program. The graph must be valid. `value` is the state-value network (obs -> 1) a
+  // graph holding v applies; it must be given (and outlive the program) for such a graph.
+  LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims,
+              const Mlp* value = nullptr);
 
   LossValues Run(const LossBatch& batch, const NetworkParams& params, NoiseSource& noise,
                  const ParamGrads& grads);
@@ -74,13 +88,15 @@ class LossProgram {
   // values of the gradient can still be zero).
   bool policy_loss_reaches_policy() const { return reaches_[0]; }
   bool critic_loss_reaches_critics() const { return reaches_[1]; }
+  // Whether L_Q reaches the value network's parameters (on-policy graphs).
+  bool critic_loss_reaches_value() const { return reaches_value_; }
   // The value of node i of graph() after the last Run (tests and diagnostics).
   const Value& value(int i) const { return values_[i]; }
 
  private:
   // Runs one pass's reverse sweep; written[b] says whether gradient buffer b (policy, Q1,
-  // Q2) already holds this Run's values, and is updated.
-  void Backward(int pass, const ParamGrads& grads, bool written[3]);
+  // Q2, v) already holds this Run's values, and is updated.
+  void Backward(int pass, const ParamGrads& grads, bool written[4]);
 
   Graph graph_;
   const Mlp& policy_;
@@ -94,6 +110,8 @@ class LossProgram {
   std::vector<std::array<bool, 4>> operand_needs_[2];  // per pass, node and operand slot
   std::vector<int> grad_buffer_[2];  // per pass and node: the gradient buffer it writes, or -1
   bool reaches_[2] = {false, false};
+  bool reaches_value_ = false;
+  const Mlp* value_ = nullptr;
   int num_inputs_ = kNumInputs;  // of graph_
   int done_index_ = -1;          // the done_t node of graph_, or -1
   NetworkBinding binding_;

@@ -89,6 +89,11 @@ std::map<Op, Reference> References() {
       {Op::kTan, [](auto& x) { return torch::tan(x[0]); }},
       {Op::kAtan, [](auto& x) { return torch::atan(x[0]); }},
       {Op::kTanh, [](auto& x) { return torch::tanh(x[0]); }},
+      // clip(x, 1 ± e) and clip(x, ±e), with e's gradient (−1 below, +1 above)
+      {Op::kClipRatio,
+       [](auto& x) { return torch::minimum(torch::maximum(x[0], 1 - x[1]), 1 + x[1]); }},
+      {Op::kClipEpsilonRange,
+       [](auto& x) { return torch::minimum(torch::maximum(x[0], -x[1]), x[1]); }},
       {Op::kPolicyLoss, [](auto& x) { return x[0]; }},
       {Op::kCriticLoss, [](auto& x) { return x[0]; }},
   };
@@ -126,6 +131,12 @@ std::vector<std::vector<ValueType>> Signatures(Op op) {
       return {{ValueType::CriticNetwork(), kState, kAction}};
     case TypeRule::kLoss:
       return {{kScalar}};
+    case TypeRule::kStateValue:
+      return {{ValueType::ValueNetwork(), kState}};
+    case TypeRule::kClipScalar:
+      return {{kBatch, kScalar}, {kAction, kScalar}, {kScalar, kScalar}};
+    case TypeRule::kQValues:
+    case TypeRule::kPerAction:
     case TypeRule::kInput:
       return {};
   }
@@ -145,6 +156,10 @@ double Draw(Op op, int slot, Rng& rng) {
       return rng.Uniform(-2, 2);
     case Op::kDiscountedCumsum:
       return slot == 1 ? rng.Uniform(0.5, 1.0) : rng.Normal();
+    case Op::kClipRatio:  // ratios on both sides of [1 − e, 1 + e]
+      return slot == 1 ? rng.Uniform(0.1, 0.4) : rng.Uniform(0.0, 2.0);
+    case Op::kClipEpsilonRange:
+      return slot == 1 ? rng.Uniform(0.1, 0.4) : rng.Normal();
     default:
       return 1.5 * rng.Normal();
   }
@@ -197,17 +212,24 @@ void CheckOp(Op op, const std::vector<ValueType>& types, const Reference& refere
   const TypeCheck check = CheckTypes(op, types);
   ASSERT_TRUE(check.type.has_value()) << check.error;
   Rng rng(seed);
-  const bool elementwise = info.rule == TypeRule::kElementwise || info.rule == TypeRule::kUnary;
+  const bool elementwise = info.rule == TypeRule::kElementwise || info.rule == TypeRule::kUnary ||
+                           info.rule == TypeRule::kClipScalar;
 
   // networks for the network ops
   const Mlp policy({kDims.obs, {8}, 2 * kDims.action});
   const Mlp critic({kDims.obs + kDims.action, {8}, 1});
+  const Mlp value({kDims.obs, {8}, 1, Activation::kTanh});
   std::vector<float> policy_params(policy.parameter_count()),
-      critic_params(critic.parameter_count());
+      critic_params(critic.parameter_count()), value_params(value.parameter_count());
   policy.Initialize(policy_params.data(), rng);
   critic.Initialize(critic_params.data(), rng);
   NetworkBinding networks{
       &policy, &critic, policy_params.data(), {critic_params.data(), nullptr, nullptr, nullptr}};
+  if (op == Op::kStateValue) {
+    value.Initialize(value_params.data(), rng);
+    networks.value = &value;
+    networks.value_params = value_params.data();
+  }
 
   std::vector<Value> operands;
   std::vector<int> operand_nodes;
@@ -217,9 +239,12 @@ void CheckOp(Op op, const std::vector<ValueType>& types, const Reference& refere
   Tensor network_leaf;
   for (size_t slot = 0; slot < types.size(); ++slot) {
     Value& v = operands[slot];
-    if (v.type.kind == ValueKind::kPolicyNetwork || v.type.kind == ValueKind::kCriticNetwork) {
+    if (v.type.kind == ValueKind::kPolicyNetwork || v.type.kind == ValueKind::kCriticNetwork ||
+        v.type.kind == ValueKind::kValueNetwork) {
       operand_nodes.push_back(
-          static_cast<int>(v.type.kind == ValueKind::kPolicyNetwork ? Op::kPolicy : Op::kQ1));
+          static_cast<int>(v.type.kind == ValueKind::kPolicyNetwork   ? Op::kPolicy
+                           : v.type.kind == ValueKind::kCriticNetwork ? Op::kQ1
+                                                                      : Op::kValueNet));
       continue;
     }
     operand_nodes.push_back(-1);
@@ -256,6 +281,7 @@ void CheckOp(Op op, const std::vector<ValueType>& types, const Reference& refere
     out.workspace = std::make_unique<MlpWorkspace>(policy, kDims.batch);
     out.d_net_out = Matrix(kDims.batch, 2 * kDims.action);
   }
+  if (op == Op::kStateValue) out.workspace = std::make_unique<MlpWorkspace>(value, kDims.batch);
   if (op == Op::kQValue) {
     out.workspace = std::make_unique<MlpWorkspace>(critic, kDims.batch);
     out.net_input = Matrix(kDims.batch, kDims.obs + kDims.action);
@@ -263,8 +289,10 @@ void CheckOp(Op op, const std::vector<ValueType>& types, const Reference& refere
   }
   std::vector<Value*> operand_ptrs;
   for (Value& v : operands) operand_ptrs.push_back(&v);
-  std::vector<float> param_grad(std::max(policy.parameter_count(), critic.parameter_count()), 0.0f);
-  const bool is_network_op = op == Op::kActionDist || op == Op::kQValue;
+  std::vector<float> param_grad(
+      std::max({policy.parameter_count(), critic.parameter_count(), value.parameter_count()}),
+      0.0f);
+  const bool is_network_op = op == Op::kActionDist || op == Op::kQValue || op == Op::kStateValue;
   bool needs[4] = {true, true, true, true};
   if (is_network_op) needs[0] = false;
   OpContext context{out,
@@ -286,6 +314,9 @@ void CheckOp(Op op, const std::vector<ValueType>& types, const Reference& refere
   } else if (op == Op::kQValue) {
     network_leaf = Leaf(critic_params.data(), {static_cast<int64_t>(critic.parameter_count())});
     expected = ref::QValue(critic, network_leaf, torch_operands[0], torch_operands[1]);
+  } else if (op == Op::kStateValue) {
+    network_leaf = Leaf(value_params.data(), {static_cast<int64_t>(value.parameter_count())});
+    expected = ref::MlpForward(value, network_leaf, torch_operands[0]).squeeze(1);
   } else {
     expected = reference(torch_operands);
   }
@@ -324,7 +355,8 @@ TEST(OpConformanceTest, EveryOpMatchesLibTorchInValueAndGradient) {
         std::find(discrete.begin(), discrete.end(), info.op) != discrete.end()) {
       continue;
     }
-    const bool network_op = info.op == Op::kActionDist || info.op == Op::kQValue;
+    const bool network_op =
+        info.op == Op::kActionDist || info.op == Op::kQValue || info.op == Op::kStateValue;
     auto it = references.find(info.op);
     ASSERT_TRUE(network_op || it != references.end())
         << "op '" << info.name << "' has no LibTorch reference in the conformance suite";

@@ -157,6 +157,23 @@ struct Max2 {
   static float Db(float a, float b, float) { return b > a ? 1.0f : (a == b ? 0.5f : 0.0f); }
 };
 
+// PPO's clips with the scalar coefficient e as the second operand (broadcast).
+struct ClipRatio {
+  static float F(float x, float e) {
+    const float low = 1.0f - e, high = 1.0f + e;
+    return x < low ? low : (x > high ? high : x);
+  }
+  static float Da(float x, float e, float) { return x > 1.0f - e && x < 1.0f + e ? 1.0f : 0.0f; }
+  static float Db(float x, float e, float) {
+    return x < 1.0f - e ? -1.0f : (x > 1.0f + e ? 1.0f : 0.0f);
+  }
+};
+struct ClipEpsilon {
+  static float F(float x, float e) { return x < -e ? -e : (x > e ? e : x); }
+  static float Da(float x, float e, float) { return x > -e && x < e ? 1.0f : 0.0f; }
+  static float Db(float x, float e, float) { return x < -e ? -1.0f : (x > e ? 1.0f : 0.0f); }
+};
+
 template <int kNumerator, int kDenominator>
 struct Scale {
   static constexpr float kFactor = static_cast<float>(kNumerator) / kDenominator;
@@ -408,6 +425,23 @@ void QValueBackward(OpContext& c) {
   }
 }
 
+// v(s): the on-policy state-value network, one value per row.
+void StateValueForward(OpContext& c) {
+  const Value& state = *c.in[1];
+  const int batch = state.data.rows();
+  METAPG_CHECK(c.networks.value != nullptr) << "state_value without a value network";
+  MlpForward(*c.networks.value, c.networks.value_params, state.data.data(), batch,
+             *c.out.workspace);
+  std::memcpy(c.out.data.data(), c.out.workspace->output(), batch * sizeof(float));
+}
+
+void StateValueBackward(OpContext& c) {
+  Value& state = *c.in[1];
+  MlpBackward(*c.networks.value, c.networks.value_params, state.data.data(), c.out.grad.data(),
+              *c.out.workspace, c.param_grad, c.operand_needs_grad[1] ? state.grad.data() : nullptr,
+              c.param_grad_write);
+}
+
 void SampleForward(OpContext& c) {
   const Value& dist = *c.in[0];
   TanhGaussianSample(dist.data.data(), dist.scale.data(), c.out.noise.data(),
@@ -504,6 +538,13 @@ std::vector<OpKernel> BuildKernels() {
   add(Op::kQValues, DiscreteOnly, DiscreteOnly);
   add(Op::kLogProbs, DiscreteOnly, DiscreteOnly);
   add(Op::kProbs, DiscreteOnly, DiscreteOnly);
+  for (Op input : {Op::kValueNet, Op::kLogProbOld, Op::kValueOld, Op::kAdvantage, Op::kReturn,
+                   Op::kClipEpsilon}) {
+    k.push_back({input, nullptr, nullptr});  // inputs: LossProgram loads them
+  }
+  add(Op::kStateValue, StateValueForward, StateValueBackward);
+  add(Op::kClipRatio, BinaryForward<ClipRatio>, BinaryBackward<ClipRatio>);
+  add(Op::kClipEpsilonRange, BinaryForward<ClipEpsilon>, BinaryBackward<ClipEpsilon>);
   return k;
 }
 

@@ -20,6 +20,9 @@ struct NetworkBinding {
   const float* policy_params = nullptr;
   // indexed by Op::kQ1 .. Op::kQTarget2 minus Op::kQ1
   std::array<const float*, 4> critic_params = {};
+  // the on-policy state-value network v (null unless the graph applies it)
+  const Mlp* value = nullptr;
+  const float* value_params = nullptr;
 };
 
 struct OpContext {

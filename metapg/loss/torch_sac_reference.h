@@ -23,7 +23,9 @@ inline torch::Tensor MlpForward(const Mlp& mlp, const torch::Tensor& flat, torch
         flat.narrow(0, mlp.weight_offset(l), static_cast<int64_t>(in) * out).view({in, out});
     const auto b = flat.narrow(0, mlp.bias_offset(l), out);
     x = torch::addmm(b, x, w);
-    if (l + 1 < mlp.num_layers()) x = torch::relu(x);
+    if (l + 1 < mlp.num_layers()) {
+      x = mlp.shape().activation == Activation::kTanh ? torch::tanh(x) : torch::relu(x);
+    }
   }
   return x;
 }

@@ -40,6 +40,8 @@ class Adam {
   size_t size() const { return n_; }
   int64_t step_count() const { return step_; }
   const AdamOptions& options() const { return options_; }
+  // For learning-rate schedules (the rollout trainer's linear annealing): later steps use it.
+  void set_learning_rate(float learning_rate) { options_.learning_rate = learning_rate; }
   const float* first_moment() const { return m_.data(); }
   const float* second_moment() const { return v_.data(); }
 

@@ -10,6 +10,16 @@ namespace {
 
 Matrix FlatBuffer(size_t n) { return Matrix(1, static_cast<int>(n)); }
 
+MlpShape WithActivation(MlpShape shape, Activation activation) {
+  shape.activation = activation;
+  return shape;
+}
+
+// CleanRL's layer_init gains (ppo.py): √2 inside, 0.01 on the policy's output, 1 on values'.
+constexpr double kHiddenGain = 1.4142135623730951;
+constexpr double kPolicyOutputGain = 0.01;
+constexpr double kValueOutputGain = 1.0;
+
 }  // namespace
 
 ActorWorkspace::ActorWorkspace(const Agent& agent, int max_batch)
@@ -24,22 +34,40 @@ Agent::Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng,
       action_dim_(action_dim),
       space_(space),
       options_(options),
-      policy_(PolicyShape(space, obs_dim, action_dim, options.hidden)),
-      critic_(CriticShape(space, obs_dim, action_dim, options.hidden)),
-      params_{FlatBuffer(policy_.parameter_count()), FlatBuffer(critic_.parameter_count()),
-              FlatBuffer(critic_.parameter_count()), FlatBuffer(critic_.parameter_count()),
-              FlatBuffer(critic_.parameter_count())},
+      policy_(WithActivation(PolicyShape(space, obs_dim, action_dim, options.hidden),
+                             options.activation)),
+      critic_(WithActivation(CriticShape(space, obs_dim, action_dim, options.hidden),
+                             options.activation)),
+      value_(MlpShape{obs_dim, options.hidden, 1, options.activation}),
+      params_{FlatBuffer(policy_.parameter_count()),
+              FlatBuffer(critic_.parameter_count()),
+              FlatBuffer(critic_.parameter_count()),
+              FlatBuffer(critic_.parameter_count()),
+              FlatBuffer(critic_.parameter_count()),
+              FlatBuffer(options.value_network ? value_.parameter_count() : 0)},
       grads_{FlatBuffer(policy_.parameter_count()), FlatBuffer(critic_.parameter_count()),
-             FlatBuffer(critic_.parameter_count())},
+             FlatBuffer(critic_.parameter_count()),
+             FlatBuffer(options.value_network ? value_.parameter_count() : 0)},
       policy_adam_(policy_.parameter_count(), options.policy_adam),
       q1_adam_(critic_.parameter_count(), options.critic_adam),
-      q2_adam_(critic_.parameter_count(), options.critic_adam) {
+      q2_adam_(critic_.parameter_count(), options.critic_adam),
+      value_adam_(options.value_network ? value_.parameter_count() : 0, options.critic_adam) {
   METAPG_CHECK(options.tau >= 0.0f && options.tau <= 1.0f) << "tau " << options.tau;
   METAPG_CHECK(!options.act_on_critic || space == ActionSpace::kDiscrete)
       << "acting on the critic needs discrete actions";
-  policy_.Initialize(params_[0].data(), rng);
-  critic_.Initialize(params_[1].data(), rng);
-  critic_.Initialize(params_[2].data(), rng);
+  if (options.orthogonal_init) {
+    policy_.InitializeOrthogonal(params_[0].data(), rng, kHiddenGain, kPolicyOutputGain);
+    critic_.InitializeOrthogonal(params_[1].data(), rng, kHiddenGain, kValueOutputGain);
+    critic_.InitializeOrthogonal(params_[2].data(), rng, kHiddenGain, kValueOutputGain);
+    if (options.value_network) {
+      value_.InitializeOrthogonal(params_[5].data(), rng, kHiddenGain, kValueOutputGain);
+    }
+  } else {
+    policy_.Initialize(params_[0].data(), rng);
+    critic_.Initialize(params_[1].data(), rng);
+    critic_.Initialize(params_[2].data(), rng);
+    if (options.value_network) value_.Initialize(params_[5].data(), rng);
+  }
   params_[3] = params_[1];
   params_[4] = params_[2];
 }
@@ -55,8 +83,9 @@ std::span<float> Agent::mutable_parameters(Network network) {
 }
 
 std::span<float> Agent::gradients(Network network) {
-  const int i = static_cast<int>(network);
-  METAPG_CHECK(i < 3) << "target critics have no gradient buffer";
+  METAPG_CHECK(network != Network::kQTarget1 && network != Network::kQTarget2)
+      << "target critics have no gradient buffer";
+  const int i = network == Network::kValue ? 3 : static_cast<int>(network);
   return {grads_[i].data(), grads_[i].size()};
 }
 
@@ -67,7 +96,15 @@ bool Agent::ApplyGradients() {
       q1_adam_.Step(params_[1].data(), grads_[1].data(), params_[3].data(), options_.tau) && finite;
   finite =
       q2_adam_.Step(params_[2].data(), grads_[2].data(), params_[4].data(), options_.tau) && finite;
+  if (options_.value_network)
+    finite = value_adam_.Step(params_[5].data(), grads_[3].data()) && finite;
   return finite;
+}
+
+void Agent::SetLearningRate(float learning_rate) {
+  for (Adam* adam : {&policy_adam_, &q1_adam_, &q2_adam_, &value_adam_}) {
+    adam->set_learning_rate(learning_rate);
+  }
 }
 
 int Agent::action_floats() const { return ActionFloats(space_, action_dim_); }

@@ -29,10 +29,18 @@ struct AgentOptions {
   // Discrete only: Act is greedy on Q1, not the policy's mode (DQN's evaluation; its training
   // acts ε-greedily on Q1, metapg/rl/epsilon_greedy.h).
   bool act_on_critic = false;
+  // The rollout trainer's networks (CleanRL's PPO): a state-value network v (obs -> hidden
+  // -> 1, trained with the critics by L_Q, Adam as critic_adam), tanh hidden layers, and
+  // orthogonal initialization (gain √2 for hidden layers; output layers 0.01 for the policy,
+  // 1 for the critics and v). The defaults are the paper's SAC networks, which have no v.
+  bool value_network = false;
+  Activation activation = Activation::kRelu;
+  bool orthogonal_init = false;
 };
 
-// The five parameter buffers, in the order of the graph's network inputs.
-enum class Network { kPolicy, kQ1, kQ2, kQTarget1, kQTarget2 };
+// The parameter buffers, in the order of the graph's network inputs (v, an on-policy input,
+// last; empty unless AgentOptions::value_network).
+enum class Network { kPolicy, kQ1, kQ2, kQTarget1, kQTarget2, kValue };
 
 class Agent;
 
@@ -57,8 +65,8 @@ class Agent {
   // Continuous: policy obs -> hidden -> 2·action (loc, raw scale); critics obs + action ->
   // hidden -> 1. Discrete (action_dim = the number of actions n): policy obs -> hidden -> n
   // logits; critics obs -> hidden -> n values (network_shapes.h). Initializes policy, Q1, Q2
-  // in that order from rng (Mlp::Initialize); the targets start as copies of the online
-  // critics (ACME).
+  // in that order from rng (Mlp::Initialize), then v when there is one; the targets start as
+  // copies of the online critics (ACME).
   Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng,
         ActionSpace space = ActionSpace::kContinuous);
 
@@ -75,19 +83,24 @@ class Agent {
   const AgentOptions& options() const { return options_; }
   const Mlp& policy() const { return policy_; }
   const Mlp& critic() const { return critic_; }
+  // The state-value network (its parameters are empty unless options().value_network).
+  const Mlp& value() const { return value_; }
+  bool has_value_network() const { return options_.value_network; }
 
   // The agent's buffers, stable for its lifetime. (metapg/loss's NetworkParams and
   // ParamGrads are built from these in metapg/rl: nn sits below loss and cannot name them.)
   std::span<const float> parameters(Network network) const;
   // For tests, checkpoints and tools; training changes them only through ApplyGradients.
   std::span<float> mutable_parameters(Network network);
-  // Gradient buffers of the policy, Q1 and Q2; the targets have none (throws for them).
+  // Gradient buffers of the policy, Q1, Q2 and v; the targets have none (throws for them).
   std::span<float> gradients(Network network);
 
-  // Adam on the policy, Q1 and Q2 from the gradient buffers, then the Polyak update of both
-  // targets with the new online parameters. Returns whether every trained parameter is
-  // finite after the step.
+  // Adam on the policy, Q1 and Q2 (and v) from the gradient buffers, then the Polyak update
+  // of both targets with the new online parameters. Returns whether every trained parameter
+  // is finite after the step.
   bool ApplyGradients();
+  // The learning rate of every Adam from the next ApplyGradients on (annealing schedules).
+  void SetLearningRate(float learning_rate);
 
   // Deterministic evaluation action for obs [batch, obs_dim] -> actions [batch,
   // action_floats()]; batch <= ws.max_batch(). Continuous: tanh(loc) (ACME's mode());
@@ -111,11 +124,13 @@ class Agent {
   AgentOptions options_;
   Mlp policy_;
   Mlp critic_;
-  Matrix params_[5];  // indexed by Network, each 1 x parameter_count
-  Matrix grads_[3];   // policy, Q1, Q2
+  Mlp value_;
+  Matrix params_[6];  // indexed by Network, each 1 x parameter_count
+  Matrix grads_[4];   // policy, Q1, Q2, v
   Adam policy_adam_;
   Adam q1_adam_;
   Adam q2_adam_;
+  Adam value_adam_;
 };
 
 }  // namespace metapg

@@ -1,5 +1,6 @@
 #include "metapg/nn/mlp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -32,6 +33,19 @@ METAPG_ELEMENTWISE void AddBias(float* y, const float* b, int rows, int cols) {
     float* __restrict row = y + static_cast<size_t>(r) * cols;
     for (int j = 0; j < cols; ++j) row[j] += b[j];
   }
+}
+
+// y = tanh(y + b), row by row (std::tanh: the same bits in every clone).
+METAPG_ELEMENTWISE void AddBiasTanh(float* y, const float* b, int rows, int cols) {
+  for (int r = 0; r < rows; ++r) {
+    float* __restrict row = y + static_cast<size_t>(r) * cols;
+    for (int j = 0; j < cols; ++j) row[j] = std::tanh(row[j] + b[j]);
+  }
+}
+
+// d[i] *= 1 − x[i]², x the tanh output.
+METAPG_ELEMENTWISE void MaskByTanh(float* __restrict d, const float* __restrict x, size_t n) {
+  for (size_t i = 0; i < n; ++i) d[i] *= 1.0f - x[i] * x[i];
 }
 
 // d[i] = 0 where the ReLU output x[i] was not positive.
@@ -98,6 +112,41 @@ void Mlp::Initialize(float* params, Rng& rng) const {
   }
 }
 
+void Mlp::InitializeOrthogonal(float* params, Rng& rng, double hidden_gain,
+                               double output_gain) const {
+  for (int l = 0; l < num_layers(); ++l) {
+    const int in = layer_input_dim(l);
+    const int out = layer_output_dim(l);
+    const double gain = l + 1 == num_layers() ? output_gain : hidden_gain;
+    // q: [rows, cols] with orthonormal columns, rows >= cols, by modified Gram-Schmidt in
+    // double on a Gaussian matrix, each column's sign that of R's diagonal (positive here).
+    const int rows = std::max(in, out), cols = std::min(in, out);
+    std::vector<double> q(static_cast<size_t>(rows) * cols);
+    for (double& x : q) x = rng.Normal();
+    for (int j = 0; j < cols; ++j) {
+      for (int k = 0; k < j; ++k) {
+        double dot = 0.0;
+        for (int i = 0; i < rows; ++i) dot += q[i * cols + k] * q[i * cols + j];
+        for (int i = 0; i < rows; ++i) q[i * cols + j] -= dot * q[i * cols + k];
+      }
+      double norm = 0.0;
+      for (int i = 0; i < rows; ++i) norm += q[i * cols + j] * q[i * cols + j];
+      norm = std::sqrt(norm);
+      for (int i = 0; i < rows; ++i) q[i * cols + j] /= norm;
+    }
+    // the weight is [in, out]: q itself when in >= out, else its transpose.
+    float* w = params + weight_offset(l);
+    for (int i = 0; i < in; ++i) {
+      for (int j = 0; j < out; ++j) {
+        const double v = in >= out ? q[i * cols + j] : q[j * cols + i];
+        w[static_cast<size_t>(i) * out + j] = static_cast<float>(gain * v);
+      }
+    }
+    float* b = params + bias_offset(l);
+    for (int j = 0; j < out; ++j) b[j] = 0.0f;
+  }
+}
+
 MlpWorkspace::MlpWorkspace(const Mlp& mlp, int max_batch) : max_batch_(max_batch) {
   METAPG_CHECK(max_batch >= 0) << "max_batch " << max_batch;
   const int layers = mlp.num_layers();
@@ -130,7 +179,9 @@ void MlpForward(const Mlp& mlp, const float* params, const float* input, int bat
     Gemm(false, false, batch, out, in, 1.0f, x, in, params + mlp.weight_offset(l), out, 0.0f, y,
          out);
     const float* b = params + mlp.bias_offset(l);
-    if (l < last) {
+    if (l < last && mlp.shape().activation == Activation::kTanh) {
+      AddBiasTanh(y, b, batch, out);
+    } else if (l < last) {
       AddBiasRelu(y, b, batch, out);
     } else {
       AddBias(y, b, batch, out);
@@ -164,10 +215,15 @@ void BackwardOverRows(const Mlp& mlp, const float* params, const float* d_output
       ColumnSums(d_pre, batch, out, d_params + mlp.bias_offset(l), overwrite_params);
     }
     if (l > 0) {
-      // d_pre of layer l-1 = (d_pre W^T) masked by where its ReLU was active.
+      // d_pre of layer l-1 = (d_pre W^T) times the activation's derivative (for ReLU, masked
+      // by where it was active).
       float* d_prev = d_pre_ws[l - 1].data();
       Gemm(false, true, batch, in, out, 1.0f, d_pre, out, w, out, 0.0f, d_prev, in);
-      MaskByRelu(d_prev, x, static_cast<size_t>(batch) * in);
+      if (mlp.shape().activation == Activation::kTanh) {
+        MaskByTanh(d_prev, x, static_cast<size_t>(batch) * in);
+      } else {
+        MaskByRelu(d_prev, x, static_cast<size_t>(batch) * in);
+      }
       d_pre = d_prev;
     } else if (d_input != nullptr) {
       Gemm(false, true, batch, in, out, 1.0f, d_pre, out, w, out, d_input_beta, d_input, in);

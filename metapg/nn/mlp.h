@@ -1,8 +1,8 @@
 #pragma once
 
-// Fully connected network with ReLU hidden layers, forward and backward on a flat parameter
-// buffer (so Adam and the Polyak update are one loop over all parameters). The workspace is
-// sized once for a maximum batch; Forward and Backward allocate nothing.
+// Fully connected network with ReLU (or tanh) hidden layers, forward and backward on a flat
+// parameter buffer (so Adam and the Polyak update are one loop over all parameters). The workspace
+// is sized once for a maximum batch; Forward and Backward allocate nothing.
 
 #include <cstddef>
 #include <vector>
@@ -12,14 +12,18 @@
 
 namespace metapg {
 
+// The hidden layers' nonlinearity: ReLU (the paper's, ACME's) or tanh (CleanRL's PPO).
+enum class Activation { kRelu, kTanh };
+
 struct MlpShape {
   int input_dim = 0;
   std::vector<int> hidden_dims;
   int output_dim = 0;
+  Activation activation = Activation::kRelu;
 };
 
 // Flat parameter layout: for each layer l in order: weight [in_l, out_l] row-major, then
-// bias [out_l]. ReLU after every hidden layer; the output layer is linear.
+// bias [out_l]. shape.activation after every hidden layer; the output layer is linear.
 class Mlp {
  public:
   explicit Mlp(MlpShape shape);
@@ -39,6 +43,11 @@ class Mlp {
   // biases: haiku's default initializer as ACME's networks use it. Draws the weights in
   // layout order from rng.
   void Initialize(float* params, Rng& rng) const;
+  // Orthogonal weights (Saxe et al. 2014, as torch.nn.init.orthogonal_ makes them: the QR
+  // of a Gaussian matrix, signs fixed by R's diagonal) times hidden_gain for the hidden
+  // layers and output_gain for the output layer, and zero biases: CleanRL's layer_init.
+  // Draws each layer's Gaussian matrix in layout order from rng.
+  void InitializeOrthogonal(float* params, Rng& rng, double hidden_gain, double output_gain) const;
 
  private:
   MlpShape shape_;
@@ -72,7 +81,8 @@ class MlpWorkspace {
   int max_batch_ = 0;
   int batch_ = 0;
   const float* last_input_ = nullptr;
-  // activations_[l]: post-ReLU output of hidden layer l, or the linear output for the last.
+  // activations_[l]: post-activation output of hidden layer l, or the linear output for the
+  // last.
   std::vector<Matrix> activations_;
   // d_pre_[l]: gradient w.r.t. hidden layer l's pre-activation (backward scratch).
   std::vector<Matrix> d_pre_;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -39,6 +40,57 @@ TEST(MlpTest, NoHiddenLayersIsOneLinearLayer) {
   MlpForward(mlp, params.data(), input.data(), 2, ws);
   EXPECT_FLOAT_EQ(ws.output()[0], -0.5f);  // linear: no ReLU on the output
   EXPECT_FLOAT_EQ(ws.output()[1], -7.5f);
+}
+
+// CleanRL's layer_init: W·gain with orthonormal columns (in >= out) or rows (in < out), zero
+// biases, the last layer with its own gain; deterministic for a seed.
+TEST(MlpTest, InitializeOrthogonalGivesOrthonormalWeightsTimesTheGain) {
+  const Mlp mlp(MlpShape{.input_dim = 4, .hidden_dims = {64, 64}, .output_dim = 2});
+  std::vector<float> params(mlp.parameter_count(), 1.0f);
+  Rng rng(5);
+  mlp.InitializeOrthogonal(params.data(), rng, std::sqrt(2.0), 0.01);
+  for (int l = 0; l < mlp.num_layers(); ++l) {
+    SCOPED_TRACE(l);
+    const int in = mlp.layer_input_dim(l), out = mlp.layer_output_dim(l);
+    const double gain = l + 1 == mlp.num_layers() ? 0.01 : std::sqrt(2.0);
+    const float* w = params.data() + mlp.weight_offset(l);
+    // the Gram matrix of the shorter side is gain²·I
+    const int k = std::min(in, out);
+    for (int a = 0; a < k; ++a) {
+      for (int b = 0; b < k; ++b) {
+        double dot = 0.0;
+        for (int i = 0; i < std::max(in, out); ++i) {
+          dot += in >= out ? double{w[i * out + a]} * w[i * out + b]
+                           : double{w[a * out + i]} * w[b * out + i];
+        }
+        EXPECT_NEAR(dot, a == b ? gain * gain : 0.0, 1e-5 * gain * gain);
+      }
+    }
+    for (int j = 0; j < out; ++j) EXPECT_EQ(params[mlp.bias_offset(l) + j], 0.0f);
+  }
+  std::vector<float> again(mlp.parameter_count());
+  Rng same(5);
+  mlp.InitializeOrthogonal(again.data(), same, std::sqrt(2.0), 0.01);
+  EXPECT_EQ(params, again);
+}
+
+TEST(MlpTest, TanhHiddenLayersSquashAndTheOutputStaysLinear) {
+  const Mlp mlp(MlpShape{
+      .input_dim = 1, .hidden_dims = {1}, .output_dim = 1, .activation = Activation::kTanh});
+  const std::vector<float> params = {2.0f, 0.5f, 3.0f, -1.0f};  // h = tanh(2x + 0.5), y = 3h − 1
+  const std::vector<float> input = {0.25f};
+  MlpWorkspace ws(mlp, 1);
+  MlpForward(mlp, params.data(), input.data(), 1, ws);
+  const double h = std::tanh(1.0);
+  EXPECT_FLOAT_EQ(ws.output()[0], static_cast<float>(3 * h - 1));
+  std::vector<float> d_params(4, 0.0f), d_input(1, 0.0f);
+  const float d_out = 1.0f;
+  MlpBackward(mlp, params.data(), input.data(), &d_out, ws, d_params.data(), d_input.data());
+  const double d_pre = 3 * (1 - h * h);
+  EXPECT_NEAR(d_params[0], d_pre * 0.25, 1e-6);
+  EXPECT_NEAR(d_params[1], d_pre, 1e-6);
+  EXPECT_NEAR(d_params[2], h, 1e-6);
+  EXPECT_NEAR(d_input[0], d_pre * 2, 1e-6);
 }
 
 TEST(MlpTest, InitializeIsVarianceScalingFanInUniform) {

@@ -39,7 +39,9 @@ struct TorchMlp {
       weights.push_back(ToTorch(params.data() + mlp.weight_offset(l), {in, out}).requires_grad_());
       biases.push_back(ToTorch(params.data() + mlp.bias_offset(l), {out}).requires_grad_());
       h = torch::addmm(biases.back(), h, weights.back());
-      if (l + 1 < mlp.num_layers()) h = torch::relu(h);
+      if (l + 1 < mlp.num_layers()) {
+        h = mlp.shape().activation == Activation::kTanh ? torch::tanh(h) : torch::relu(h);
+      }
     }
     output = h;
   }
@@ -133,7 +135,20 @@ INSTANTIATE_TEST_SUITE_P(
         MlpCase{"PaperCriticSmallBatch",
                 MlpShape{.input_dim = 6, .hidden_dims = {256, 256}, .output_dim = 1}, 64, 17},
         MlpCase{"PaperPolicy", MlpShape{.input_dim = 5, .hidden_dims = {256, 256}, .output_dim = 2},
-                64, 32}),
+                64, 32},
+        // CleanRL's PPO networks: tanh hidden layers
+        MlpCase{"PpoTanh",
+                MlpShape{.input_dim = 4,
+                         .hidden_dims = {64, 64},
+                         .output_dim = 2,
+                         .activation = Activation::kTanh},
+                128, 128},
+        MlpCase{"TinyTanh",
+                MlpShape{.input_dim = 3,
+                         .hidden_dims = {4, 5},
+                         .output_dim = 1,
+                         .activation = Activation::kTanh},
+                5, 3}),
     [](const ::testing::TestParamInfo<MlpCase>& info) { return info.param.name; });
 
 }  // namespace

@@ -61,22 +61,34 @@ bool AllFinite(std::span<const float> v) {
   return true;
 }
 
+// The graph, after checking that an agent without v is not asked to train a graph applying it.
+const Graph& RequireValueNetworkFor(const Graph& graph, const Agent& agent) {
+  if (graph.input_index(Op::kValueNet) >= 0 && !agent.has_value_network()) {
+    throw GraphError(
+        "the graph holds v, the on-policy value network; train it with "
+        "train.family=on_policy");
+  }
+  return graph;
+}
+
 }  // namespace
 
 Learner::Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerOptions& options,
                  Rng& rng)
     : options_(options),
       agent_(obs_dim, action_dim, options.agent, rng, graph.action_space()),
-      program_(graph, agent_.policy(), agent_.critic(), Dims{options.batch, obs_dim, action_dim}),
+      program_(RequireValueNetworkFor(graph, agent_), agent_.policy(), agent_.critic(),
+               Dims{options.batch, obs_dim, action_dim},
+               agent_.has_value_network() ? &agent_.value() : nullptr),
       scaled_rewards_(options.batch, 1) {
   METAPG_CHECK(options.batch > 0) << "batch " << options.batch;
   if (options.precision != Precision::kF32) {
     engine_ = std::make_unique<ProductEngine>(options.precision);
     // the networks' parameters change only in ApplyGradients, after the step's products.
-    for (Network n :
-         {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kQTarget1, Network::kQTarget2}) {
+    for (Network n : {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kQTarget1,
+                      Network::kQTarget2, Network::kValue}) {
       const std::span<const float> p = agent_.parameters(n);
-      engine_->AddConstantRange(p.data(), p.size());
+      if (!p.empty()) engine_->AddConstantRange(p.data(), p.size());
     }
     PrimeProductEngine(obs_dim, action_dim);
   }
@@ -92,21 +104,24 @@ void Learner::PrimeProductEngine(int obs_dim, int action_dim) {
   const Matrix states(options_.batch, obs_dim), actions(options_.batch, action_dim);
   const Matrix dones(options_.batch, 1);
   ZeroNoise noise;
-  program_.Run({states.data(), states.data(), actions.data(), scaled_rewards_.data(),
-                options_.discount, dones.data()},
-               Params(), noise,
-               {agent_.gradients(Network::kPolicy).data(), agent_.gradients(Network::kQ1).data(),
-                agent_.gradients(Network::kQ2).data()});
+  program_.Run(
+      {states.data(), states.data(), actions.data(), scaled_rewards_.data(), options_.discount,
+       dones.data(), dones.data(), dones.data(), dones.data(), dones.data(), options_.clip_epsilon},
+      Params(), noise,
+      {agent_.gradients(Network::kPolicy).data(), agent_.gradients(Network::kQ1).data(),
+       agent_.gradients(Network::kQ2).data(), agent_.gradients(Network::kValue).data()});
 }
 
 NetworkParams Learner::Params() const {
-  return {agent_.parameters(Network::kPolicy).data(), agent_.parameters(Network::kQ1).data(),
-          agent_.parameters(Network::kQ2).data(), agent_.parameters(Network::kQTarget1).data(),
-          agent_.parameters(Network::kQTarget2).data()};
+  return {
+      agent_.parameters(Network::kPolicy).data(),   agent_.parameters(Network::kQ1).data(),
+      agent_.parameters(Network::kQ2).data(),       agent_.parameters(Network::kQTarget1).data(),
+      agent_.parameters(Network::kQTarget2).data(), agent_.parameters(Network::kValue).data()};
 }
 
 UpdateResult Learner::Update(const float* states, const float* actions, const float* rewards,
-                             const float* next_states, NoiseSource& noise, const float* dones) {
+                             const float* next_states, NoiseSource& noise, const float* dones,
+                             const RolloutColumns& rollout) {
   const FlushDenormals flush_denormals;
   const ScopedProductEngine matrix_engine(engine_.get());
   float* scaled = scaled_rewards_.data();
@@ -114,9 +129,11 @@ UpdateResult Learner::Update(const float* states, const float* actions, const fl
   const std::span<float> gp = agent_.gradients(Network::kPolicy);
   const std::span<float> g1 = agent_.gradients(Network::kQ1);
   const std::span<float> g2 = agent_.gradients(Network::kQ2);
-  const LossValues losses =
-      program_.Run({states, next_states, actions, scaled, options_.discount, dones}, Params(),
-                   noise, {gp.data(), g1.data(), g2.data()});
+  const std::span<float> gv = agent_.gradients(Network::kValue);  // empty off-policy
+  const LossValues losses = program_.Run(
+      {states, next_states, actions, scaled, options_.discount, dones, rollout.log_probs_old,
+       rollout.values_old, rollout.advantages, rollout.returns, options_.clip_epsilon},
+      Params(), noise, {gp.data(), g1.data(), g2.data(), gv.empty() ? nullptr : gv.data()});
 
   UpdateResult result;
   result.policy_loss = losses.policy_loss;
@@ -131,11 +148,23 @@ UpdateResult Learner::Update(const float* states, const float* actions, const fl
   if (std::isnan(losses.critic_loss)) return fail("critic loss is NaN");
   if (!std::isfinite(losses.critic_loss)) return fail("critic loss is infinite");
   const double sp = SumOfSquares(gp), s1 = SumOfSquares(g1), s2 = SumOfSquares(g2);
+  const double sv = gv.empty() ? 0.0 : SumOfSquares(gv);
   result.policy_grad_norm = static_cast<float>(std::sqrt(sp));
-  result.critic_grad_norm = static_cast<float>(std::sqrt(s1 + s2));
+  result.critic_grad_norm = static_cast<float>(std::sqrt(s1 + s2 + sv));
   if (!std::isfinite(sp)) return fail("policy gradient is not finite");
   if (!std::isfinite(s1)) return fail("Q1 gradient is not finite");
   if (!std::isfinite(s2)) return fail("Q2 gradient is not finite");
+  if (!std::isfinite(sv)) return fail("value gradient is not finite");
+  if (options_.max_grad_norm > 0.0f) {
+    // torch's clip_grad_norm_: scale by max / (norm + 1e-6) when that is below 1.
+    const double norm = std::sqrt(sp + s1 + s2 + sv);
+    const float coef = static_cast<float>(options_.max_grad_norm / (norm + 1e-6));
+    if (coef < 1.0f) {
+      for (std::span<float> g : {gp, g1, g2, gv}) {
+        for (float& x : g) x *= coef;
+      }
+    }
+  }
 
   const bool finite = agent_.ApplyGradients();
   ++updates_;
@@ -144,7 +173,8 @@ UpdateResult Learner::Update(const float* states, const float* actions, const fl
     if (!AllFinite(agent_.parameters(Network::kPolicy)))
       return fail("policy parameter is not finite");
     if (!AllFinite(agent_.parameters(Network::kQ1))) return fail("Q1 parameter is not finite");
-    return fail("Q2 parameter is not finite");
+    if (!AllFinite(agent_.parameters(Network::kQ2))) return fail("Q2 parameter is not finite");
+    return fail("value parameter is not finite");
   }
   return result;
 }

@@ -28,13 +28,26 @@ struct LearnerOptions {
   // How the update's wide matrix products run (metapg/tensor/precision.h); acting,
   // evaluation and the functional hash are float32 whatever this says.
   Precision precision = Precision::kF32;
+  // Clips the gradients of every trained network together to this global L2 norm before the
+  // step (torch.nn.utils.clip_grad_norm_, as CleanRL's PPO); 0 does not clip (the paper).
+  float max_grad_norm = 0.0f;
+  // ε, the input eps of on-policy graphs (PPO's clip coefficient).
+  float clip_epsilon = 0.2f;
+};
+
+// The rollout's columns an on-policy graph reads for the minibatch's rows ([batch] each).
+struct RolloutColumns {
+  const float* log_probs_old = nullptr;
+  const float* values_old = nullptr;
+  const float* advantages = nullptr;
+  const float* returns = nullptr;
 };
 
 struct UpdateResult {
   float policy_loss = 0.0f;
   float critic_loss = 0.0f;
-  // L2 norms of the gradients this update computed (paper Fig. 4 tracks the actor's);
-  // the critic norm is over Q1 and Q2 together.
+  // L2 norms of the gradients this update computed, before any clipping (paper Fig. 4 tracks
+  // the actor's); the critic norm is over Q1 and Q2 (and v) together.
   float policy_grad_norm = 0.0f;
   float critic_grad_norm = 0.0f;
   bool diverged = false;
@@ -62,8 +75,13 @@ class Learner {
   // non-finite loss or gradient the parameters are left as they were and the result says
   // diverged; on a non-finite parameter after the step they are left as stepped. Runs with
   // denormals flushed to zero (FTZ/DAZ, restored on return): see learner.cc.
+  // An on-policy graph also reads `rollout` (the agent then has a value network).
   UpdateResult Update(const float* states, const float* actions, const float* rewards,
-                      const float* next_states, NoiseSource& noise, const float* dones = nullptr);
+                      const float* next_states, NoiseSource& noise, const float* dones = nullptr,
+                      const RolloutColumns& rollout = {});
+
+  // The learning rate of the next updates (the rollout trainer's annealing).
+  void SetLearningRate(float learning_rate) { agent_.SetLearningRate(learning_rate); }
 
   Agent& agent() { return agent_; }
   const Agent& agent() const { return agent_; }

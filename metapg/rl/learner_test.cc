@@ -331,3 +331,74 @@ TEST(LearnerTest, DonesChangeOnlyTheCriticUpdateOfSacDone) {
 
 }  // namespace
 }  // namespace metapg
+
+namespace metapg {
+namespace {
+
+// The rollout trainer's options: PPO's graph (continuous) with a value network.
+struct PpoLearner {
+  explicit PpoLearner(float max_grad_norm) {
+    LearnerOptions o = SmallOptions();
+    o.agent.value_network = true;
+    o.agent.activation = Activation::kTanh;
+    o.agent.orthogonal_init = true;
+    o.max_grad_norm = max_grad_norm;
+    Rng rng(2);
+    learner = std::make_unique<Learner>(WarmStart("ppo_continuous"), kObs, kAction, o, rng);
+  }
+  UpdateResult Update(uint64_t seed) {
+    Rng rng(seed);
+    auto fill = [&](size_t n, double mean, double sd) {
+      std::vector<float> v(n);
+      for (float& x : v) x = static_cast<float>(mean + sd * rng.Normal());
+      return v;
+    };
+    const int b = 16;
+    s = fill(b * kObs, 0, 1);
+    a = fill(b * kAction, 0, 0.3);
+    r = fill(b, 1, 1);
+    logp = fill(b, -1, 0.5);
+    v_old = fill(b, 0, 1);
+    adv = fill(b, 0, 3);
+    ret = fill(b, 0, 3);
+    StreamNoise noise(seed);
+    return learner->Update(s.data(), a.data(), r.data(), s.data(), noise, nullptr,
+                           {logp.data(), v_old.data(), adv.data(), ret.data()});
+  }
+  double GradientNorm() {
+    double sum = 0.0;
+    for (Network n : {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kValue}) {
+      for (float g : learner->agent().gradients(n)) sum += double{g} * g;
+    }
+    return std::sqrt(sum);
+  }
+  std::unique_ptr<Learner> learner;
+  std::vector<float> s, a, r, logp, v_old, adv, ret;
+};
+
+TEST(LearnerTest, ClipsTheGlobalGradientNormOfEveryTrainedNetworkTogether) {
+  PpoLearner unclipped(0.0f), clipped(0.05f);
+  const UpdateResult u = unclipped.Update(7), c = clipped.Update(7);
+  ASSERT_FALSE(u.diverged) << u.reason;
+  ASSERT_FALSE(c.diverged) << c.reason;
+  // the reported norms are the gradients' before clipping, the same in both
+  EXPECT_EQ(u.policy_grad_norm, c.policy_grad_norm);
+  EXPECT_EQ(u.critic_grad_norm, c.critic_grad_norm);
+  const double norm = std::hypot(u.policy_grad_norm, u.critic_grad_norm);
+  ASSERT_GT(norm, 0.05);
+  EXPECT_NEAR(unclipped.GradientNorm(), norm, 1e-4 * norm);
+  EXPECT_NEAR(clipped.GradientNorm(), 0.05, 1e-5);  // torch: max / (norm + 1e-6)
+  // v was trained: its gradient is in the norm and its parameters moved
+  double value_norm = 0.0;
+  for (float g : unclipped.learner->agent().gradients(Network::kValue)) value_norm += g * g;
+  EXPECT_GT(value_norm, 0.0);
+}
+
+TEST(LearnerTest, AGraphHoldingVNeedsTheValueNetwork) {
+  Rng rng(1);
+  EXPECT_THROW(Learner(WarmStart("ppo_continuous"), kObs, kAction, SmallOptions(), rng),
+               GraphError);
+}
+
+}  // namespace
+}  // namespace metapg

@@ -10,6 +10,7 @@
 #include "metapg/nn/categorical.h"
 #include "metapg/nn/tanh_gaussian.h"
 #include "metapg/rl/replay_buffer.h"
+#include "metapg/rl/rollout_trainer.h"
 #include "metapg/rl/task_inputs.h"
 #include "metapg/tensor/gemm.h"
 
@@ -58,6 +59,9 @@ class EntropyProbe {
   Matrix loc_, scale_, noise_, action_, log_prob_;
 };
 
+SeedResult TrainReplaySeed(const Graph& graph, const TrainOptions& options, uint64_t seed,
+                           const EpisodeCallback& on_episode);
+
 }  // namespace
 
 PerturbationFamily ResolveFamily(const TrainOptions& options) {
@@ -65,8 +69,35 @@ PerturbationFamily ResolveFamily(const TrainOptions& options) {
   return options.family;
 }
 
+int RecordsPerSeed(const TrainOptions& options) {
+  switch (options.trainer) {
+    case TrainerFamily::kOnPolicy: {
+      const int64_t rollout =
+          static_cast<int64_t>(options.on_policy.envs) * options.on_policy.steps;
+      return static_cast<int>(options.on_policy.total_steps / std::max<int64_t>(rollout, 1));
+    }
+    case TrainerFamily::kOffPolicy:
+      break;
+  }
+  return options.training_episodes;
+}
+
 SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t seed,
                      const EpisodeCallback& on_episode) {
+  switch (options.trainer) {
+    case TrainerFamily::kOnPolicy:
+      return TrainOnPolicySeed(graph, options, seed, on_episode);
+    case TrainerFamily::kOffPolicy:
+      break;
+  }
+  return TrainReplaySeed(graph, options, seed, on_episode);
+}
+
+namespace {
+
+// The replay (off-policy) trainer: the paper's.
+SeedResult TrainReplaySeed(const Graph& graph, const TrainOptions& options, uint64_t seed,
+                           const EpisodeCallback& on_episode) {
   UseOneThreadInThisThread();
   const auto start = std::chrono::steady_clock::now();
   SeedResult result;
@@ -195,5 +226,7 @@ SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t s
   }
   return result;
 }
+
+}  // namespace
 
 }  // namespace metapg

@@ -20,12 +20,14 @@
 #include <string>
 #include <vector>
 
+#include "metapg/core/trainer_family.h"
 #include "metapg/env/perturbation.h"
 #include "metapg/env/registry.h"
 #include "metapg/graph/graph.h"
 #include "metapg/rl/epsilon_greedy.h"
 #include "metapg/rl/evaluation.h"
 #include "metapg/rl/learner.h"
+#include "metapg/rl/on_policy_options.h"
 
 namespace metapg {
 
@@ -45,9 +47,16 @@ struct TrainOptions {
   // Discrete tasks only: act ε-greedily on Q1 instead of sampling the policy, and evaluate
   // greedily on Q1 (DQN).
   EpsilonGreedyOptions epsilon_greedy;
+  // Which trainer runs (train.family): the replay trainer with the settings above, or the
+  // rollout trainer (metapg/rl/rollout_trainer.h) with `on_policy`, learner.discount, the
+  // environment, evaluation and family settings (the replay's and learner's others unused).
+  TrainerFamily trainer = TrainerFamily::kOffPolicy;
+  OnPolicyOptions on_policy;
 };
 
-// Per training episode (paper Fig. 4 diagnostics and progress).
+// Per training episode (paper Fig. 4 diagnostics and progress); the rollout trainer writes
+// one per iteration instead (its episodes run side by side), with the mean return of the
+// episodes that iteration finished.
 struct EpisodeRecord {
   int episode = 0;
   int64_t env_steps = 0;  // after the episode
@@ -77,9 +86,15 @@ struct SeedResult {
 using EpisodeCallback =
     std::function<void(uint64_t seed, const EpisodeRecord&, int total_episodes)>;
 
+// The EpisodeRecords a seed writes when it runs to the end: training episodes, or the
+// rollout trainer's iterations.
+int RecordsPerSeed(const TrainOptions& options);
+
 // The family the options name: the registry's for the environment unless overridden.
 PerturbationFamily ResolveFamily(const TrainOptions& options);
 
+// The one place the trainer family is chosen: the replay trainer below, or the rollout
+// trainer (TrainOnPolicySeed) for options.trainer == kOnPolicy.
 SeedResult TrainSeed(const Graph& graph, const TrainOptions& options, uint64_t seed,
                      const EpisodeCallback& on_episode = nullptr);
 

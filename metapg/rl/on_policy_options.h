@@ -1,0 +1,28 @@
+#pragma once
+
+// The rollout (on-policy) trainer's settings, defaulting to CleanRL's ppo.py (FACTS §10.D):
+// 500k steps, 4 environments x 128 steps per rollout, 4 epochs of 4 minibatches, GAE λ 0.95,
+// clip 0.2, global gradient norm 0.5, Adam 2.5e-4 (ε 1e-5) annealed linearly to 0, and 64-64
+// tanh networks with orthogonal initialization. γ is learner.discount (0.99 in both).
+
+#include <cstdint>
+#include <vector>
+
+namespace metapg {
+
+struct OnPolicyOptions {
+  int64_t total_steps = 500000;  // environment steps; whole rollouts of envs x steps
+  int envs = 4;                  // N parallel environments
+  int steps = 128;               // T steps per environment and rollout
+  int epochs = 4;                // E passes over each rollout
+  int minibatches = 4;           // M minibatches per pass; they split envs x steps evenly
+  float gae_lambda = 0.95f;      // λ of GAE
+  float clip_epsilon = 0.2f;     // the graphs' input eps
+  float max_grad_norm = 0.5f;    // global L2 norm of every gradient together; 0: no clipping
+  bool anneal_lr = true;         // learning rate (1 − (i − 1)/I)·lr at iteration i of I
+  float learning_rate = 2.5e-4f;
+  float adam_epsilon = 1e-5f;
+  std::vector<int> hidden = {64, 64};  // policy and v (and the unused critics), tanh
+};
+
+}  // namespace metapg
