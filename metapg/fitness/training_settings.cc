@@ -366,6 +366,16 @@ std::vector<Setting> BuildSettings() {
         }
       },
       [](auto& o) { return Join(o.train.on_policy.hidden); });
+  add(
+      "rollout.bootstrap_truncations",
+      "on-policy: GAE bootstraps a time-limit step from V of its last observation (true); false "
+      "treats it as a termination, as CleanRL's ppo.py does",
+      [](auto& o, auto v) {
+        o.train.on_policy.bootstrap_truncations = ParseBool("rollout.bootstrap_truncations", v);
+      },
+      [](auto& o) {
+        return std::string(o.train.on_policy.bootstrap_truncations ? "true" : "false");
+      });
   return s;
 }
 

@@ -23,6 +23,9 @@ struct OnPolicyOptions {
   float learning_rate = 2.5e-4f;
   float adam_epsilon = 1e-5f;
   std::vector<int> hidden = {64, 64};  // policy and v (and the unused critics), tanh
+  // GAE bootstraps a truncated step from V of the episode's last observation; false treats a
+  // truncation as a termination, as CleanRL's ppo.py does (FACTS §10.D), for comparisons.
+  bool bootstrap_truncations = true;
 };
 
 }  // namespace metapg

@@ -225,7 +225,8 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
         std::copy_n(next_obs.data() + e * obs_dim, obs_dim,
                     rollout.next_states.data() + i * obs_dim);
         rollout.rewards[i] = step_rewards[e];
-        rollout.terminated[i] = terminated[e];
+        // GAE's terminal flag: a truncation too only when asked to behave as CleanRL
+        rollout.terminated[i] = terminated[e] || (!p.bootstrap_truncations && truncated[e]);
         rollout.dones[i] = terminated[e] ? 1.0f : 0.0f;  // done_t: terminations only
         rollout.episode_end[i] = terminated[e] || truncated[e];
         episode_returns[e] += step_rewards[e];

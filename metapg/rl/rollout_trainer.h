@@ -17,8 +17,9 @@
 // Episode ends (GAE): at a termination the step's target is r_t alone; at a truncation (the
 // time limit) it bootstraps from V(s_t+1) of the episode's true last observation, and the
 // advantage does not run on into the next episode. CleanRL and PureJaxRL treat a truncation
-// as a termination (FACTS §10.D); this trainer does not. The step after the rollout's last
-// bootstraps from V of the observation it reached.
+// as a termination (FACTS §10.D); this trainer does not, unless
+// rollout.bootstrap_truncations=false asks for CleanRL's behaviour (for comparisons). The
+// step after the rollout's last bootstraps from V of the observation it reached.
 //
 // The networks are CleanRL's: policy and v with tanh hidden layers (rollout.hidden) and
 // orthogonal weights, Adam (rollout.learning_rate, rollout.adam_epsilon) on both, the update's

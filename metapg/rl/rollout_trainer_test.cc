@@ -77,6 +77,20 @@ TEST(RolloutTrainerTest, PpoLearnsCartPoleMeasurablyAndRepeatably) {
   EXPECT_GT(trained.episodes.back().episode_return, 2.0 * trained.episodes.front().episode_return);
 }
 
+// With a 20-step time limit most episodes are truncated: bootstrapping them or not (CleanRL's
+// way) changes the value targets from the first update on, while the first rollout, acted
+// before any update, is the same.
+TEST(RolloutTrainerTest, TruncationsBootstrapUnlessToldToBehaveAsCleanRl) {
+  TrainOptions o = TinyCartPole(2 * 512);
+  o.env_options.episode_length = 20;
+  const SeedResult bootstrapped = TrainSeed(WarmStart("ppo"), o, 5);
+  o.on_policy.bootstrap_truncations = false;
+  const SeedResult as_cleanrl = TrainSeed(WarmStart("ppo"), o, 5);
+  ASSERT_EQ(bootstrapped.status, SeedStatus::kOk) << bootstrapped.reason;
+  EXPECT_EQ(bootstrapped.episodes[0].episode_return, as_cleanrl.episodes[0].episode_return);
+  EXPECT_NE(bootstrapped.episodes[0].critic_loss, as_cleanrl.episodes[0].critic_loss);
+}
+
 TEST(RolloutTrainerTest, A2cTrainsInOneMinibatchPerRollout) {
   TrainOptions o = TinyCartPole(4 * 512);
   o.on_policy.epochs = 1;
