@@ -41,7 +41,8 @@ void AddSourceOptions(CLI::App* command, GraphArgs& args) {
       ->add_option("graph", args.source,
                    "a graph file, or a warm start: 'sac', or 'sac_done' for a task that can "
                    "terminate; for discrete actions 'sac_discrete', 'dqn', 'dqn_clipped', "
-                   "'dqn_reg'")
+                   "'dqn_reg'; on-policy (train.family=on_policy) 'ppo', 'a2c' (discrete) and "
+                   "'ppo_continuous'")
       ->required();
   command->add_option("--max-size", args.max_size, "pad the warm start to this many nodes")
       ->check(CLI::PositiveNumber);

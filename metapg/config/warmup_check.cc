@@ -9,6 +9,9 @@ namespace metapg {
 
 std::string NeverLearnsReason(const CandidateOptions& options) {
   const TrainOptions& train = options.train;
+  // the replay's warm-up only: the rollout trainer updates after every rollout (and refuses a
+  // budget below one where it starts)
+  if (train.trainer == TrainerFamily::kOnPolicy) return "";
   const int64_t min_replay = train.min_replay_size;
   const int64_t batch = train.learner.batch;
   // the trainer waits for a full minibatch even when min_replay is smaller

@@ -4,7 +4,8 @@
 // candidate scores its untrained policy, and an evolution's whole population ties. The
 // trainer (rl/trainer.cc) waits for max(train.min_replay, learner.batch) transitions in a
 // buffer of at most train.replay_capacity, and one seed collects at most train.episodes ×
-// the episode length of them (fewer where an episode can end early).
+// the episode length of them (fewer where an episode can end early). The on-policy family
+// has no warm-up: always empty there.
 
 #include <string>
 

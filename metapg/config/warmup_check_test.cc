@@ -21,6 +21,11 @@ TEST(WarmupCheckTest, EveryShippedSettingLearns) {
   }
 }
 
+TEST(WarmupCheckTest, TheOnPolicyFamilyHasNoReplayWarmUp) {
+  EXPECT_NE(NeverLearnsReason(Quick({"train.episodes=2"})), "");
+  EXPECT_EQ(NeverLearnsReason(Quick({"train.episodes=2", "train.family=on_policy"})), "");
+}
+
 TEST(WarmupCheckTest, TooFewEpisodesNameBothKeys) {
   // the case a user hit: 2 episodes of 200 steps against 1,000 warm-up samples
   const std::string reason = NeverLearnsReason(Quick({"train.episodes=2"}));
