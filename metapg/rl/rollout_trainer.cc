@@ -20,9 +20,14 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void CheckOptions(const TrainOptions& options, const EnvSpec& spec) {
+void CheckOptions(const TrainOptions& options) {
   const OnPolicyOptions& p = options.on_policy;
   const int64_t rollout = static_cast<int64_t>(p.envs) * p.steps;
+  constexpr int64_t kMaxRows = int64_t{1} << 24;  // rows are int-indexed, buffers stay sane
+  if (rollout > kMaxRows) {
+    throw InputError("rollout.envs x rollout.steps: " + std::to_string(rollout) +
+                     " steps per rollout, expected at most " + std::to_string(kMaxRows));
+  }
   if (rollout % p.minibatches != 0) {
     throw InputError("rollout.minibatches: " + std::to_string(p.minibatches) +
                      " does not split a rollout of rollout.envs x rollout.steps = " +
@@ -34,10 +39,9 @@ void CheckOptions(const TrainOptions& options, const EnvSpec& spec) {
   }
   if (options.epsilon_greedy.enabled) {
     throw InputError(
-        "train.acting: epsilon_greedy acts on Q1, which the on-policy family does "
-        "not train; use train.acting=policy");
+        "train.acting: epsilon_greedy is the replay trainer's (DQN); the on-policy family acts "
+        "with π, use train.acting=policy");
   }
-  (void)spec;
 }
 
 // The rollout's rows, time-major ([steps, envs]); sized once.
@@ -167,8 +171,8 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
     instances.push_back(Seeded(
         DeriveSeed({seed, HashString("rollout-env"), static_cast<uint64_t>(e)}), family.train));
   }
+  CheckOptions(options);
   std::unique_ptr<BatchedEnv> env = MakeBatchedEnv(options.env, instances, options.env_options);
-  CheckOptions(options, env->spec());
   CheckInputsOffered(graph, TaskGraphInputs(env->spec(), TrainerFamily::kOnPolicy), "graph",
                      options.env);
   const int obs_dim = env->obs_dim(), action_floats = env->action_dim();
