@@ -117,7 +117,8 @@ FunctionalHash ComputeFunctionalHash(const Graph& graph, const FunctionalHashOpt
 
   // An on-policy graph's probe is a rollout of one environment in time order (OnPolicyProbe):
   // drawn after the rest, only for graphs that hold the on-policy inputs.
-  const bool on_policy = graph.inputs().on_policy || graph.input_index(Op::kValueNet) >= 0;
+  bool on_policy = false;  // any of them: a pruned graph may hold adv_t without v
+  for (Op input : OnPolicyInputOps()) on_policy = on_policy || graph.input_index(input) >= 0;
   const Mlp value(MlpShape{o.obs_dim, {o.hidden, o.hidden}, 1});
   std::vector<float> value_params, g_value;
   OnPolicyProbe probe;

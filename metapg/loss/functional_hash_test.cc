@@ -263,6 +263,26 @@ TEST(FunctionalHashTest, OnPolicyGraphsHashOverARolloutProbe) {
   EXPECT_NE(invalid.reason.find("v"), std::string::npos) << invalid.reason;
 }
 
+// A pruned on-policy graph may hold some of the on-policy inputs and not v: here L_Q fits Q1 to
+// ret_t and L_π is A2C's, so only adv_t and ret_t remain. It hashes on the rollout probe.
+TEST(FunctionalHashTest, AGraphHoldingSomeOnPolicyInputsHashesOnTheProbe) {
+  Graph g = Graph::WithInputs({.on_policy = true, .action_space = ActionSpace::kDiscrete});
+  const int dist = g.Add(Op::kActionDist, {0, static_cast<int>(Op::kState)});
+  const int log_pi = g.Add(Op::kLogProb, {dist, static_cast<int>(Op::kAction)});
+  const int objective =
+      g.Add(Op::kMeanAll, {g.Add(Op::kMul2, {log_pi, g.input_index(Op::kAdvantage)})});
+  const int q = g.Add(Op::kQValue, {static_cast<int>(Op::kQ1), static_cast<int>(Op::kState),
+                                    static_cast<int>(Op::kAction)});
+  const int fit = g.Add(Op::kMeanAll, {g.Add(Op::kSquaredDiff, {q, g.input_index(Op::kReturn)})});
+  g.AddOutputs(g.Add(Op::kNeg, {objective}), fit);
+  const Graph pruned = Prune(g);
+  ASSERT_EQ(pruned.input_index(Op::kValueNet), -1);
+  ASSERT_GE(pruned.input_index(Op::kAdvantage), 0);
+  const FunctionalHash h = ComputeFunctionalHash(pruned);
+  ASSERT_TRUE(h.valid) << h.reason;
+  EXPECT_EQ(h.value, ComputeFunctionalHash(g).value) << "pruning changes nothing";
+}
+
 TEST(FunctionalHashTest, IsDeterministic) {
   const Graph g = WarmStart("sac", 60, 9);
   EXPECT_EQ(ComputeFunctionalHash(g).value, ComputeFunctionalHash(g).value);
