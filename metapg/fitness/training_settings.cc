@@ -280,6 +280,13 @@ std::vector<Setting> BuildSettings() {
       [](auto& o) {
         return std::string(o.train.evaluation.actions == EvalActions::kSample ? "sample" : "mode");
       });
+  add(
+      "eval.episode_length",
+      "steps per evaluation episode; 0 keeps the training episodes' (env.episode_length)",
+      [](auto& o, auto v) {
+        o.train.evaluation.episode_length = ParseInt("eval.episode_length", v, 0);
+      },
+      [](auto& o) { return std::to_string(o.train.evaluation.episode_length); });
   // the on-policy family (issue 24); appended for the same reason. The rollout.* keys are read
   // by the on-policy trainer only and default to CleanRL's ppo.py.
   add(

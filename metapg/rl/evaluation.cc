@@ -89,14 +89,16 @@ EvaluationReturns EvaluatePolicy(const Agent& agent, const std::string& env_name
                                  const PerturbationFamily& family, const EvaluationOptions& options,
                                  uint64_t seed) {
   EvaluationReturns result;
-  result.train = EvaluateConfigs(agent, env_name, {family.train}, options.episodes, options.env,
+  EnvOptions env = options.env;
+  if (options.episode_length > 0) env.episode_length = options.episode_length;
+  result.train = EvaluateConfigs(agent, env_name, {family.train}, options.episodes, env,
                                  DeriveSeed({seed, HashString("eval-train")}), options.actions)[0];
   if (!options.sweeps) return result;
   const EnvSpec& spec = FindEnv(env_name).spec;
   for (size_t s = 0; s < family.sweeps.size(); ++s) {
     result.sweeps.push_back(EvaluateConfigs(
-        agent, env_name, SweepConfigs(spec, family, family.sweeps[s]), options.episodes,
-        options.env, DeriveSeed({seed, HashString("eval-sweep"), s}), options.actions));
+        agent, env_name, SweepConfigs(spec, family, family.sweeps[s]), options.episodes, env,
+        DeriveSeed({seed, HashString("eval-sweep"), s}), options.actions));
   }
   return result;
 }

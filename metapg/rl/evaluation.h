@@ -33,6 +33,9 @@ struct EvaluationOptions {
   int episodes = 20;   // N_eval (paper §4.1)
   bool sweeps = true;  // also the generalization sweeps
   EvalActions actions = EvalActions::kMode;
+  // steps per evaluation episode; 0 keeps env.episode_length (the training episodes'). The
+  // paper's Pendulum may have trained on Gym's 200-step episodes and evaluated 2,000 (issue 22).
+  int episode_length = 0;
   EnvOptions env;
 };
 

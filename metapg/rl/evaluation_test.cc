@@ -81,6 +81,30 @@ TEST(EvaluationTest, AnEpisodeThatNeverTerminatesRunsToTheTimeLimit) {
   }
 }
 
+// eval.episode_length sets the evaluation episodes' length apart from training's.
+TEST(EvaluationTest, EvaluationEpisodesCanBeLongerThanTrainingOnes) {
+  auto agent = ZeroPolicy("pendulum");
+  const PerturbationFamily family = {.train = {{"mass", 1.0}, {"length", 1.0}}};
+  EvaluationOptions options = {.episodes = 2, .sweeps = false};
+  options.env.episode_length = 40;
+  const uint64_t seed = 3;
+  const EvaluationReturns short_ones = EvaluatePolicy(*agent, "pendulum", family, options, seed);
+  options.episode_length = 120;
+  const EvaluationReturns long_ones = EvaluatePolicy(*agent, "pendulum", family, options, seed);
+  ASSERT_EQ(long_ones.train.size(), 2u);
+  const uint64_t train_seed = DeriveSeed({seed, HashString("eval-train")});
+  for (int e = 0; e < 2; ++e) {
+    int steps = 0;
+    const double direct = DirectReturn(
+        "pendulum", Seeded(DeriveSeed({train_seed, 0, static_cast<uint64_t>(e)}), family.train),
+        {.episode_length = 120}, steps);
+    EXPECT_EQ(steps, 120);
+    EXPECT_DOUBLE_EQ(long_ones.train[e], direct);
+    // zero torque never swings up, so every step costs: 120 steps cost more than 40.
+    EXPECT_LT(long_ones.train[e], short_ones.train[e]);
+  }
+}
+
 // Sampled evaluation (eval.policy = sample) draws its actions from π with noise from the
 // evaluation seed: the zero policy's π is N(0, softplus(0)) squashed, so its episodes differ
 // from the mode's (action 0), repeat exactly under one seed, and change with another.
