@@ -6,9 +6,11 @@
 #include <vector>
 
 #include "metapg/core/check.h"
+#include "metapg/core/error.h"
 #include "metapg/export/pytorch_prelude.h"
 #include "metapg/graph/canonical.h"
 #include "metapg/graph/equation_printer.h"
+#include "metapg/graph/graph_inputs.h"
 
 namespace metapg {
 namespace {
@@ -339,8 +341,20 @@ class Exporter {
 
 }  // namespace
 
+bool CanExportPytorch(const Graph& graph) { return !graph.inputs().on_policy; }
+
 std::string ExportPytorch(const Graph& graph, const PytorchExportOptions& options) {
   Validate(graph);  // a GraphError names the node before the canonical form is taken
+  if (!CanExportPytorch(graph)) {
+    // the module's interface is the replay trainer's (a batch of transitions, the critics)
+    std::string inputs;
+    for (Op op : OnPolicyInputOps())
+      inputs += (inputs.empty() ? "" : ", ") + std::string(Info(op).name);
+    throw InputError(options.source + ": exporting a graph for the on-policy trainer (inputs " +
+                     inputs +
+                     ") is not supported; metapg graph export writes graphs for the off-policy "
+                     "trainer");
+  }
   return Exporter(graph).Module(options);
 }
 

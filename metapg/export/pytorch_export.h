@@ -27,8 +27,12 @@ struct PytorchExportOptions {
   std::string source = "a metapg loss graph";
 };
 
+// Whether ExportPytorch writes this graph: one for the off-policy trainer, in either action
+// space (a graph reading the on-policy inputs is refused).
+bool CanExportPytorch(const Graph& graph);
+
 // The Python source of the module. The graph must be valid (Validate); throws GraphError
-// otherwise.
+// otherwise, and InputError, naming options.source, where CanExportPytorch is false.
 std::string ExportPytorch(const Graph& graph, const PytorchExportOptions& options = {});
 
 }  // namespace metapg

@@ -448,6 +448,18 @@ TEST(PytorchExportTest, InvalidGraphIsAGraphError) {
   EXPECT_THROW(ExportPytorch(graph), GraphError);
 }
 
+TEST(PytorchExportTest, AnOnPolicyGraphIsRefusedWithOneLine) {
+  try {
+    ExportPytorch(WarmStart("ppo"), {.source = "ppo"});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "ppo: exporting a graph for the on-policy trainer (inputs v, logp_old_t, "
+                 "v_old_t, adv_t, ret_t, eps) is not supported; metapg graph export writes "
+                 "graphs for the off-policy trainer");
+  }
+}
+
 TEST(PytorchExportTest, ADiscreteModuleTakesLogitsPerActionCriticsAndIndices) {
   const std::string dqn = ExportPytorch(WarmStart("dqn"), {.source = "dqn"});
   EXPECT_NE(dqn.find("policy(states) -> [batch, n]: the logits of the n actions"),

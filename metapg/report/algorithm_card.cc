@@ -126,9 +126,12 @@ std::vector<Download> CardDownloads(const AlgorithmData& a) {
   std::vector<Download> downloads = {
       {GraphFileName(a), "graph file (JSON)", "application/json", GraphToJson(a.graph)},
       {stem + ".dot", "drawing (Graphviz DOT)", "text/vnd.graphviz", PrintDot(a.graph)},
-      {stem + ".txt", "equations", "text/plain", PrintEquations(a.graph)},
-      {stem + ".py", "PyTorch losses (docs/EXPORT.md)", "text/x-python",
-       ExportPytorch(a.graph, {.source = GraphFileName(a)})}};
+      {stem + ".txt", "equations", "text/plain", PrintEquations(a.graph)}};
+  // both action spaces export; the on-policy trainer's graphs do not (yet)
+  if (CanExportPytorch(a.graph)) {
+    downloads.push_back({stem + ".py", "PyTorch losses (docs/EXPORT.md)", "text/x-python",
+                         ExportPytorch(a.graph, {.source = GraphFileName(a)})});
+  }
   return downloads;
 }
 

@@ -184,6 +184,17 @@ TEST(HtmlReportTest, ADiscreteCardOffersItsLossesAsPytorchCode) {
   }
 }
 
+// An on-policy run's card (PPO's graph) offers no module, rather than failing the report.
+TEST(HtmlReportTest, AnOnPolicyCardOffersNoPytorchModule) {
+  AlgorithmData a;
+  a.hash = "0123456789abcdef";
+  a.warm_start = true;
+  a.graph = WarmStart("ppo");
+  const std::vector<Download> downloads = CardDownloads(a);
+  ASSERT_EQ(downloads.size(), 3u);
+  for (const Download& d : downloads) EXPECT_NE(d.mime, "text/x-python") << d.file_name;
+}
+
 TEST(HtmlReportTest, TheRetrainCommandRepeatsTheRunsSettings) {
   TinyRunForTest run;
   const ReportData data = ReadReportData(run.store());
