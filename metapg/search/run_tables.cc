@@ -11,6 +11,8 @@ std::string WarmStartAlgorithmName(std::string_view warm_start) {
   if (warm_start == "dqn") return "DQN";
   if (warm_start == "dqn_clipped") return "DQNClipped";  // Co-Reyes et al.'s names
   if (warm_start == "dqn_reg") return "DQNReg";
+  if (warm_start == "ppo" || warm_start == "ppo_continuous") return "PPO";
+  if (warm_start == "a2c") return "A2C";
   return std::string(warm_start);
 }
 

@@ -18,8 +18,8 @@
 namespace metapg {
 
 // The algorithm a warm start is, as the tables name it: "SAC" for the paper's SAC (and for
-// sac_done, SAC with terminations), "discrete SAC", "DQN", "DQNClipped", "DQNReg"; any other
-// name as given.
+// sac_done, SAC with terminations), "discrete SAC", "DQN", "DQNClipped", "DQNReg", "PPO"
+// (ppo, ppo_continuous), "A2C"; any other name as given.
 std::string WarmStartAlgorithmName(std::string_view warm_start);
 
 // `warm_start` is the run's (experiment.warm_start): its row is "warm-start SAC" for SAC runs,

@@ -44,7 +44,10 @@ TEST(RunTablesTest, TheWarmStartsRowNamesItsAlgorithm) {
       {"sac_discrete", "warm-start discrete SAC"},
       {"dqn", "warm-start DQN"},
       {"dqn_clipped", "warm-start DQNClipped"},
-      {"dqn_reg", "warm-start DQNReg"}};
+      {"dqn_reg", "warm-start DQNReg"},
+      {"ppo", "warm-start PPO"},
+      {"ppo_continuous", "warm-start PPO"},
+      {"a2c", "warm-start A2C"}};
   for (const auto& [warm_start, label] : expected) {
     EXPECT_EQ(Labels(RunComparisonRows(entries, std::nullopt, warm_start)),
               (std::vector<std::string>{"Pareto 1: Best performer and best generalizer (aaaaaaaa)",
