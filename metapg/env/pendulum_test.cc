@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include "metapg/env/perturbation.h"
 #include "metapg/env/registry.h"
 
 namespace metapg {
@@ -139,6 +140,31 @@ TEST(PendulumTest, FamilySweepsMassAndLengthOneAtATime) {
   for (size_t i = 0; i < configs.size(); ++i) {
     EXPECT_EQ(configs[i].at("mass"), expected[i]);
     EXPECT_EQ(configs[i].at("length"), 1.0);
+  }
+}
+
+// The generalization sweeps are Table 2's to the value (issue 22, hypothesis 4): mass and
+// length, 12 values each, one parameter at a time with the other at its default 1.0; the
+// 200-step pendulum_v1 sweeps the same.
+TEST(PendulumTest, TheSweepsAreTable2s) {
+  const std::vector<double> table2 = {.1, .2, .4, .5, .75, 1, 1.5, 2, 3, 5, 7.5, 10};
+  for (const char* name : {"pendulum", "pendulum_v1"}) {
+    const EnvRegistration& env = FindEnv(name);
+    EXPECT_EQ(env.family.train, (EnvParams{{"mass", 1.0}, {"length", 1.0}})) << name;
+    ASSERT_EQ(env.family.sweeps.size(), 2u) << name;
+    for (size_t s = 0; s < 2; ++s) {
+      const ParamSweep& sweep = env.family.sweeps[s];
+      const std::string param = s == 0 ? "mass" : "length";
+      const std::string other = s == 0 ? "length" : "mass";
+      EXPECT_EQ(sweep.param, param) << name;
+      EXPECT_EQ(sweep.values, table2) << name << " " << param;
+      const std::vector<EnvParams> configs = SweepConfigs(env.spec, env.family, sweep);
+      ASSERT_EQ(configs.size(), table2.size()) << name << " " << param;
+      for (size_t c = 0; c < configs.size(); ++c) {
+        EXPECT_EQ(configs[c].at(param), table2[c]) << name << " " << param;
+        EXPECT_EQ(configs[c].at(other), 1.0) << name << " " << param << ": one at a time";
+      }
+    }
   }
 }
 
