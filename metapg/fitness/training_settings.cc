@@ -383,6 +383,14 @@ std::vector<Setting> BuildSettings() {
       [](auto& o) {
         return std::string(o.train.on_policy.bootstrap_truncations ? "true" : "false");
       });
+  add(
+      "agent.target_period",
+      "updates between two target-critic updates by agent.tau (1); agent.tau=1 with 100 is "
+      "Co-Reyes' DQN, a copy every 100 updates",
+      [](auto& o, auto v) {
+        o.train.learner.agent.target_period = ParseInt("agent.target_period", v, 1);
+      },
+      [](auto& o) { return std::to_string(o.train.learner.agent.target_period); });
   return s;
 }
 

@@ -97,6 +97,15 @@ TEST(TrainingSettingsTest, DiscreteTasksHaveTheirOwnPresets) {
   EXPECT_NO_THROW(PresetOptions("quick", "pendulum_v1"));
 }
 
+TEST(TrainingSettingsTest, TheTargetPeriodIsASetting) {
+  CandidateOptions o = PresetOptions("quick", "cartpole_v1");
+  EXPECT_EQ(o.train.learner.agent.target_period, 1) << "every update, as the paper's SAC";
+  ApplySettings(o, {"agent.tau=1", "agent.target_period=100"});
+  EXPECT_EQ(o.train.learner.agent.target_period, 100);
+  EXPECT_EQ(GetSetting(o, "agent.target_period"), "100");
+  EXPECT_THROW(ApplySetting(o, "agent.target_period", "0"), InputError);
+}
+
 TEST(TrainingSettingsTest, SampledEvaluationIsASetting) {
   CandidateOptions o = PresetOptions("paper", "pendulum");
   EXPECT_EQ(GetSetting(o, "eval.policy"), "mode") << "ACME's evaluator by default";

@@ -53,6 +53,7 @@ Agent::Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng,
       q2_adam_(critic_.parameter_count(), options.critic_adam),
       value_adam_(options.value_network ? value_.parameter_count() : 0, options.critic_adam) {
   METAPG_CHECK(options.tau >= 0.0f && options.tau <= 1.0f) << "tau " << options.tau;
+  METAPG_CHECK(options.target_period >= 1) << "target_period " << options.target_period;
   METAPG_CHECK(!options.act_on_critic || space == ActionSpace::kDiscrete)
       << "acting on the critic needs discrete actions";
   if (options.orthogonal_init) {
@@ -91,11 +92,16 @@ std::span<float> Agent::gradients(Network network) {
 
 bool Agent::ApplyGradients() {
   bool finite = policy_adam_.Step(params_[0].data(), grads_[0].data());
-  // each critic's target follows it in the same pass as its Adam step.
-  finite =
-      q1_adam_.Step(params_[1].data(), grads_[1].data(), params_[3].data(), options_.tau) && finite;
-  finite =
-      q2_adam_.Step(params_[2].data(), grads_[2].data(), params_[4].data(), options_.tau) && finite;
+  if (++updates_ % options_.target_period == 0) {
+    // each critic's target follows it in the same pass as its Adam step.
+    finite = q1_adam_.Step(params_[1].data(), grads_[1].data(), params_[3].data(), options_.tau) &&
+             finite;
+    finite = q2_adam_.Step(params_[2].data(), grads_[2].data(), params_[4].data(), options_.tau) &&
+             finite;
+  } else {
+    finite = q1_adam_.Step(params_[1].data(), grads_[1].data()) && finite;
+    finite = q2_adam_.Step(params_[2].data(), grads_[2].data()) && finite;
+  }
   if (options_.value_network)
     finite = value_adam_.Step(params_[5].data(), grads_[3].data()) && finite;
   return finite;

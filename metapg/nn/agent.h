@@ -10,6 +10,7 @@
 // so several threads may act with one agent while nobody trains it; neither allocates.
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct AgentOptions {
   AdamOptions policy_adam;
   AdamOptions critic_adam;
   float tau = 0.005f;
+  // Updates between two target updates: 1 moves the targets by tau every update (the paper's
+  // SAC); with tau 1 and 100 the targets are copies refreshed every 100 updates (Co-Reyes'
+  // DQN; FACTS §10.C).
+  int target_period = 1;
   // Discrete only: Act is greedy on Q1, not the policy's mode (DQN's evaluation; its training
   // acts ε-greedily on Q1, metapg/rl/epsilon_greedy.h).
   bool act_on_critic = false;
@@ -128,6 +133,7 @@ class Agent {
   Matrix params_[6];  // indexed by Network, each 1 x parameter_count
   Matrix grads_[4];   // policy, Q1, Q2, v
   Adam policy_adam_;
+  int64_t updates_ = 0;  // ApplyGradients calls, for target_period
   Adam q1_adam_;
   Adam q2_adam_;
   Adam value_adam_;

@@ -71,6 +71,30 @@ TEST(AgentTest, ApplyGradientsIsAdamThenPolyakWithTheNewOnlineParameters) {
   EXPECT_EQ(Copy(agent.parameters(Network::kQTarget1)), t1);
 }
 
+// agent.target_period = 3 with tau 1 (Co-Reyes' DQN copies every 100): the targets stay put for
+// two updates and are the online critics exactly after the third and the sixth.
+TEST(AgentTest, TargetsCopyTheCriticsEveryTargetPeriodUpdates) {
+  Rng rng(4);
+  AgentOptions options = Small();
+  options.tau = 1.0f;
+  options.target_period = 3;
+  options.critic_adam.learning_rate = 0.01f;
+  Agent agent(3, 2, options, rng);
+  std::vector<float> target = Copy(agent.parameters(Network::kQTarget2));
+  for (int update = 1; update <= 7; ++update) {
+    for (Network n : {Network::kPolicy, Network::kQ1, Network::kQ2}) {
+      std::span<float> g = agent.gradients(n);
+      for (size_t i = 0; i < g.size(); ++i) g[i] = std::cos(0.2f * i + update);
+    }
+    ASSERT_TRUE(agent.ApplyGradients());
+    if (update % 3 == 0) target = Copy(agent.parameters(Network::kQ2));
+    EXPECT_EQ(Copy(agent.parameters(Network::kQTarget2)), target) << "after update " << update;
+    EXPECT_EQ(update % 3 == 0,
+              Copy(agent.parameters(Network::kQTarget1)) == Copy(agent.parameters(Network::kQ1)))
+        << "after update " << update;
+  }
+}
+
 TEST(AgentTest, ApplyGradientsReportsANonFiniteParameter) {
   Rng rng(3);
   Agent agent(3, 2, Small(), rng);
