@@ -112,7 +112,7 @@ void Run(const BlendArgs& args) {
   for (const BlendWeight& w : weights) {
     const Graph blend = BlendGraphs(graph_a, graph_b, w);
     const std::string name = "blend-" + ToString(w);
-    CheckInputsOffered(blend, TaskGraphInputs(env), name, env);
+    CheckInputsOffered(blend, TaskGraphInputs(env, options.train.trainer), name, env);
     const FunctionalHash hash = ComputeFunctionalHash(blend);
     SaveGraphFile(blend, (fs::path(args.out) / (name + ".json")).string());
     std::printf("w = %-7s %s ...\n", ToString(w).c_str(), hash.hex().c_str());

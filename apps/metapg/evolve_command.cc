@@ -216,8 +216,15 @@ void Evolve(const EvolveArgs& args) {
     // the file and the --set overrides are checked like the file alone: together they must
     // give the stored config; --set alone is checked against the stored config
     if (!args.config_path.empty() || !args.sets.empty()) {
-      const ExperimentConfig given = WithTrainingOverrides(
-          args.config_path.empty() ? config : LoadExperimentConfig(args.config_path), args.sets);
+      ExperimentConfig given;
+      try {
+        given = WithTrainingOverrides(
+            args.config_path.empty() ? config : LoadExperimentConfig(args.config_path), args.sets);
+      } catch (const InputError& e) {
+        // e.g. --set train.family=off_policy on a run from ppo: refused by the checks across
+        // fields before any difference can be listed
+        throw InputError("refusing to resume " + out + ": " + e.what());
+      }
       std::vector<std::string> differences;
       for (const std::string& d : ConfigDifferences(config, given)) {
         if (d.rfind("workers.", 0) != 0) differences.push_back(d);  // workers do not change results

@@ -51,12 +51,13 @@ void RunTune(const TuneArgs& args) {
     const Algorithm algorithm = ResolveAlgorithm(args.algorithm);
     // before any directory is made: a graph reading done_t on a task that never terminates
     CheckInputsOffered(GraphFromJson(algorithm.graph_json, args.algorithm),
-                       TaskGraphInputs(config.env), args.algorithm, config.env);
+                       TaskGraphInputs(config.env, config.training.train.trainer), args.algorithm,
+                       config.env);
     spec.algorithm = algorithm.name;
     spec.graph_json = algorithm.graph_json;
     spec.graph_hash = algorithm.graph_hash;
-    spec.space =
-        args.space_path.empty() ? Table7Space() : LoadTuneSpace(args.space_path, config.training);
+    spec.space = args.space_path.empty() ? DefaultTuneSpace(config.training.train.trainer)
+                                         : LoadTuneSpace(args.space_path, config.training);
   }
   TuneResult result;
   try {

@@ -219,7 +219,7 @@ void CheckAcrossFields(std::string_view source, const ExperimentConfig& config,
   }
   try {  // a warm start reading done_t on a task that never terminates
     CheckInputsOffered(WarmStart(config.evolution.warm_start, /*max_size=*/0),
-                       TaskGraphInputs(config.env),
+                       TaskGraphInputs(config.env, config.training.train.trainer),
                        "warm start '" + config.evolution.warm_start + "'", config.env);
   } catch (const GraphError& e) {
     const toml::source_region* at = GivenAt(given, "experiment.warm_start");

@@ -64,8 +64,9 @@ TEST(ExperimentConfigTest, EveryPresetFileParses) {
   for (const char* listed : kPresets) {
     EXPECT_TRUE(std::count(files.begin(), files.end(), listed)) << listed;
   }
-  for (const char* discrete : {"configs/quick/cartpole_v1.toml", "configs/paper/cartpole_v1.toml",
-                               "configs/paper/acrobot_v1.toml"}) {
+  for (const char* discrete :
+       {"configs/quick/cartpole_v1.toml", "configs/quick/cartpole_v1_ppo.toml",
+        "configs/paper/cartpole_v1.toml", "configs/paper/acrobot_v1.toml"}) {
     EXPECT_TRUE(std::count(files.begin(), files.end(), discrete)) << discrete;
   }
   for (const std::string& preset : files) {
@@ -354,6 +355,35 @@ TEST(ExperimentConfigErrorTest, AWarmStartReadingDoneOnATaskThatNeverTerminates)
               "experiment.warm_start",
               "warm start 'sac_done': node 10 (done_t): the task pendulum does not offer this "
               "input");
+}
+
+// issue 24: an on-policy warm start is checked against the inputs of the config's family
+TEST(ExperimentConfigTest, AnOnPolicyWarmStartNeedsTheOnPolicyFamily) {
+  const ExperimentConfig c = ParseExperimentConfig(
+      "[experiment]\nenv = \"cartpole_v1\"\nwarm_start = \"ppo\"\n"
+      "[training]\n\"train.family\" = \"on_policy\"\n",
+      "ppo.toml");
+  EXPECT_EQ(c.evolution.warm_start, "ppo");
+  EXPECT_EQ(c.training.train.trainer, TrainerFamily::kOnPolicy);
+  ExpectError("[experiment]\nenv = \"cartpole_v1\"\nwarm_start = \"ppo\"\n", 3,
+              "experiment.warm_start",
+              "warm start 'ppo': node 10 (v): the task cartpole_v1 does not offer this input; it "
+              "offers the paper's ten inputs and done_t (the on-policy inputs need "
+              "train.family=on_policy)");
+}
+
+// A run's config records its family: a resume with the other one is refused, naming the key.
+TEST(ExperimentConfigTest, AFamilyChangeIsADifference) {
+  const std::string base = "[experiment]\nenv = \"cartpole_v1\"\nwarm_start = \"sac_discrete\"\n";
+  const ExperimentConfig off = ParseExperimentConfig(base, "off.toml");
+  const ExperimentConfig on =
+      ParseExperimentConfig(base + "[training]\n\"train.family\" = \"on_policy\"\n", "on.toml");
+  EXPECT_EQ(ConfigDifferences(off, on),
+            (std::vector<std::string>{"training.train.family: \"off_policy\" -> \"on_policy\""}));
+  EXPECT_NE(ConfigHash(off), ConfigHash(on));
+  EXPECT_NE(ResolvedConfigToml(on).find("\"train.family\" = \"on_policy\""), std::string::npos);
+  EXPECT_EQ(ParseExperimentConfig(ResolvedConfigToml(on), "resolved.toml").training.train.trainer,
+            TrainerFamily::kOnPolicy);
 }
 
 // issue 23: a discrete task's default warm start is discrete SAC; SAC named on it is refused

@@ -6,6 +6,7 @@
 #include "metapg/core/rng.h"
 #include "metapg/fitness/result_json.h"
 #include "metapg/graph/graph_file.h"
+#include "metapg/rl/trainer.h"
 #include "metapg/search/tune_trial.h"
 
 namespace metapg {
@@ -57,8 +58,9 @@ EvaluationRecord EvaluateJob(const ExperimentConfig& config, const Job& job,
   const Graph graph = GraphFromJson(graph_json, "job " + std::to_string(job.id));
   CandidateOptions options = PhaseOptions(config, job.phase);
   options.threads = std::max(1, threads);
+  // training episodes, or the rollout trainer's iterations
   const double total_episodes =
-      static_cast<double>(options.seeds.size()) * options.train.training_episodes;
+      static_cast<double>(options.seeds.size()) * RecordsPerSeed(options.train);
   std::mutex mutex;
   int64_t episodes = 0;
   EpisodeCallback on_episode = nullptr;

@@ -92,7 +92,7 @@ std::vector<Evolution::Individual> Evolution::Offspring(const std::vector<Indivi
   const RankAndCrowdingResult ranked = RankAndCrowding(FitnessOf(parents), rng);
   MutationOptions mutation;
   mutation.node_probability = config_.evolution.node_mutation_probability;
-  mutation.inputs = TaskGraphInputs(config_.env);
+  mutation.inputs = TaskGraphInputs(config_.env, config_.training.train.trainer);
   std::vector<Individual> children;
   children.reserve(config_.evolution.offspring);
   for (int i = 0; i < config_.evolution.offspring; ++i) {

@@ -139,5 +139,32 @@ TEST(MutationTest, MutatesDiscreteGraphsWithinTheirSpace) {
   EXPECT_GT(discrete_ops, 0);
 }
 
+// On-policy graphs (issue 24): the children of ppo keep the on-policy inputs and draw the
+// ops over them (state_value, clip_ratio, clip_eps). (Evolution passes the config family's
+// inputs; a config naming ppo on the off-policy family is refused before, ExperimentConfigTest.)
+TEST(MutationTest, MutatesOnPolicyGraphsWithTheFamilysInputs) {
+  const GraphInputs on_policy = {
+      .done = true, .on_policy = true, .action_space = ActionSpace::kDiscrete};
+  MutationOptions options;
+  options.inputs = on_policy;
+  Rng rng(78);
+  const Graph start = WarmStart("ppo", 60, 4);
+  Graph graph = start;
+  int on_policy_ops = 0;
+  for (int i = 0; i < 2000; ++i) {
+    graph = Mutate(i % 20 == 0 ? start : graph, rng, options).child;
+    ASSERT_NO_THROW(Validate(graph)) << "mutation " << i;
+    ASSERT_EQ(graph.inputs(), on_policy) << "mutation " << i;
+    // an on-policy op where the warm start has another node: one mutation drew
+    for (int n = graph.num_inputs(); n < graph.size() - kNumOutputs; ++n) {
+      const Op op = graph.node(n).op;
+      const bool drawn = n >= start.size() - kNumOutputs || !(graph.node(n) == start.node(n));
+      on_policy_ops +=
+          drawn && (op == Op::kStateValue || op == Op::kClipRatio || op == Op::kClipEpsilonRange);
+    }
+  }
+  EXPECT_GT(on_policy_ops, 0);
+}
+
 }  // namespace
 }  // namespace metapg

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# End-to-end checks of an on-policy `metapg evolve` (issue 24) on a tiny config from the ppo
+# warm start: the run finishes with a non-empty front, its tables and report; two runs (2 and
+# 1 workers) give the same Pareto set; a resume with the other trainer family is refused in
+# one line naming train.family. Run as `evolve_on_policy_test.sh path/to/metapg`.
+set -u
+metapg="$1"
+here="$(cd "$(dirname "$0")" && pwd)"
+config="$here/testdata/tiny_on_policy_evolution.toml"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+"$metapg" evolve "$config" --out "$tmp/two" --workers 2 >"$tmp/two.log" 2>&1 ||
+  fail "2-worker run exited $?: $(tail -5 "$tmp/two.log")"
+[ -f "$tmp/two/pareto.csv" ] && [ -f "$tmp/two/report.html" ] || fail "no pareto.csv or report.html"
+grep -q "<- warm start" "$tmp/two.log" || fail "no Pareto table printed"
+# the front: rows of pareto.csv whose pareto column is 1
+front=$(awk -F, 'NR > 1 && $4 == 1' "$tmp/two/pareto.csv" | wc -l)
+[ "$front" -ge 1 ] || fail "empty front: $(cat "$tmp/two/pareto.csv")"
+grep -q '^"train.family" = "on_policy"$' "$tmp/two/config.toml" || fail "the stored config has no family"
+"$metapg" show "$tmp/two" --tables | grep -q "warm-start PPO" || fail "show --tables names no PPO row"
+
+"$metapg" evolve "$config" --out "$tmp/one" --workers 1 >"$tmp/one.log" 2>&1 ||
+  fail "1-worker run exited $?: $(tail -5 "$tmp/one.log")"
+cmp -s "$tmp/one/pareto.csv" "$tmp/two/pareto.csv" || fail "two runs gave different Pareto sets"
+
+err=$("$metapg" evolve --resume --out "$tmp/two" --set train.family=off_policy 2>&1) &&
+  fail "a resume with train.family=off_policy was not refused"
+grep -q "^error: refusing to resume $tmp/two: " <<<"$err" || fail "the refusal does not say so: $err"
+[ "$(wc -l <<<"$err")" -eq 1 ] || fail "the refusal is not one line: $err"
+grep -q "train.family" <<<"$err" || fail "the refusal does not name train.family: $err"
+
+if [ $failures -eq 0 ]; then echo "evolve_on_policy_test: all checks passed"; fi
+exit $failures
