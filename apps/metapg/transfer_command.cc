@@ -42,8 +42,8 @@ struct Entry {
 // Returns the failures behind the table it printed.
 FailureTally RunOneTarget(const TransferArgs& args) {
   const ExperimentConfig config = TuneBaseConfig(args.base);
-  const TuneSpace space =
-      args.space_path.empty() ? Table7Space() : LoadTuneSpace(args.space_path, config.training);
+  const TuneSpace space = args.space_path.empty() ? DefaultTuneSpace(config.training.train.trainer)
+                                                  : LoadTuneSpace(args.space_path, config.training);
   std::vector<Entry> entries;
   for (const std::string& run : args.runs) {
     const RunResults results = ReadRunResults(run);

@@ -137,6 +137,11 @@ HalvingSchedule ParseHalving(std::string_view source, const toml::table& table,
                  "unknown key; expected episodes, seeds or keep");
     }
   }
+  if (base.train.trainer == TrainerFamily::kOnPolicy) {  // its budget is rollout.total_steps
+    FailAtToml(source, table.source(), "halving",
+               "the rungs are training episodes, and train.family = on_policy trains "
+               "rollout.total_steps; leave [halving] out of an on-policy tune");
+  }
   const std::vector<int64_t> episodes =
       IntegerList(source, table, "episodes", 1, base.train.training_episodes);
   const std::vector<int64_t> seeds =
@@ -162,13 +167,9 @@ HalvingSchedule ParseHalving(std::string_view source, const toml::table& table,
 
 }  // namespace
 
-TuneSpace Table7Space() {
-  const std::vector<std::pair<std::string, std::vector<std::string>>> grid = {
-      {"learner.discount", {"0.9", "0.99", "0.999"}},
-      {"learner.batch", {"32", "64", "128"}},
-      {"agent.learning_rate", {"1e-4", "3e-4", "1e-3"}},
-      {"agent.tau", {"0.005", "0.01", "0.05"}},
-      {"learner.reward_scale", {"0.1", "1", "5", "10"}}};
+namespace {
+
+TuneSpace GridSpace(const std::vector<std::pair<std::string, std::vector<std::string>>>& grid) {
   TuneSpace space;
   for (const auto& [key, values] : grid) {
     TuneAxis axis{key, {}};
@@ -180,6 +181,28 @@ TuneSpace Table7Space() {
     space.axes.push_back(std::move(axis));
   }
   return space;
+}
+
+}  // namespace
+
+TuneSpace Table7Space() {
+  return GridSpace({{"learner.discount", {"0.9", "0.99", "0.999"}},
+                    {"learner.batch", {"32", "64", "128"}},
+                    {"agent.learning_rate", {"1e-4", "3e-4", "1e-3"}},
+                    {"agent.tau", {"0.005", "0.01", "0.05"}},
+                    {"learner.reward_scale", {"0.1", "1", "5", "10"}}});
+}
+
+TuneSpace OnPolicyTable7Space() {
+  // 16, 8 and 4 minibatches cut the default rollout of 4 x 128 rows into Table 7's batches of
+  // 32, 64 and 128
+  return GridSpace({{"learner.discount", {"0.9", "0.99", "0.999"}},
+                    {"rollout.minibatches", {"16", "8", "4"}},
+                    {"rollout.learning_rate", {"1e-4", "3e-4", "1e-3"}}});
+}
+
+TuneSpace DefaultTuneSpace(TrainerFamily family) {
+  return family == TrainerFamily::kOnPolicy ? OnPolicyTable7Space() : Table7Space();
 }
 
 TuneSpace ParseTuneSpace(std::string_view toml_text, std::string_view source,

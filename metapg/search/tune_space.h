@@ -3,7 +3,7 @@
 // The search space of `metapg tune` (App. G.7): a grid of training settings, each axis a
 // key of TrainingSettings() with the values to try, and an optional successive-halving
 // schedule. The default is the paper's Table 7 grid (3 × 3 × 3 × 3 × 4 = 324
-// configurations). A space file is TOML:
+// configurations), or its on-policy counterpart (OnPolicyTable7Space). A space file is TOML:
 //
 //   [grid]                              # keys of `metapg train --list-settings`
 //   "learner.discount" = [0.9, 0.99]
@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "metapg/core/trainer_family.h"
 #include "metapg/fitness/candidate.h"
 
 namespace metapg {
@@ -57,6 +58,16 @@ using Configuration = std::vector<std::pair<std::string, std::string>>;
 
 // Table 7: γ, batch, learning rate, τ, reward scale.
 TuneSpace Table7Space();
+
+// Table 7 for the rollout trainer (train.family = on_policy), which reads neither learner.batch,
+// agent.learning_rate, agent.tau nor learner.reward_scale: γ, rollout.minibatches (16, 8, 4:
+// Table 7's batches of 32, 64, 128 rows of the default 4 x 128 rollout) and
+// rollout.learning_rate with Table 7's values; τ and the reward scale have no counterpart
+// (no target networks, unscaled rewards). 27 configurations.
+TuneSpace OnPolicyTable7Space();
+
+// The space `metapg tune` and `transfer` search without --space: Table 7 for the family.
+TuneSpace DefaultTuneSpace(TrainerFamily family);
 
 // Checks every value by applying it to `base` (the settings the tune starts from), and the
 // halving rungs against its budget (episodes and seeds at most the full ones).

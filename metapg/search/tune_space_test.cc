@@ -41,6 +41,42 @@ TEST(TuneSpaceTest, Table7IsThePapersGrid) {
   EXPECT_EQ(parsed, space);
 }
 
+// issue 24: the rollout trainer reads none of Table 7's batch, lr, tau and reward scale; its
+// default space is their on-policy counterparts, and the off-policy one is Table 7 unchanged.
+TEST(TuneSpaceTest, TheOnPolicyDefaultIsTable7ForTheRolloutTrainer) {
+  EXPECT_EQ(DefaultTuneSpace(TrainerFamily::kOffPolicy), Table7Space());
+  const TuneSpace space = DefaultTuneSpace(TrainerFamily::kOnPolicy);
+  EXPECT_EQ(space, OnPolicyTable7Space());
+  EXPECT_EQ(CountConfigurations(space), 27u);
+  CandidateOptions on_policy = PresetOptions("quick", "cartpole_v1");
+  ApplySetting(on_policy, "train.family", "on_policy");
+  const TuneSpace parsed = ParseTuneSpace(R"(
+[grid]
+"learner.discount" = [0.9, 0.99, 0.999]
+"rollout.minibatches" = [16, 8, 4]
+"rollout.learning_rate" = [1e-4, 3e-4, 1e-3]
+)",
+                                          "on.toml", on_policy);
+  EXPECT_EQ(parsed, space);
+  // every configuration's minibatches split the default rollout into Table 7's batch sizes
+  const int rows = on_policy.train.on_policy.envs * on_policy.train.on_policy.steps;
+  for (const std::string& m : space.axes[1].values) {
+    const int batch = rows / std::stoi(m);
+    EXPECT_EQ(batch * std::stoi(m), rows);
+    EXPECT_TRUE(batch == 32 || batch == 64 || batch == 128) << batch;
+  }
+  // halving's rungs are episodes, which the rollout trainer does not count its budget in
+  try {
+    ParseTuneSpace("[grid]\n\"learner.discount\" = [0.9]\n[halving]\nepisodes = [2]\nseeds = [1]\n",
+                   "h.toml", on_policy);
+    ADD_FAILURE() << "halving on the on-policy family was accepted";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("h.toml:3:1: halving: "), std::string::npos) << message;
+    EXPECT_NE(message.find("rollout.total_steps"), std::string::npos) << message;
+  }
+}
+
 TEST(TuneSpaceTest, EnumeratesFirstAxisSlowest) {
   const TuneSpace space = ParseTuneSpace(R"(
 [grid.learner]
