@@ -2,7 +2,7 @@
 # End-to-end checks of an on-policy `metapg evolve` (issue 24) on a tiny config from the ppo
 # warm start: the run finishes with a non-empty front, its tables and report; two runs (2 and
 # 1 workers) give the same Pareto set; a resume with the other trainer family is refused in
-# one line naming train.family. Run as `evolve_on_policy_test.sh path/to/metapg`.
+# one line naming train.family; a transfer of its front tunes PPO beside it. Run as `evolve_on_policy_test.sh path/to/metapg`.
 set -u
 metapg="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -31,6 +31,15 @@ err=$("$metapg" evolve --resume --out "$tmp/two" --set train.family=off_policy 2
 grep -q "^error: refusing to resume $tmp/two: " <<<"$err" || fail "the refusal does not say so: $err"
 [ "$(wc -l <<<"$err")" -eq 1 ] || fail "the refusal is not one line: $err"
 grep -q "train.family" <<<"$err" || fail "the refusal does not name train.family: $err"
+
+# transfer of the run's front onto its own task: the tuned baseline is PPO (SAC cannot train on
+# the on-policy family), and every cell has a score
+printf '[grid]\n"rollout.learning_rate" = [2.5e-4, 1e-3]\n' >"$tmp/space.toml"
+"$metapg" transfer "$tmp/two" --config "$config" --space "$tmp/space.toml" --out "$tmp/transfer" \
+  --workers 2 >"$tmp/transfer.log" 2>&1 || fail "transfer exited $?: $(tail -3 "$tmp/transfer.log")"
+grep -q "^| PPO (tuned) | [0-9]" "$tmp/transfer/transfer.md" ||
+  fail "no scored PPO row: $(cat "$tmp/transfer/transfer.md" 2>/dev/null)"
+grep -q "failed" "$tmp/transfer/transfer.md" && fail "a transfer cell failed: $(cat "$tmp/transfer/transfer.md")"
 
 if [ $failures -eq 0 ]; then echo "evolve_on_policy_test: all checks passed"; fi
 exit $failures

@@ -12,6 +12,7 @@
 
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
+#include "metapg/rl/task_inputs.h"
 #include "metapg/search/algorithm_source.h"
 #include "metapg/search/comparison_table.h"
 #include "metapg/search/failed_evaluations.h"
@@ -39,6 +40,18 @@ struct Entry {
   Algorithm algorithm;
 };
 
+// The tuned baseline beside the runs: SAC on the paper's continuous tasks (Tables 8-10); on
+// a discrete target discrete SAC, and on the on-policy family PPO (sac cannot train there).
+Entry Baseline(const ExperimentConfig& config) {
+  const bool discrete = TaskGraphInputs(config.env).action_space == ActionSpace::kDiscrete;
+  if (config.training.train.trainer == TrainerFamily::kOnPolicy) {
+    const std::string ppo = discrete ? "ppo" : "ppo_continuous";
+    return {"PPO (tuned)", ppo, ResolveAlgorithm(ppo)};
+  }
+  if (discrete) return {"discrete SAC (tuned)", "sac_discrete", ResolveAlgorithm("sac_discrete")};
+  return {"SAC (tuned)", "sac", ResolveAlgorithm("sac")};
+}
+
 // Returns the failures behind the table it printed.
 FailureTally RunOneTarget(const TransferArgs& args) {
   const ExperimentConfig config = TuneBaseConfig(args.base);
@@ -63,8 +76,10 @@ FailureTally RunOneTarget(const TransferArgs& args) {
           {env + " Gen. (" + name + ")", name + "-gen", ResolveAlgorithm(run + "@gen")});
     }
   }
-  if (!args.no_sac) entries.push_back({"SAC (tuned)", "sac", ResolveAlgorithm("sac")});
-  if (entries.empty()) throw InputError("transfer: give at least one RUN_DIR, or keep SAC");
+  if (!args.no_sac) entries.push_back(Baseline(config));
+  if (entries.empty()) {
+    throw InputError("transfer: give at least one RUN_DIR, or keep the tuned baseline");
+  }
 
   std::vector<TransferRow> rows;
   for (const Entry& entry : entries) {
@@ -210,7 +225,9 @@ void AddTransferCommand(CLI::App& app) {
       ->required();
   transfer->add_option("--workers", args->base.workers, "worker processes (0: one per core)")
       ->check(CLI::NonNegativeNumber);
-  transfer->add_flag("--no-sac", args->no_sac, "leave tuned SAC out");
+  transfer->add_flag("--no-sac", args->no_sac,
+                     "leave the tuned baseline out (SAC; discrete SAC, or PPO on the on-policy "
+                     "family)");
   transfer->add_option("--plan", args->plan,
                        "TOML listing runs = [...] and [[target]] tables (config or env, "
                        "space, name), one transfer table per target under --out");
