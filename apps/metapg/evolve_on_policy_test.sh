@@ -2,7 +2,7 @@
 # End-to-end checks of an on-policy `metapg evolve` (issue 24) on a tiny config from the ppo
 # warm start: the run finishes with a non-empty front, its tables and report; two runs (2 and
 # 1 workers) give the same Pareto set; a resume with the other trainer family is refused in
-# one line naming train.family; a transfer of its front tunes PPO beside it. Run as `evolve_on_policy_test.sh path/to/metapg`.
+# one line naming train.family; a tune and a transfer of its front tune PPO beside it. Run as `evolve_on_policy_test.sh path/to/metapg`.
 set -u
 metapg="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -40,6 +40,13 @@ printf '[grid]\n"rollout.learning_rate" = [2.5e-4, 1e-3]\n' >"$tmp/space.toml"
 grep -q "^| PPO (tuned) | [0-9]" "$tmp/transfer/transfer.md" ||
   fail "no scored PPO row: $(cat "$tmp/transfer/transfer.md" 2>/dev/null)"
 grep -q "failed" "$tmp/transfer/transfer.md" && fail "a transfer cell failed: $(cat "$tmp/transfer/transfer.md")"
+
+# a tune without --algorithm tunes PPO there (sac cannot train on discrete actions), and the
+# run's tables name its rows
+"$metapg" tune --config "$config" --space "$tmp/space.toml" --out "$tmp/tune" --workers 2 \
+  >"$tmp/tune.log" 2>&1 || fail "tune exited $?: $(tail -3 "$tmp/tune.log")"
+"$metapg" show "$tmp/two" --tables --tune "$tmp/tune" | grep -q "^| PPO HPT Perf | [0-9]" ||
+  fail "show --tables --tune has no PPO HPT row: $("$metapg" show "$tmp/two" --tables --tune "$tmp/tune" 2>&1)"
 
 if [ $failures -eq 0 ]; then echo "evolve_on_policy_test: all checks passed"; fi
 exit $failures

@@ -12,7 +12,6 @@
 
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
-#include "metapg/rl/task_inputs.h"
 #include "metapg/search/algorithm_source.h"
 #include "metapg/search/comparison_table.h"
 #include "metapg/search/failed_evaluations.h"
@@ -40,16 +39,11 @@ struct Entry {
   Algorithm algorithm;
 };
 
-// The tuned baseline beside the runs: SAC on the paper's continuous tasks (Tables 8-10); on
-// a discrete target discrete SAC, and on the on-policy family PPO (sac cannot train there).
+// The tuned baseline beside the runs (BaselineAlgorithm): SAC on the paper's tasks (Tables 8-10).
 Entry Baseline(const ExperimentConfig& config) {
-  const bool discrete = TaskGraphInputs(config.env).action_space == ActionSpace::kDiscrete;
-  if (config.training.train.trainer == TrainerFamily::kOnPolicy) {
-    const std::string ppo = discrete ? "ppo" : "ppo_continuous";
-    return {"PPO (tuned)", ppo, ResolveAlgorithm(ppo)};
-  }
-  if (discrete) return {"discrete SAC (tuned)", "sac_discrete", ResolveAlgorithm("sac_discrete")};
-  return {"SAC (tuned)", "sac", ResolveAlgorithm("sac")};
+  const std::string name = BaselineAlgorithm(config);
+  const std::string label = name == "sac" ? "SAC" : name == "sac_discrete" ? "discrete SAC" : "PPO";
+  return {label + " (tuned)", name, ResolveAlgorithm(name)};
 }
 
 // Returns the failures behind the table it printed.

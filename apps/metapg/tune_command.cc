@@ -24,8 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct TuneArgs {
-  std::string algorithm = "sac";
-  bool algorithm_given = false;
+  std::string algorithm;  // empty: BaselineAlgorithm of the config
   TuneBaseArgs base;
   std::string space_path;
   std::string out;
@@ -48,10 +47,11 @@ void RunTune(const TuneArgs& args) {
     if (args.base.workers >= 0) config.workers.count = args.base.workers;
   } else {
     config = TuneBaseConfig(args.base);
-    const Algorithm algorithm = ResolveAlgorithm(args.algorithm);
+    const std::string name = args.algorithm.empty() ? BaselineAlgorithm(config) : args.algorithm;
+    const Algorithm algorithm = ResolveAlgorithm(name);
     // before any directory is made: a graph reading done_t on a task that never terminates
-    CheckInputsOffered(GraphFromJson(algorithm.graph_json, args.algorithm),
-                       TaskGraphInputs(config.env, config.training.train.trainer), args.algorithm,
+    CheckInputsOffered(GraphFromJson(algorithm.graph_json, name),
+                       TaskGraphInputs(config.env, config.training.train.trainer), name,
                        config.env);
     spec.algorithm = algorithm.name;
     spec.graph_json = algorithm.graph_json;
@@ -81,7 +81,8 @@ void AddTuneCommand(CLI::App& app) {
       "tune", "tune an algorithm's hyperparameters (grid of Table 7, or --space FILE)");
   tune->add_option("--algorithm", args->algorithm,
                    "sac, sac_done, a graph file, or RUN_DIR@HASH / RUN_DIR@perf / RUN_DIR@gen "
-                   "(default sac)");
+                   "(default sac; sac_discrete on a discrete task; ppo or ppo_continuous on "
+                   "train.family=on_policy)");
   tune->add_option("--config", args->base.config_path,
                    "experiment file whose env, preset, [training] and validation seeds to use");
   tune->add_option("--env", args->base.env, "environment (instead of --config)");

@@ -10,7 +10,7 @@ metapg_test(metapg_search_test TIMEOUT 120 SOURCES mutation_test.cc evolution_te
   evolution_eta_test.cc random_graph_check_test.cc memory_watchdog_test.cc
   DEPS metapg_search)
 metapg_test(metapg_tune_test TIMEOUT 120 SOURCES tune_space_test.cc tune_ranking_test.cc tune_test.cc tune_eta_test.cc
-  comparison_table_test.cc run_tables_test.cc
+  comparison_table_test.cc run_tables_test.cc algorithm_source_test.cc
   DEPS metapg_search)
 if(TARGET metapg_tune_test)
   # the reproduction's config and space files are read from the source tree

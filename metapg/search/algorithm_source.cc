@@ -6,6 +6,7 @@
 #include "metapg/graph/graph_file.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/loss/functional_hash.h"
+#include "metapg/rl/task_inputs.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/search/tune_output.h"
 
@@ -57,6 +58,14 @@ const ParetoEntry& BestPerformer(const std::vector<ParetoEntry>& entries) {
 }
 const ParetoEntry& BestGeneralizer(const std::vector<ParetoEntry>& entries) {
   return Best(entries, true);
+}
+
+std::string BaselineAlgorithm(const ExperimentConfig& config) {
+  const bool discrete = TaskGraphInputs(config.env).action_space == ActionSpace::kDiscrete;
+  if (config.training.train.trainer == TrainerFamily::kOnPolicy) {
+    return discrete ? "ppo" : "ppo_continuous";
+  }
+  return discrete ? "sac_discrete" : "sac";
 }
 
 Algorithm ResolveAlgorithm(const std::string& name) {

@@ -25,6 +25,11 @@ struct Algorithm {
 // run has not been meta-validated, or a hash prefix matches no member or several.
 Algorithm ResolveAlgorithm(const std::string& name);
 
+// The warm start a tune of the config's task tunes without --algorithm, and transfer's tuned
+// baseline: "sac" on a continuous task (the paper's), "sac_discrete" on a discrete one, and on
+// train.family = on_policy "ppo" (discrete) or "ppo_continuous".
+std::string BaselineAlgorithm(const ExperimentConfig& config);
+
 // A finished run's meta-validated algorithms (Evolution::Results) and its config.
 struct RunResults {
   ExperimentConfig config;
