@@ -195,6 +195,32 @@ TEST(HtmlReportTest, AnOnPolicyCardOffersNoPytorchModule) {
   for (const Download& d : downloads) EXPECT_NE(d.mime, "text/x-python") << d.file_name;
 }
 
+// The rollout trainer writes a record per iteration, not per episode (issue 24): the training
+// charts say which.
+TEST(HtmlReportTest, TrainingChartsNameTheirRecordsByTheFamily) {
+  TinyRunForTest run;
+  ReportData data = ReadReportData(run.store());
+  auto captions = [](const ReportData& d) {
+    std::vector<std::string> out;
+    for (const ChartSpec& c : BuildCharts(d)) {
+      if (c.section == "training") out.push_back(c.caption);
+    }
+    return out;
+  };
+  const std::vector<std::string> off_policy = captions(data);
+  ASSERT_FALSE(off_policy.empty());
+  for (const std::string& c : off_policy) {
+    EXPECT_NE(c.find(" per training episode: "), std::string::npos) << c;
+  }
+  data.config.training.train.trainer = TrainerFamily::kOnPolicy;
+  const std::vector<std::string> on_policy = captions(data);
+  ASSERT_EQ(on_policy.size(), off_policy.size());
+  for (const std::string& c : on_policy) {
+    EXPECT_NE(c.find(" per rollout iteration "), std::string::npos) << c;
+    EXPECT_EQ(c.find("episode:"), std::string::npos) << c;
+  }
+}
+
 TEST(HtmlReportTest, TheRetrainCommandRepeatsTheRunsSettings) {
   TinyRunForTest run;
   const ReportData data = ReadReportData(run.store());

@@ -267,10 +267,15 @@ ChartSpec TrainingChart(const ReportData& data, const Metric& metric) {
         {"mark", {{"type", "line"}, {"strokeWidth", 2.5}, {"tooltip", true}}},
         {"encoding",
          {{"x", x}, {"y", y}, {"color", AlgorithmColor(data)}, {"detail", {{"field", "line"}}}}}}});
-  return {std::string("training-") + metric.id, "training", metric.title,
-          std::string(metric.title) +
-              " per training episode: thin lines per seed, thick lines the mean over seeds.",
-          spec};
+  // the rollout trainer writes one record per iteration, its return the mean of the episodes
+  // that iteration finished
+  const char* per = data.config.training.train.trainer == TrainerFamily::kOnPolicy
+                        ? " per rollout iteration (returns: the mean of the episodes it finished)"
+                        : " per training episode";
+  return {
+      std::string("training-") + metric.id, "training", metric.title,
+      std::string(metric.title) + per + ": thin lines per seed, thick lines the mean over seeds.",
+      spec};
 }
 
 bool AnySeries(const ReportData& data) {
