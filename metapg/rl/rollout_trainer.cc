@@ -16,10 +16,6 @@
 namespace metapg {
 namespace {
 
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 void CheckOptions(const TrainOptions& options) {
   const OnPolicyOptions& p = options.on_policy;
   const int64_t rollout = static_cast<int64_t>(p.envs) * p.steps;
@@ -292,16 +288,7 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
     result.episodes.push_back(record);
     if (on_episode) on_episode(seed, record, static_cast<int>(iterations));
   }
-  result.updates = learner.updates();
-  result.train_seconds = SecondsSince(start);
-  if (result.status == SeedStatus::kOk) {
-    const auto eval_start = std::chrono::steady_clock::now();
-    EvaluationOptions eval = options.evaluation;
-    eval.env = options.env_options;
-    result.evaluation =
-        EvaluatePolicy(agent, options.env, family, eval, DeriveSeed({seed, HashString("eval")}));
-    result.eval_seconds = SecondsSince(eval_start);
-  }
+  FinishSeed(learner, options, family, seed, start, result);
   return result;
 }
 

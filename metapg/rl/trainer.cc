@@ -214,19 +214,24 @@ SeedResult TrainReplaySeed(const Graph& graph, const TrainOptions& options, uint
     if (on_episode) on_episode(seed, record, options.training_episodes);
     if (result.status == SeedStatus::kDiverged) break;
   }
-  result.updates = learner.updates();
-  result.train_seconds = SecondsSince(start);
-  if (result.status == SeedStatus::kOk) {
-    const auto eval_start = std::chrono::steady_clock::now();
-    EvaluationOptions eval = options.evaluation;
-    eval.env = options.env_options;
-    result.evaluation =
-        EvaluatePolicy(agent, options.env, family, eval, DeriveSeed({seed, HashString("eval")}));
-    result.eval_seconds = SecondsSince(eval_start);
-  }
+  FinishSeed(learner, options, family, seed, start, result);
   return result;
 }
 
 }  // namespace
+
+void FinishSeed(const Learner& learner, const TrainOptions& options,
+                const PerturbationFamily& family, uint64_t seed,
+                std::chrono::steady_clock::time_point start, SeedResult& result) {
+  result.updates = learner.updates();
+  result.train_seconds = SecondsSince(start);
+  if (result.status != SeedStatus::kOk) return;
+  const auto eval_start = std::chrono::steady_clock::now();
+  EvaluationOptions eval = options.evaluation;
+  eval.env = options.env_options;
+  result.evaluation = EvaluatePolicy(learner.agent(), options.env, family, eval,
+                                     DeriveSeed({seed, HashString("eval")}));
+  result.eval_seconds = SecondsSince(eval_start);
+}
 
 }  // namespace metapg

@@ -15,6 +15,7 @@
 // state (for graphs reading done_t: metapg/rl/task_inputs.h). A graph reading an input the
 // task does not offer is a GraphError.
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -92,6 +93,12 @@ int RecordsPerSeed(const TrainOptions& options);
 
 // The family the options name: the registry's for the environment unless overridden.
 PerturbationFamily ResolveFamily(const TrainOptions& options);
+
+// The end both trainers share: the seed's update count and training time, then, unless it
+// diverged, its evaluation (N_eval episodes on the training configuration and the sweeps).
+void FinishSeed(const Learner& learner, const TrainOptions& options,
+                const PerturbationFamily& family, uint64_t seed,
+                std::chrono::steady_clock::time_point start, SeedResult& result);
 
 // The one place the trainer family is chosen: the replay trainer below, or the rollout
 // trainer (TrainOnPolicySeed) for options.trainer == kOnPolicy.
