@@ -23,6 +23,8 @@ metapg_bench(env_bench DEPS metapg_env)
 metapg_bench(loss_bench DEPS metapg_loss TORCH)
 # SAC update: the graph-driven Learner against the same update in LibTorch, 1 and 2 threads.
 metapg_bench(update_bench DEPS metapg_rl TORCH)
+# rollout trainer: PPO's env steps/s at CleanRL's sizes, split into environment, acting, updates.
+metapg_bench(rollout_bench DEPS metapg_rl)
 # NSGA-II: non-dominated sort, crowding, survival and hypervolume at MetaPG's population sizes.
 metapg_bench(moo_bench DEPS metapg_moo)
 # the PostgreSQL store under 64 worker processes: claims/s, peak connections, jobs table size.
