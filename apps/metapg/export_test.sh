@@ -6,6 +6,7 @@
 # in metapg/export/pytorch_export_test.cc.
 set -u
 metapg="$1"
+here=$(cd "$(dirname "$0")" && pwd)
 python=/usr/bin/python3  # Debian's, with python3-torch (scripts/install-deps)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -20,11 +21,12 @@ grep -q '^    L_π = E\[log π(ã_t|s_t) − min(Q1(s_t, ã_t), Q2(s_t, ã_t))\]
 
 # A CleanRL-style loop: each loss trains its own networks through its own optimizer; both
 # gradients are taken at the same parameters (as metapg trains) before either step.
-"$python" - "$tmp" <<'PY' || fail "the CleanRL-style loop failed"
+"$python" - "$tmp" "$here/testdata" <<'PY' || fail "the CleanRL-style loop failed"
 import copy, sys
 import torch
-sys.path.insert(0, sys.argv[1])
+sys.path[:0] = sys.argv[1:3]
 import sac_loss
+from export_update import update_and_check_routing
 
 torch.manual_seed(0)
 obs, act, batch_size = 3, 1, 32
@@ -54,20 +56,7 @@ for step in range(5):
     data = {"states": torch.randn(batch_size, obs), "actions": torch.rand(batch_size, act) * 2 - 1,
             "rewards": torch.randn(batch_size), "next_states": torch.randn(batch_size, obs)}
     loss_pi, loss_q = sac_loss.losses(actor, qf1, qf2, qf1_target, qf2_target, data, 0.99)
-    q_optimizer.zero_grad(set_to_none=True)
-    actor_optimizer.zero_grad(set_to_none=True)
-    loss_q.backward()
-    assert all(p.grad is None or not p.grad.any() for p in actor.parameters()), \
-        "loss_q trained the actor"
-    critic_grads = [p.grad.clone() for p in qf1.parameters()]
-    loss_pi.backward()
-    assert all(p.grad is not None and p.grad.any() for p in actor.parameters()), \
-        "loss_pi missed the actor"
-    assert all(torch.equal(g, p.grad) for g, p in zip(critic_grads, qf1.parameters())), \
-        "loss_pi trained a critic"
-    q_optimizer.step()
-    actor_optimizer.step()
-    assert torch.isfinite(loss_pi) and torch.isfinite(loss_q)
+    update_and_check_routing(loss_pi, loss_q, actor, qf1, q_optimizer, actor_optimizer)
     with torch.no_grad():  # Polyak averaging, outside the losses
         for p, tp in zip(qf1.parameters(), qf1_target.parameters()):
             tp.mul_(0.995).add_(0.005 * p)
@@ -102,11 +91,12 @@ for g in dqn sac_discrete; do
 done
 grep -q '^    L_Q = E\[0.5·(r_t + (y1 − y1·d_t)·γ − Q1(s_t, a_t))²\]$' "$tmp/dqn_loss.py" ||
   fail "the docstring lacks DQN's critic loss"
-"$python" - "$tmp" <<'PY' || fail "the discrete loop failed"
+"$python" - "$tmp" "$here/testdata" <<'PY' || fail "the discrete loop failed"
 import collections, copy, sys
 import torch
-sys.path.insert(0, sys.argv[1])
+sys.path[:0] = sys.argv[1:3]
 import dqn_loss, sac_discrete_loss
+from export_update import update_and_check_routing
 
 torch.manual_seed(0)
 obs, n, batch_size = 4, 2, 32
@@ -127,22 +117,7 @@ for module in (dqn_loss, sac_discrete_loss):
     for step in range(5):
         data = batch_of()
         loss_pi, loss_q = module.losses(actor, qf1, qf2, qf1_target, qf2_target, data, 0.99)
-        q_optimizer.zero_grad(set_to_none=True)
-        actor_optimizer.zero_grad(set_to_none=True)
-        loss_q.backward()
-        assert all(p.grad is None or not p.grad.any() for p in actor.parameters()), \
-            "loss_q trained the actor"
-        assert all(p.grad is not None and p.grad.any() for p in qf1.parameters()), \
-            "loss_q missed Q1"
-        critic_grads = [p.grad.clone() for p in qf1.parameters()]
-        loss_pi.backward()
-        assert all(p.grad is not None and p.grad.any() for p in actor.parameters()), \
-            "loss_pi missed the actor"
-        assert all(torch.equal(g, p.grad) for g, p in zip(critic_grads, qf1.parameters())), \
-            "loss_pi trained a critic"
-        q_optimizer.step()
-        actor_optimizer.step()
-        assert torch.isfinite(loss_pi) and torch.isfinite(loss_q)
+        update_and_check_routing(loss_pi, loss_q, actor, qf1, q_optimizer, actor_optimizer)
         if step % 2 == 1:  # a hard target copy, as CleanRL's DQN does
             qf1_target.load_state_dict(qf1.state_dict())
     assert all(p.grad is None for p in qf1_target.parameters()), "a target critic took a gradient"
