@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,9 +21,11 @@
 #include "metapg/graph/graph_file.h"
 #include "metapg/graph/offered_inputs.h"
 #include "metapg/loss/functional_hash.h"
+#include "metapg/report/blend_curve.h"
 #include "metapg/rl/task_inputs.h"
 #include "metapg/search/algorithm_source.h"
 #include "metapg/search/evaluate_job.h"
+#include "metapg/store/experiment_store.h"
 #include "metapg/tensor/precision.h"
 
 namespace metapg::cli {
@@ -53,19 +56,6 @@ struct Point {
   CandidateResult result;
 };
 
-// Against the validated front: "beyond" when it dominates a front member, "behind" when one
-// dominates it, else "on" (neither).
-std::string PlaceAgainstFront(const StabilityAdjusted& f, const std::vector<ParetoEntry>& front) {
-  bool dominated = false, dominates = false;
-  for (const ParetoEntry& e : front) {
-    const double p = e.validation.perf, g = e.validation.gen;
-    if (p >= f.perf && g >= f.gen && (p > f.perf || g > f.gen)) dominated = true;
-    if (f.perf >= p && f.gen >= g && (f.perf > p || f.gen > g)) dominates = true;
-  }
-  if (dominates) return "beyond";
-  return dominated ? "behind" : "on";
-}
-
 void Run(const BlendArgs& args) {
   if (args.out.empty()) throw InputError("blend: give --out DIR");
   std::vector<BlendWeight> weights;
@@ -86,8 +76,14 @@ void Run(const BlendArgs& args) {
   CandidateOptions options;
   std::string env = args.env;
   std::vector<ParetoEntry> front;
+  std::string config_hash;
   if (!run.empty()) {
     const RunResults results = ReadRunResults(run);
+    // the hash the run recorded (its config as given, --set overrides included), which the
+    // report compares with
+    config_hash = ExperimentStore::Open((fs::path(run) / "experiment.db").string())
+                      ->GetMeta("config_hash")
+                      .value_or("");
     // exactly meta-validation's: its seeds derived from the experiment's, its settings
     options = PhaseOptions(results.config, EvaluationPhase::kValidate);
     options.threads = 0;
@@ -126,12 +122,12 @@ void Run(const BlendArgs& args) {
   const fs::path csv_path = fs::path(args.out) / "curve.csv";
   std::ofstream csv(csv_path);
   if (!csv) throw InputError(csv_path.string() + ": cannot write");
-  csv << "weight,functional_hash,perf,gen,perf_mean,perf_std,gen_mean,gen_std,seeds,place\n";
+  csv << kBlendCurveHeader << "\n";
   std::printf("\n%-8s %-17s %8s %8s %16s %16s %s\n", "w (A)", "hash", "f_perf", "f_gen",
               "perf mean±std", "gen mean±std", front.empty() ? "" : "vs the front");
   for (const Point& p : points) {
     const StabilityAdjusted& f = p.result.fitness;
-    const std::string place = front.empty() ? "" : PlaceAgainstFront(f, front);
+    const std::string place = front.empty() ? "" : PlaceAgainstFront(f.perf, f.gen, front);
     std::printf("%-8s %-17s %8.4f %8.4f %8.4f±%-7.4f %8.4f±%-7.4f %s\n", ToString(p.weight).c_str(),
                 p.hash.c_str(), f.perf, f.gen, f.perf_mean, f.perf_std, f.gen_mean, f.gen_std,
                 place.c_str());
@@ -139,6 +135,18 @@ void Run(const BlendArgs& args) {
         << f.perf_mean << "," << f.perf_std << "," << f.gen_mean << "," << f.gen_std << ","
         << f.seeds << "," << place << "\n";
   }
+  // what the report needs to say what was blended and how it was scored
+  nlohmann::json overrides = args.settings;
+  if (!args.seeds.empty()) overrides.push_back("seeds=" + args.seeds);
+  const nlohmann::json about = {{"a", args.a},
+                                {"b", args.b},
+                                {"a_hash", a.graph_hash},
+                                {"b_hash", b.graph_hash},
+                                {"run", run},
+                                {"config_hash", config_hash},
+                                {"env", env},
+                                {"overrides", overrides}};
+  std::ofstream(fs::path(args.out) / "blend.json") << about.dump(1) << "\n";
   if (!front.empty()) {
     std::printf("\nthe run's validated front (stability-adjusted f_perf, f_gen):\n");
     for (const ParetoEntry& e : front) {
@@ -147,6 +155,10 @@ void Run(const BlendArgs& args) {
     }
   }
   std::printf("wrote %s and the blends' graph and result files\n", csv_path.string().c_str());
+  if (!run.empty()) {
+    std::printf("draw it in the run's report: metapg report %s --blend %s\n", run.c_str(),
+                args.out.c_str());
+  }
 }
 
 }  // namespace

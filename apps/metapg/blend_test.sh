@@ -50,6 +50,23 @@ best=$(awk -F, 'NR > 1 && $4 == 1 { print $2 }' "$tmp/run/pareto.csv" | head -1)
   fail "w = 1 ($best) scores $(end_fitness 1), meta-validation $(validation "$best")"
 grep -q "^1,$best,.*,on$" "$tmp/rb/curve.csv" || fail "w = 1 is not placed on the front: $(cat "$tmp/rb/curve.csv")"
 
+# the run's report draws the curve over its Pareto set, each point placed against the front
+[ -f "$tmp/rb/blend.json" ] || fail "no blend.json"
+grep -q '"run": "'"$tmp/run"'"' "$tmp/rb/blend.json" || fail "blend.json names no run: $(cat "$tmp/rb/blend.json")"
+grep -q "metapg report $tmp/run --blend $tmp/rb" "$tmp/rb.log" || fail "blend does not say how to draw it"
+"$metapg" report "$tmp/run" --blend "$tmp/rb" --out "$tmp/with-blend.html" >"$tmp/report.log" 2>&1 ||
+  fail "report --blend failed: $(cat "$tmp/report.log")"
+grep -q 'id="chart-blends"' "$tmp/with-blend.html" || fail "the report has no blend chart"
+grep -q "scored exactly as this run's meta-validation" "$tmp/with-blend.html" ||
+  fail "the report does not say how the blend was scored"
+[ "$(grep -c '<tr><td>[01.5]*</td><td><code>' "$tmp/with-blend.html")" -eq 3 ] ||
+  fail "the report's blend table does not hold the 3 weights"
+cp "$tmp/with-blend.html" "$tmp/before.html"
+err=$("$metapg" report "$tmp/run" --blend "$tmp/nowhere" --out "$tmp/with-blend.html" 2>&1)
+[ $? -eq 2 ] || fail "a missing blend directory: not exit 2 ($err)"
+grep -q "nowhere/curve.csv: missing" <<<"$err" || fail "a missing blend directory is not named: '$err'"
+cmp -s "$tmp/before.html" "$tmp/with-blend.html" || fail "a refused report changed the one written"
+
 for bad in 0.3 1.5 x; do
   err=$("$metapg" blend sac sac --weights "$bad" --out "$tmp/bad" "${tiny[@]}" 2>&1)
   rc=$?

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "apps/metapg/commands.h"
 #include "metapg/core/error.h"
@@ -19,7 +21,8 @@ namespace fs = std::filesystem;
 struct ReportArgs {
   std::string dir;
   std::string out;
-  std::string tune;  // a tune of SAC to compare with
+  std::string tune;                 // a tune of SAC to compare with
+  std::vector<std::string> blends;  // `metapg blend` output directories to draw
 };
 
 void Report(const ReportArgs& args) {
@@ -34,7 +37,7 @@ void Report(const ReportArgs& args) {
   const WebAssets assets = LoadWebAssets(WebDir());  // before reading: a missing bundle fails fast
   std::unique_ptr<ExperimentStore> store = ExperimentStore::Open(store_path.string());
   const std::string out = args.out.empty() ? DefaultReportPath(args.dir) : args.out;
-  const FailureTally failures = WriteHtmlReport(*store, out, assets, args.tune);
+  const FailureTally failures = WriteHtmlReport(*store, out, assets, args.tune, args.blends);
   std::printf("wrote %s\n", out.c_str());
   ThrowIfFailed(failures, "report " + out);  // written; its failed cells: exit 4, one line
 }
@@ -57,6 +60,9 @@ void AddReportCommand(CLI::App& app) {
   report->add_option("--tune", args->tune,
                      "a finished `metapg tune` of SAC: its best-performance and "
                      "best-generalizability configurations beside the Pareto set");
+  report->add_option("--blend", args->blends,
+                     "a `metapg blend --out` directory (repeatable): its curve drawn over the "
+                     "Pareto set, each point placed against the front");
   report->callback([args] { Report(*args); });
 }
 

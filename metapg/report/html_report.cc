@@ -17,6 +17,7 @@
 #include "metapg/graph/equation_printer.h"
 #include "metapg/graph/graph_file.h"
 #include "metapg/graph/warm_start.h"
+#include "metapg/report/blend_charts.h"
 #include "metapg/report/html_text.h"
 #include "metapg/report/run_environment.h"
 #include "metapg/search/comparison_table.h"
@@ -173,6 +174,21 @@ void Charts(std::ostringstream& out, const std::vector<ChartSpec>& charts,
   out << beside << "</div>\n";
 }
 
+// Blend curves given with --blend; without, how to make one.
+std::string BlendPart(const ReportData& d, const std::vector<ChartSpec>& charts) {
+  std::ostringstream out;
+  out << "<h3 id=\"blends\">Blended losses (§4.4)</h3>\n";
+  if (d.blends.empty()) {
+    out << "<p class=\"note\">No blend given: <code>metapg blend DIR@perf DIR@gen --out "
+           "BLEND_DIR</code>, then <code>metapg report DIR --blend BLEND_DIR</code> draws its "
+           "curve here, over this Pareto set.</p>\n";
+    return out.str();
+  }
+  Charts(out, charts, "blends");
+  out << BlendTables(d);
+  return out.str();
+}
+
 }  // namespace
 
 std::string WebDir() {
@@ -220,7 +236,7 @@ std::string RenderHtmlReport(const ReportData& d, const std::vector<ChartSpec>& 
            "generation's training front.</p>\n";
   }
   Charts(out, charts, "pareto", FrontTable(d));
-  if (d.validated) out << ComparisonTable(d);
+  if (d.validated) out << ComparisonTable(d) << BlendPart(d, charts);
   out << "</section>\n<section id=\"search\"><h2>The search over generations</h2>\n";
   if (d.generations.empty()) out << "<p class=\"note\">No generation saved yet.</p>\n";
   Charts(out, charts, "search");
@@ -294,8 +310,12 @@ std::string RenderHtmlReport(const ReportData& d, const std::vector<ChartSpec>& 
 }
 
 FailureTally WriteHtmlReport(ExperimentStore& store, const std::string& out_path,
-                             const WebAssets& assets, const std::string& tuned_sac_dir) {
+                             const WebAssets& assets, const std::string& tuned_sac_dir,
+                             const std::vector<std::string>& blend_dirs) {
+  std::vector<BlendCurve> blends;  // before reading the store: a bad directory fails fast
+  for (const std::string& dir : blend_dirs) blends.push_back(ReadBlendCurve(dir));
   ReportData data = ReadReportData(store);
+  data.blends = std::move(blends);
   if (!tuned_sac_dir.empty()) {
     data.tuned_sac = ReadTuneDir(tuned_sac_dir);
     data.tuned_sac_dir = tuned_sac_dir;

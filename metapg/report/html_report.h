@@ -32,11 +32,13 @@ WebAssets LoadWebAssets(const std::string& dir);
 std::string RenderHtmlReport(const ReportData& data, const std::vector<ChartSpec>& charts,
                              const WebAssets& assets);
 
-// Reads the store (and, when `tuned_sac_dir` is given, that tune of SAC to compare with),
+// Reads the store (and, when `tuned_sac_dir` is given, that tune of SAC to compare with, and
+// each of `blend_dirs`, `metapg blend` curves to draw over the Pareto set),
 // renders and writes `out_path` atomically (a temporary file beside it, then a rename): a
 // reader never sees half a report. Returns the failed evaluations its comparison table marks
 // (`metapg report` then exits 4, as `metapg show DIR --tables` does).
 FailureTally WriteHtmlReport(ExperimentStore& store, const std::string& out_path,
-                             const WebAssets& assets, const std::string& tuned_sac_dir = "");
+                             const WebAssets& assets, const std::string& tuned_sac_dir = "",
+                             const std::vector<std::string>& blend_dirs = {});
 
 }  // namespace metapg

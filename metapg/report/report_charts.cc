@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "metapg/report/blend_charts.h"
 #include "metapg/report/chart_style.h"
 #include "metapg/report/search_charts.h"
 
@@ -299,6 +300,7 @@ std::string AlgorithmColor(size_t index) { return kPalette[std::min(index, kPale
 std::vector<ChartSpec> BuildCharts(const ReportData& data) {
   std::vector<ChartSpec> charts;
   if (data.validated) charts.push_back(ParetoChart(data));
+  for (ChartSpec& c : BuildBlendCharts(data)) charts.push_back(std::move(c));
   for (ChartSpec& c : BuildSearchCharts(data)) charts.push_back(std::move(c));
   for (const SweepInfo& sweep : data.sweeps) {
     if (AnySweepReturn(data, sweep)) charts.push_back(SweepChart(data, sweep));

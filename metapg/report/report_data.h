@@ -16,6 +16,7 @@
 #include "metapg/config/experiment_config.h"
 #include "metapg/graph/graph.h"
 #include "metapg/moo/objectives.h"
+#include "metapg/report/blend_curve.h"
 #include "metapg/search/evolution.h"
 #include "metapg/search/tune_output.h"
 #include "metapg/store/experiment_store.h"
@@ -109,6 +110,8 @@ struct ReportData {
   // and best-generalizability configurations beside the Pareto set and in the paper's table
   std::optional<StoredTune> tuned_sac;
   std::string tuned_sac_dir;
+  // blend curves to draw over the Pareto set (`metapg report DIR --blend BLEND_DIR ...`)
+  std::vector<BlendCurve> blends;
 };
 
 ReportData ReadReportData(ExperimentStore& store);

@@ -20,8 +20,14 @@ done
   || { echo "FAIL: the tiny run exited $?: $(tail -5 "$tmp/evolve.log")"; exit 1; }
 grep -q "^report: $tmp/run/report.html" "$tmp/evolve.log" \
   || { echo "FAIL: evolve did not say where the report is: $(tail -3 "$tmp/evolve.log")"; exit 1; }
-"$metapg" report "$tmp/run" --out "$tmp/report.html" >"$tmp/report.log" 2>&1 \
+# a blend curve over the Pareto set: its chart must draw in the browser like every other
+"$metapg" blend "$tmp/run@perf" sac --weights 0,0.5,1 --out "$tmp/blend" >"$tmp/blend.log" 2>&1 \
+  || { echo "FAIL: metapg blend exited $?: $(tail -3 "$tmp/blend.log")"; exit 1; }
+"$metapg" report "$tmp/run" --blend "$tmp/blend" --out "$tmp/report.html" >"$tmp/report.log" 2>&1 \
   || { echo "FAIL: metapg report exited $?: $(cat "$tmp/report.log")"; exit 1; }
+grep -q 'id="chart-blends"' "$tmp/report.html" || { echo "FAIL: the report has no blend chart"; exit 1; }
+grep -q "scored exactly as this run's meta-validation" "$tmp/report.html" \
+  || { echo "FAIL: the blend of this run is not said to be scored as its meta-validation"; exit 1; }
 # the same run as a reader sees it before meta-validation: no Pareto chart, the latest
 # training front in the cards
 cp "$tmp/run/experiment.db" "$tmp/running.db"
