@@ -122,6 +122,7 @@ void Run(const BlendArgs& args) {
   const fs::path csv_path = fs::path(args.out) / "curve.csv";
   std::ofstream csv(csv_path);
   if (!csv) throw InputError(csv_path.string() + ": cannot write");
+  csv.precision(17);  // every digit: the report places the points against the stored front
   csv << kBlendCurveHeader << "\n";
   std::printf("\n%-8s %-17s %8s %8s %16s %16s %s\n", "w (A)", "hash", "f_perf", "f_gen",
               "perf mean±std", "gen mean±std", front.empty() ? "" : "vs the front");

@@ -61,7 +61,7 @@ std::vector<ChartSpec> BuildBlendCharts(const ReportData& data) {
                       {"perf_std", Finite(p.perf_std)},
                       {"gen_mean", Finite(p.gen_mean)},
                       {"gen_std", Finite(p.gen_std)},
-                      {"place", PlaceAgainstFront(p.perf, p.gen, data.pareto)}});
+                      {"place", PlaceAgainstFront(p, data.pareto)}});
     }
   }
   const json color = {{"field", "kind"},
@@ -155,7 +155,7 @@ std::string BlendTables(const ReportData& data) {
           << "</code></td><td>" << Fixed(p.perf) << "</td><td>" << Fixed(p.gen) << "</td><td>"
           << Fixed(p.perf_mean) << " ± " << Fixed(p.perf_std) << "</td><td>" << Fixed(p.gen_mean)
           << " ± " << Fixed(p.gen_std) << "</td><td>" << p.seeds << "</td><td>"
-          << (scored ? PlaceAgainstFront(p.perf, p.gen, data.pareto) : "not scored (diverged)")
+          << (scored ? PlaceAgainstFront(p, data.pareto) : "not scored (diverged)")
           << "</td></tr>\n";
     }
     out << "</table>\n";

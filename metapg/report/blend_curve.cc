@@ -130,4 +130,11 @@ std::string PlaceAgainstFront(double perf, double gen, const std::vector<ParetoE
   return dominated ? "behind" : "on";
 }
 
+std::string PlaceAgainstFront(const BlendCurvePoint& point, const std::vector<ParetoEntry>& front) {
+  for (const ParetoEntry& e : front) {
+    if (e.on_front && e.functional_hash == point.hash) return "on";
+  }
+  return PlaceAgainstFront(point.perf, point.gen, front);
+}
+
 }  // namespace metapg

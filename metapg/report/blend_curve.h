@@ -39,5 +39,8 @@ BlendCurve ReadBlendCurve(const std::string& dir);
 // Where (perf, gen) lies against the validated front (the entries with on_front): "beyond"
 // when it dominates a member, "behind" when a member dominates it, else "on".
 std::string PlaceAgainstFront(double perf, double gen, const std::vector<ParetoEntry>& front);
+// The same for a blend point: one whose functional hash is a front member's is that member
+// ("on"), whatever digits curve.csv kept of its scores.
+std::string PlaceAgainstFront(const BlendCurvePoint& point, const std::vector<ParetoEntry>& front);
 
 }  // namespace metapg

@@ -101,6 +101,13 @@ TEST(BlendCurveTest, PlacesAPointAgainstTheFrontOnly) {
   EXPECT_EQ(PlaceAgainstFront(0.6, 0.6, entries), "on");
   EXPECT_EQ(PlaceAgainstFront(0.8, 0.4, entries), "on");  // equal to a member: neither
   EXPECT_EQ(PlaceAgainstFront(0.15, 0.05, entries), "behind");
+  // a front member's own graph is on the front, also when curve.csv rounded its scores up
+  entries[0].functional_hash = "f00d";
+  BlendCurvePoint member;
+  member.hash = "f00d", member.perf = 0.8000001, member.gen = 0.4;
+  EXPECT_EQ(PlaceAgainstFront(member, entries), "on");
+  member.hash = "beef";
+  EXPECT_EQ(PlaceAgainstFront(member, entries), "beyond");
 }
 
 TEST(BlendCurveTest, TheReportDrawsTheCurveOverTheFrontAndPlacesEachPoint) {
