@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -22,7 +23,7 @@
 namespace metapg {
 namespace {
 
-constexpr std::string_view kSections[] = {"experiment", "training", "workers"};
+constexpr std::string_view kSections[] = {"experiment", "training", "workers", "genome"};
 
 std::string_view NodeTypeName(const toml::node& node) {
   switch (node.type()) {
@@ -225,6 +226,12 @@ void CheckAcrossFields(std::string_view source, const ExperimentConfig& config,
     const toml::source_region* at = GivenAt(given, "experiment.warm_start");
     FailAtToml(source, at ? *at : toml::source_region{}, "experiment.warm_start", e.what());
   }
+  std::string genome_key;
+  if (const std::string problem = GenomeStartProblem(config.genome, config.training, &genome_key);
+      !problem.empty()) {
+    const toml::source_region* at = GivenAt(given, "genome");
+    FailAtToml(source, at ? *at : toml::source_region{}, "genome." + genome_key, problem);
+  }
   const std::set<uint64_t> train(config.training.seeds.begin(), config.training.seeds.end());
   for (uint64_t seed : config.evolution.validation_seeds) {
     if (train.count(seed) == 0) continue;
@@ -264,6 +271,20 @@ std::vector<Entry> Entries(const ExperimentConfig& config) {
       }
       continue;
     }
+    if (section == "genome") {
+      if (!config.genome.enabled()) continue;  // no table: the config as before it existed
+      entries.push_back({"genome.probability", "genome", "probability",
+                         TomlLiteral(config.genome.probability), kGenomeProbabilityDescription});
+      for (const SettingAxis& axis : config.genome.axes) {
+        std::string literal = "[";
+        for (const std::string& v : axis.values) {
+          literal += (literal.size() > 1 ? ", " : "") + TrainingTomlLiteral(axis.key, v);
+        }
+        entries.push_back({"genome." + axis.key, "genome", "\"" + axis.key + "\"", literal + "]",
+                           "the values this training setting may take"});
+      }
+      continue;
+    }
     for (const ConfigField& f : ConfigFields()) {
       if (f.section != section) continue;
       entries.push_back({std::string(section) + "." + std::string(f.key), std::string(section),
@@ -287,9 +308,10 @@ ExperimentConfig ParseExperimentConfig(std::string_view toml_text, std::string_v
     if (i == std::size(kSections)) {
       FailAtToml(source, key.source(), key.str(),
                  node.is_table()
-                     ? "unknown section; expected [experiment], [training] or [workers]"
-                     : "unknown key outside a section; expected [experiment], [training] "
-                       "or [workers]");
+                     ? "unknown section; expected [experiment], [training], [workers] or "
+                       "[genome]"
+                     : "unknown key outside a section; expected [experiment], [training], "
+                       "[workers] or [genome]");
     }
     sections[i] = &SectionTable(source, key, node);
   }
@@ -298,6 +320,10 @@ ExperimentConfig ParseExperimentConfig(std::string_view toml_text, std::string_v
   config.training = PresetOptions(config.preset, config.env);
   if (sections[1]) ParseTraining(source, *sections[1], config, given);
   if (sections[2]) ParseFields(source, "workers", *sections[2], config, given);
+  if (sections[3]) {
+    config.genome = ParseGenomeTable(source, *sections[3], config.training);
+    given["genome"] = sections[3]->source();
+  }
   // the warm start a config leaves out follows the task's actions: SAC, or discrete SAC
   if (GivenAt(given, "experiment.warm_start") == nullptr &&
       TaskGraphInputs(config.env).action_space == ActionSpace::kDiscrete) {
@@ -357,12 +383,35 @@ std::string ConfigHash(const ExperimentConfig& config) {
 
 std::vector<std::string> ConfigDifferences(const ExperimentConfig& stored,
                                            const ExperimentConfig& given) {
-  const std::vector<Entry> a = Entries(stored);
-  const std::vector<Entry> b = Entries(given);
+  std::vector<Entry> a = Entries(stored);
+  std::vector<Entry> b = Entries(given);
+  // [genome] comes last and differs in its keys from config to config: compared by name
+  const auto genome_part = [](std::vector<Entry>& entries) {
+    const auto first = std::find_if(entries.begin(), entries.end(),
+                                    [](const Entry& e) { return e.section == "genome"; });
+    std::vector<Entry> genome(first, entries.end());
+    entries.erase(first, entries.end());
+    return genome;
+  };
+  const std::vector<Entry> genome_a = genome_part(a), genome_b = genome_part(b);
   std::vector<std::string> out;
   for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
     if (a[i].literal != b[i].literal) {
       out.push_back(a[i].name + ": " + a[i].literal + " -> " + b[i].literal);
+    }
+  }
+  const auto find = [](const std::vector<Entry>& entries, const std::string& name) {
+    return std::find_if(entries.begin(), entries.end(),
+                        [&](const Entry& e) { return e.name == name; });
+  };
+  for (const Entry& e : genome_a) {
+    const auto other = find(genome_b, e.name);
+    const std::string now = other == genome_b.end() ? "(none)" : other->literal;
+    if (now != e.literal) out.push_back(e.name + ": " + e.literal + " -> " + now);
+  }
+  for (const Entry& e : genome_b) {
+    if (find(genome_a, e.name) == genome_a.end()) {
+      out.push_back(e.name + ": (none) -> " + e.literal);
     }
   }
   return out;

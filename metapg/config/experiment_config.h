@@ -11,6 +11,8 @@
 //   "agent.hidden" = [64, 64]
 //   [workers]               # WorkerSettings
 //   count = 2
+//   [genome]                # optional: settings that evolve with the graph (genome_config.h)
+//   "agent.learning_rate" = [1e-4, 3e-4, 1e-3]
 //
 // The structs hold the defaults; each field's one-line description lives in the field table
 // (config_fields.h), which the parser, ResolvedConfigToml and docs/CONFIG.md share. Errors are
@@ -21,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "metapg/config/genome_config.h"
 #include "metapg/fitness/candidate.h"
 #include "metapg/fitness/training_settings.h"
 
@@ -56,6 +59,8 @@ struct ExperimentConfig {
   std::string preset = "paper";
   // resolved: PresetOptions(preset, env), then the [training] overrides; its seeds are S_train.
   CandidateOptions training = PresetOptions("paper", "pendulum");
+  // [genome]: training settings evolved with the graph (genome_config.h); empty: none.
+  GenomeConfig genome;
 };
 
 // Reads and checks a file; a missing file is an InputError naming it.

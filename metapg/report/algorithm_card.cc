@@ -72,7 +72,12 @@ void Card(std::ostringstream& out, const ReportData& data, size_t index, const G
     out << "<p class=\"legend\"><span class=\"changed\"></span> nodes that compute "
            "something the warm start does not</p>\n";
   out << "<h4>Equations</h4><pre class=\"equations\">" << HtmlEscape(PrintEquations(a.graph))
-      << "</pre>\n<h4>Scores</h4><table><tr><th>phase</th><th>f_perf</th><th>f_gen</th>"
+      << "</pre>\n";
+  if (!a.settings.empty()) {  // evolved with the graph: part of the algorithm
+    out << "<h4>Training settings</h4><pre class=\"settings\">"
+        << HtmlEscape(GenomeSettingsLines(a.settings)) << "</pre>\n";
+  }
+  out << "<h4>Scores</h4><table><tr><th>phase</th><th>f_perf</th><th>f_gen</th>"
          "<th>perf mean ± std</th><th>gen mean ± std</th><th>seeds</th><th>status</th>"
          "<th>reason</th></tr>\n";
   ScoreRow(out, "meta-validation", a.validation);
@@ -105,7 +110,7 @@ void Card(std::ostringstream& out, const ReportData& data, size_t index, const G
     out << "</table></details>\n";
   }
   out << "<h4>Retrain it</h4><pre class=\"command\">"
-      << HtmlEscape(RetrainCommand(data, GraphFileName(a)))
+      << HtmlEscape(RetrainCommand(data, GraphFileName(a), a.settings))
       << "</pre>\n<p class=\"note\">The run's training settings on the seeds it trained "
          "(derived from the listed ones and the experiment seed, as in the per-seed table): "
          "it repeats the card's scores.</p>\n<h4>Download</h4><ul "
@@ -135,14 +140,16 @@ std::vector<Download> CardDownloads(const AlgorithmData& a) {
   return downloads;
 }
 
-std::string RetrainCommand(const ReportData& data, const std::string& graph_file) {
-  const CandidateOptions& options = data.config.training;
+std::string RetrainCommand(const ReportData& data, const std::string& graph_file,
+                           const GenomeValues& settings) {
+  const CandidateOptions options = WithGenomeValues(data.config, settings).training;
   const CandidateOptions preset = PresetOptions(data.config.preset, options.train.env);
   std::string out = "metapg train --graph " + ShellWord(graph_file) + " --env " +
                     ShellWord(options.train.env) + " --preset " + ShellWord(data.config.preset);
   // the seeds the evaluation trained, not the listed ones they are derived from
-  const CandidateOptions trained = PhaseOptions(
-      data.config, data.validated ? EvaluationPhase::kValidate : EvaluationPhase::kTrain);
+  const CandidateOptions trained =
+      PhaseOptions(WithGenomeValues(data.config, settings),
+                   data.validated ? EvaluationPhase::kValidate : EvaluationPhase::kTrain);
   out += " --seeds " + GetSetting(trained, "seeds");
   for (const SettingInfo& s : TrainingSettings()) {
     if (s.key == "seeds" || s.key == "threads") continue;

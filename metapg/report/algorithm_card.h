@@ -25,8 +25,9 @@ struct Download {
 std::vector<Download> CardDownloads(const AlgorithmData& algorithm);
 
 // The command line that retrains the algorithm as the run evaluated it (its graph file saved
-// from the card as `graph_file`).
-std::string RetrainCommand(const ReportData& data, const std::string& graph_file);
+// from the card as `graph_file`), with its [genome] training settings, if any.
+std::string RetrainCommand(const ReportData& data, const std::string& graph_file,
+                           const GenomeValues& settings = {});
 
 // The card of data.algorithms[index] as an HTML <article id="card-HASH" data-card="HASH">.
 std::string RenderAlgorithmCard(const ReportData& data, size_t index, const Graph& warm_start);

@@ -12,10 +12,12 @@
 #include "metapg/fitness/training_settings.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/report/algorithm_card.h"
+#include "metapg/report/html_text.h"
 #include "metapg/report/report_charts.h"
 #include "metapg/report/tiny_run_for_test.h"
 #include "metapg/search/comparison_table.h"
 #include "metapg/search/evaluate_job.h"
+#include "metapg/search/genome.h"
 
 namespace metapg {
 namespace {
@@ -268,6 +270,31 @@ TEST(HtmlReportTest, TheRetrainCommandRepeatsTheCardsScores) {
   const CandidateResult result = EvaluateCandidate(warm_start.graph, options);
   EXPECT_EQ(result.fitness.perf, warm_start.validation->perf);
   EXPECT_EQ(result.fitness.gen, warm_start.validation->gen);
+}
+
+TEST(HtmlReportTest, AGenomeRunsCardsShowTheSettingsAndTheirRetrainCommandRepeatsTheScores) {
+  TinyRunForTest run(TinyGenomeExperimentConfig());
+  const ReportData data = ReadReportData(run.store());
+  ASSERT_TRUE(data.validated);
+  const std::string html = RenderHtmlReport(data, BuildCharts(data), FakeAssets());
+  EXPECT_EQ(Count(html, "<h4>Training settings</h4>"), static_cast<int>(data.algorithms.size()));
+  int checked = 0;
+  for (const AlgorithmData& a : data.algorithms) {
+    ASSERT_EQ(a.settings.size(), 2u) << a.hash;
+    EXPECT_NE(html.find(HtmlEscape(GenomeSettingsLines(a.settings))), std::string::npos);
+    if (!a.validation || a.validation->status == EvaluationStatus::kFailed) continue;
+    const std::string file = (a.warm_start ? std::string("warm_start") : "algorithm") + "_" +
+                             a.hash.substr(0, 12) + ".json";
+    const std::string command = RetrainCommand(data, file, a.settings);
+    // the card's own command, with this algorithm's settings
+    EXPECT_NE(html.find(HtmlEscape(command)), std::string::npos) << command;
+    if (a.settings == InitialGenomeValues(data.config) && checked > 0) continue;
+    const CandidateResult result = EvaluateCandidate(a.graph, OptionsOfRetrainCommand(command));
+    EXPECT_EQ(result.fitness.perf, a.validation->perf) << command;
+    EXPECT_EQ(result.fitness.gen, a.validation->gen) << command;
+    ++checked;
+  }
+  EXPECT_GE(checked, 1);
 }
 
 TEST(HtmlReportTest, WritesTheFileWholeAndLeavesNoTemporary) {

@@ -157,6 +157,7 @@ AlgorithmData ReadAlgorithm(ExperimentStore& store, int64_t graph_id, const std:
   a.graph_id = graph_id;
   a.hash = hash;
   a.graph = LoadStoredGraph(store, graph_id);
+  a.settings = LoadStoredGenomeValues(store, graph_id);
   a.train = store.FindEvaluation(hash, EvaluationPhase::kTrain);
   a.validation = store.FindEvaluation(hash, EvaluationPhase::kValidate);
   const std::optional<EvaluationRecord>& detailed = a.validation ? a.validation : a.train;

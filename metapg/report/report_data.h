@@ -17,6 +17,7 @@
 #include "metapg/graph/graph.h"
 #include "metapg/moo/objectives.h"
 #include "metapg/search/evolution.h"
+#include "metapg/search/genome.h"
 #include "metapg/search/tune_output.h"
 #include "metapg/store/experiment_store.h"
 
@@ -65,6 +66,7 @@ struct AlgorithmData {
   std::string label;  // "warm start", "front 1", ...
   bool warm_start = false;
   Graph graph;
+  GenomeValues settings;  // its [genome] training settings (search/genome.h); empty without
   std::optional<EvaluationRecord> train, validation;
   std::string details_phase;  // the phase `details` come from: "validate" when validated
   ResultDetails details;

@@ -7,6 +7,7 @@
 #include "metapg/fitness/result_json.h"
 #include "metapg/graph/graph_file.h"
 #include "metapg/rl/trainer.h"
+#include "metapg/search/genome.h"
 #include "metapg/search/tune_trial.h"
 
 namespace metapg {
@@ -83,7 +84,10 @@ EvaluationRecord EvaluateStoredJob(ExperimentStore& store, const ExperimentConfi
   if (store.GetMeta(kExperimentKindKey) == std::optional<std::string>(kTuneKind)) {
     return EvaluateTrial(config, job, payload, threads, on_progress);
   }
-  return EvaluateJob(config, job, payload, threads, on_progress);
+  // an individual with [genome] settings trains with them (genome.h)
+  const StoredGenome genome = ParseGenomePayload(payload, "job " + std::to_string(job.id));
+  return EvaluateJob(WithGenomeValues(config, genome.values), job, genome.graph_json, threads,
+                     on_progress);
 }
 
 }  // namespace metapg

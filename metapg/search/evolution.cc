@@ -18,6 +18,7 @@
 #include "metapg/moo/tournament.h"
 #include "metapg/rl/task_inputs.h"
 #include "metapg/search/evaluation_cost.h"
+#include "metapg/search/genome_mutation.h"
 #include "metapg/search/mutation.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/store/damaged_store.h"
@@ -46,13 +47,14 @@ Evolution::Evolution(const ExperimentConfig& config, ExperimentStore& store, Job
   progress_.generations = config.evolution.generations;
 }
 
-Evolution::Individual Evolution::Register(const Graph& graph) {
+Evolution::Individual Evolution::Register(const Graph& graph, const GenomeValues& settings) {
   const FunctionalHash hash = ComputeFunctionalHash(graph);
   Individual individual;
   individual.graph = graph;
-  individual.hash = hash.valid ? hash.hex() : "";
-  individual.graph_id =
-      store_.PutGraph(GraphToJson(graph), individual.hash, hash.valid, hash.reason);
+  individual.settings = settings;
+  individual.hash = GenomeKey(hash.valid ? hash.hex() : "", settings);
+  individual.graph_id = store_.PutGraph(GenomePayload(GraphToJson(graph), settings),
+                                        individual.hash, hash.valid, hash.reason);
   return individual;
 }
 
@@ -60,6 +62,7 @@ Evolution::Individual Evolution::Load(int64_t graph_id) {
   Individual individual;
   individual.graph_id = graph_id;
   individual.graph = LoadStoredGraph(store_, graph_id);
+  individual.settings = LoadStoredGenomeValues(store_, graph_id);
   individual.hash = store_.GraphHash(graph_id);
   return individual;
 }
@@ -97,7 +100,9 @@ std::vector<Evolution::Individual> Evolution::Offspring(const std::vector<Indivi
   children.reserve(config_.evolution.offspring);
   for (int i = 0; i < config_.evolution.offspring; ++i) {
     const size_t parent = CrowdedTournament(ranked.rank, ranked.crowding, rng);
-    Individual child = Register(Mutate(parents[parent].graph, rng, mutation).child);
+    GenomeChild made = MutateGenome(parents[parent].graph, parents[parent].settings, rng, mutation,
+                                    config_.genome);
+    Individual child = Register(made.graph, made.values);
     ++progress_.children;
     if (child.hash.empty()) {
       ++progress_.invalid;
@@ -137,7 +142,8 @@ std::vector<Evolution::Individual> Evolution::RunRepeat(int repeat) {
     for (int i = 0; i < config_.evolution.population; ++i) {
       population.push_back(
           Register(WarmStart(config_.evolution.warm_start, config_.evolution.max_graph_size,
-                             StreamSeed(config_, repeat, i, "pad"))));
+                             StreamSeed(config_, repeat, i, "pad")),
+                   InitialGenomeValues(config_)));
       if (!population.back().hash.empty()) seen_.insert(population.back().hash);
     }
     Evaluate(population, EvaluationPhase::kTrain);
@@ -211,7 +217,8 @@ void Evolution::Run() {
   }
   // one graph per functional hash, the warm start first
   std::vector<Individual> distinct = {
-      Register(WarmStart(config_.evolution.warm_start, config_.evolution.max_graph_size, 0))};
+      Register(WarmStart(config_.evolution.warm_start, config_.evolution.max_graph_size, 0),
+               InitialGenomeValues(config_))};
   std::set<std::string> seen = {distinct[0].hash};
   for (const Individual& i : candidates) {
     if (!i.hash.empty() && seen.insert(i.hash).second) distinct.push_back(i);
@@ -238,6 +245,7 @@ std::vector<ParetoEntry> Evolution::Results() {
       throw DamagedStoreError(store_.path(), std::string("the validation set: ") + error.what());
     }
     e.warm_start = k == 0;
+    e.settings = LoadStoredGenomeValues(store_, e.graph_id);
     std::optional<EvaluationRecord> train =
         store_.FindEvaluation(e.functional_hash, EvaluationPhase::kTrain);
     std::optional<EvaluationRecord> valid =

@@ -11,6 +11,10 @@
 // Every random stream comes from (experiment seed, repeat, generation, purpose), and every
 // generation is saved once its children are evaluated, so a killed run resumes from the store
 // and ends with exactly the Pareto set an uninterrupted run produces.
+//
+// With a [genome] table an individual is a graph and its training settings (genome.h): the
+// cache key is the hash and the settings together, and a child mutates one or the other
+// (genome_mutation.h).
 
 #include <functional>
 #include <set>
@@ -21,6 +25,7 @@
 #include "metapg/graph/graph.h"
 #include "metapg/moo/objectives.h"
 #include "metapg/search/evolution_eta.h"
+#include "metapg/search/genome.h"
 #include "metapg/search/job_runner.h"
 #include "metapg/store/experiment_store.h"
 
@@ -59,6 +64,7 @@ struct ParetoEntry {
   std::string functional_hash;
   bool warm_start = false;
   bool on_front = false;  // Pareto-optimal on meta-validation fitness
+  GenomeValues settings;  // its [genome] training settings; empty without the table
   EvaluationRecord train;
   EvaluationRecord validation;
 };
@@ -85,7 +91,8 @@ class Evolution {
   struct Individual {
     int64_t graph_id = 0;
     Graph graph;
-    std::string hash;  // empty when invalid
+    std::string hash;       // the cache key (genome.h: the functional hash without [genome])
+    GenomeValues settings;  // its [genome] settings; empty without the table
   };
 
   // Summarize, also giving every functional hash in the saved generations.
@@ -94,7 +101,7 @@ class Evolution {
   double EstimateSecondsLeft() const;
   // Takes in the evaluations finished since the last look: the measured cost of a job.
   void ReadNewEvaluations();
-  Individual Register(const Graph& graph);
+  Individual Register(const Graph& graph, const GenomeValues& settings);
   Individual Load(int64_t graph_id);
   Objectives FitnessOf(const Individual& individual);
   std::vector<Objectives> FitnessOf(const std::vector<Individual>& individuals);

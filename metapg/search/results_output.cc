@@ -60,6 +60,14 @@ std::string Cell(const EvaluationRecord& r, bool gen) {
   return c;
 }
 
+// The equations, then the [genome] settings the algorithm trains with, if any.
+std::string EquationsWithSettings(const Graph& graph, const GenomeValues& settings) {
+  std::string out = PrintEquations(graph);
+  if (!settings.empty())
+    out += "\ntraining settings (evolved with the graph):\n" + GenomeSettingsLines(settings);
+  return out;
+}
+
 std::string RowLabel(const ParetoEntry& e, int rank) {
   return "rank " + std::to_string(rank) + " (" + e.functional_hash + ")";
 }
@@ -89,7 +97,7 @@ void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entrie
     if (e.on_front || e.warm_start) {
       const std::string name = Name(e, rank);
       WriteFile(root / "graphs" / (name + ".json"), GraphToJson(graph));
-      WriteFile(root / "graphs" / (name + ".txt"), PrintEquations(graph));
+      WriteFile(root / "graphs" / (name + ".txt"), EquationsWithSettings(graph, e.settings));
       WriteFile(root / "graphs" / (name + ".dot"), PrintDot(graph));
       file = "graphs/" + name + ".json";
     }
@@ -101,6 +109,11 @@ void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entrie
                     {"equations", PrintEquations(graph)},
                     {"validation", Scores(e.validation)},
                     {"training", Scores(e.train)}});
+    if (!e.settings.empty()) {  // [genome]: the training settings are part of the algorithm
+      json settings = json::object();
+      for (const auto& [key, value] : e.settings) settings[key] = value;
+      list.back()["settings"] = settings;
+    }
     // valid_status last: the columns before it are where earlier readers expect them
     csv << rank << "," << e.functional_hash << "," << e.warm_start << "," << e.on_front << ","
         << CsvScores(e.validation) << "," << CsvScores(e.train) << "," << StatusName(e.train.status)
@@ -130,6 +143,7 @@ std::string FormatParetoTable(const std::vector<ParetoEntry>& entries,
                   Cell(e.train, false).c_str(), Cell(e.train, true).c_str(),
                   e.warm_start ? "  <- warm start" : "");
     out << line;
+    if (!e.settings.empty()) out << "     settings: " << GenomeValuesText(e.settings) << "\n";
   }
   if (hidden > 0) {
     const std::string dir = options.dir.empty() ? "DIR" : options.dir;

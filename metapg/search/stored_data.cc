@@ -19,13 +19,29 @@ ExperimentConfig LoadStoredConfig(ExperimentStore& store) {
   }
 }
 
+namespace {
+
+StoredGenome ReadRow(ExperimentStore& store, int64_t graph_id) {
+  try {
+    return ParseGenomePayload(store.GraphJson(graph_id), "graph " + std::to_string(graph_id));
+  } catch (const InputError& e) {
+    throw DamagedStoreError(store.path(), std::string("a stored graph does not load: ") + e.what());
+  }
+}
+
+}  // namespace
+
 Graph LoadStoredGraph(ExperimentStore& store, int64_t graph_id) {
-  const std::string text = store.GraphJson(graph_id);
+  const std::string text = ReadRow(store, graph_id).graph_json;
   try {
     return GraphFromJson(text, "graph " + std::to_string(graph_id));
   } catch (const InputError& e) {
     throw DamagedStoreError(store.path(), std::string("a stored graph does not load: ") + e.what());
   }
+}
+
+GenomeValues LoadStoredGenomeValues(ExperimentStore& store, int64_t graph_id) {
+  return ReadRow(store, graph_id).values;
 }
 
 nlohmann::json ParseStoredJson(ExperimentStore& store, const std::string& text,

@@ -12,6 +12,7 @@
 
 #include "metapg/config/experiment_config.h"
 #include "metapg/graph/graph.h"
+#include "metapg/search/genome.h"
 #include "metapg/store/experiment_store.h"
 
 namespace metapg {
@@ -20,7 +21,10 @@ namespace metapg {
 // experiment starts; read by resume, show and every worker).
 ExperimentConfig LoadStoredConfig(ExperimentStore& store);
 
+// The graph of a row, a plain graph or an individual with [genome] settings (genome.h).
 Graph LoadStoredGraph(ExperimentStore& store, int64_t graph_id);
+// That row's [genome] settings; empty for a plain graph.
+GenomeValues LoadStoredGenomeValues(ExperimentStore& store, int64_t graph_id);
 
 // `what` names the blob in the message ("the validation set").
 nlohmann::json ParseStoredJson(ExperimentStore& store, const std::string& text,

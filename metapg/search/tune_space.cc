@@ -11,101 +11,13 @@
 #include <set>
 #include <sstream>
 
+#include "metapg/config/setting_axis.h"
 #include "metapg/config/toml_location.h"
 #include "metapg/core/error.h"
 #include "metapg/fitness/training_settings.h"
 
 namespace metapg {
 namespace {
-
-std::string Shortest(double value) {
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, end);
-}
-
-// A grid value as the text ApplySetting reads: 64, 0.99, true, "f32", [64, 64] -> "64,64".
-std::optional<std::string> ValueText(const toml::node& node) {
-  if (const auto* i = node.as_integer()) return std::to_string(i->get());
-  if (const auto* f = node.as_floating_point()) return Shortest(f->get());
-  if (const auto* b = node.as_boolean()) return b->get() ? "true" : "false";
-  if (const auto* s = node.as_string()) return s->get();
-  if (const auto* a = node.as_array()) {
-    std::string out;
-    for (const toml::node& item : *a) {
-      const auto* i = item.as_integer();
-      if (!i) return std::nullopt;
-      if (!out.empty()) out += ",";
-      out += std::to_string(i->get());
-    }
-    return out;
-  }
-  return std::nullopt;
-}
-
-bool KnownKey(std::string_view key) {
-  for (const SettingInfo& s : TrainingSettings()) {
-    if (s.key == key) return true;
-  }
-  return false;
-}
-
-std::string KnownKeys() {
-  std::string out;
-  for (const SettingInfo& s : TrainingSettings()) {
-    if (s.key == "seeds" || s.key == "threads") continue;
-    if (!out.empty()) out += ", ";
-    out += s.key;
-  }
-  return out;
-}
-
-// Flattens [grid] written with quoted dotted keys, bare dotted keys or nested tables.
-void CollectGrid(const toml::table& table, const std::string& prefix,
-                 std::vector<std::tuple<std::string, const toml::key*, const toml::node*>>& out) {
-  for (const auto& [key, node] : table) {
-    const std::string full =
-        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
-    if (const toml::table* sub = node.as_table()) {
-      CollectGrid(*sub, full, out);
-    } else {
-      out.emplace_back(full, &key, &node);
-    }
-  }
-}
-
-TuneAxis ParseAxis(std::string_view source, const std::string& key, const toml::key& key_node,
-                   const toml::node& node, const CandidateOptions& base) {
-  const std::string field = "grid." + key;
-  if (!KnownKey(key) || key == "seeds" || key == "threads") {
-    FailAtToml(source, key_node.source(), field,
-               "not a training setting that can be tuned; known: " + KnownKeys());
-  }
-  const toml::array* values = node.as_array();
-  if (!values || values->empty()) {
-    FailAtToml(source, node.source(), field,
-               "expected a non-empty array of values, e.g. [0.9, 0.99]");
-  }
-  TuneAxis axis{key, {}};
-  std::set<std::string> seen;
-  for (const toml::node& item : *values) {
-    const std::optional<std::string> text = ValueText(item);
-    if (!text)
-      FailAtToml(source, item.source(), field, "expected a number, boolean or string value");
-    CandidateOptions probe = base;
-    try {
-      ApplySetting(probe, key, *text);
-    } catch (const InputError& e) {
-      FailAtToml(source, item.source(), field, e.what());
-    }
-    std::string canonical = GetSetting(probe, key);
-    if (!seen.insert(canonical).second) {
-      FailAtToml(source, item.source(), field, "value " + *text + " is listed twice");
-    }
-    axis.values.push_back(std::move(canonical));
-  }
-  return axis;
-}
 
 std::vector<int64_t> IntegerList(std::string_view source, const toml::table& table,
                                  std::string_view key, int64_t min, int64_t max) {
@@ -214,17 +126,7 @@ TuneSpace ParseTuneSpace(std::string_view toml_text, std::string_view source,
     const toml::table* table = node.as_table();
     if (key == "grid" && table) {
       has_grid = true;
-      std::vector<std::tuple<std::string, const toml::key*, const toml::node*>> entries;
-      CollectGrid(*table, "", entries);
-      // toml++ keeps a table's keys sorted; the axes follow the file
-      std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
-        const toml::source_position pa = std::get<1>(a)->source().begin;
-        const toml::source_position pb = std::get<1>(b)->source().begin;
-        return pa.line != pb.line ? pa.line < pb.line : pa.column < pb.column;
-      });
-      for (const auto& [name, key_node, value] : entries) {
-        space.axes.push_back(ParseAxis(source, name, *key_node, *value, base));
-      }
+      space.axes = ParseSettingAxes(source, "grid", *table, base);
     } else if (key == "halving" && table) {
       space.halving = ParseHalving(source, *table, base);
     } else {

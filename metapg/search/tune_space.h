@@ -22,16 +22,14 @@
 #include <utility>
 #include <vector>
 
+#include "metapg/config/setting_axis.h"
 #include "metapg/core/trainer_family.h"
 #include "metapg/fitness/candidate.h"
 
 namespace metapg {
 
-struct TuneAxis {
-  std::string key;
-  std::vector<std::string> values;  // GetSetting text, distinct
-  bool operator==(const TuneAxis&) const = default;
-};
+// An axis of the grid: a setting and its values, as [genome] writes them too (setting_axis.h).
+using TuneAxis = SettingAxis;
 
 // A budget of training: episodes per seed and how many of S_train (the first ones).
 struct TrialBudget {
