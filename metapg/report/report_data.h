@@ -18,6 +18,7 @@
 #include "metapg/moo/objectives.h"
 #include "metapg/report/blend_curve.h"
 #include "metapg/search/evolution.h"
+#include "metapg/search/genome.h"
 #include "metapg/search/tune_output.h"
 #include "metapg/store/experiment_store.h"
 
@@ -66,6 +67,7 @@ struct AlgorithmData {
   std::string label;  // "warm start", "front 1", ...
   bool warm_start = false;
   Graph graph;
+  GenomeValues settings;  // its [genome] training settings (search/genome.h); empty without
   std::optional<EvaluationRecord> train, validation;
   std::string details_phase;  // the phase `details` come from: "validate" when validated
   ResultDetails details;
