@@ -12,6 +12,7 @@
 #include "metapg/search/evaluate_job.h"
 #include "metapg/search/evolution.h"
 #include "metapg/search/genome.h"
+#include "metapg/search/run_tables.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/search/tiny_experiment_for_test.h"
 #include "metapg/store/temp_dir_for_test.h"
@@ -127,6 +128,12 @@ TEST_F(GenomeEvolutionTest, ResultsCarryTheSettingsAndARunRepeatsExactly) {
     EXPECT_EQ(e.settings.size(), 2u);
     if (e.warm_start) {
       EXPECT_EQ(e.settings, InitialGenomeValues(config_));
+    }
+  }
+  // the comparison table names each Pareto algorithm's settings beside its hash
+  for (const ScoreRow& row : RunComparisonRows(results_, std::nullopt, "sac")) {
+    if (row.label.rfind("Pareto ", 0) == 0) {
+      EXPECT_NE(row.label.find("; agent.learning_rate="), std::string::npos) << row.label;
     }
   }
   TempDirForTest other;

@@ -2,6 +2,7 @@
 
 #include "metapg/graph/warm_start.h"
 #include "metapg/search/algorithm_source.h"
+#include "metapg/search/genome.h"
 
 namespace metapg {
 
@@ -36,7 +37,9 @@ std::vector<ScoreRow> RunComparisonRows(const std::vector<ParetoEntry>& entries,
     if (e.functional_hash == best_gen) {
       label += e.functional_hash == best_perf ? " and best generalizer" : ": Best generalizer";
     }
-    rows.push_back({label + " (" + e.functional_hash.substr(0, 8) + ")", e.validation});
+    // a [genome] run's settings are part of the algorithm: the same graph may be there twice
+    const std::string settings = e.settings.empty() ? "" : "; " + GenomeValuesText(e.settings);
+    rows.push_back({label + " (" + e.functional_hash.substr(0, 8) + settings + ")", e.validation});
   }
   for (const ParetoEntry& e : entries) {
     if (!e.warm_start) continue;
