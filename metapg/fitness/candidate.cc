@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "metapg/core/cores.h"
+#include "metapg/fitness/sample_efficiency.h"
 
 namespace metapg {
 
@@ -28,9 +29,12 @@ void RunSeeds(const Graph& graph, const CandidateOptions& options, size_t begin,
       for (size_t i = next++; i < end; i = next++) {
         SeedOutcome& outcome = out[i];
         outcome.run = TrainSeed(graph, options.train, options.seeds[i], on_episode);
-        outcome.score = outcome.run.status == SeedStatus::kOk
-                            ? ScoreSeed(outcome.run.evaluation, bounds)
-                            : SeedScore{0.0, 0.0};
+        outcome.score = SeedScore{};  // 0 on every objective when diverged
+        if (outcome.run.status == SeedStatus::kOk) {
+          outcome.score = ScoreSeed(outcome.run.evaluation, bounds);
+          outcome.score.sample =
+              SampleEfficiency(outcome.run.episodes, RecordsPerSeed(options.train), bounds);
+        }
       }
     } catch (...) {
       errors[worker] = std::current_exception();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "metapg/env/registry.h"
+#include "metapg/fitness/sample_efficiency.h"
 #include "metapg/graph/warm_start.h"
 
 namespace metapg {
@@ -41,6 +43,22 @@ TEST(CandidateTest, ResultDoesNotDependOnTheThreadCount) {
   EXPECT_EQ(a.fitness.gen, b.fitness.gen);
   EXPECT_GT(a.fitness.perf_mean, 0.0);
   EXPECT_LE(a.fitness.perf_mean, 1.0);
+}
+
+TEST(CandidateTest, EachSeedScoresTheAreaUnderItsTrainingCurve) {
+  CandidateOptions o = Tiny();
+  o.seeds = {0, 1};
+  const CandidateResult r = EvaluateCandidate(SacGraph(), o);
+  const ReturnBounds bounds = FindEnv(o.train.env).spec.return_bounds;
+  std::vector<SeedScore> scores;
+  for (const SeedOutcome& s : r.seeds) {
+    ASSERT_EQ(s.run.episodes.size(), 8u);
+    EXPECT_DOUBLE_EQ(s.score.sample, SampleEfficiency(s.run.episodes, 8, bounds));
+    EXPECT_GT(s.score.sample, 0.0);
+    EXPECT_LT(s.score.sample, 1.0);
+    scores.push_back(s.score);
+  }
+  EXPECT_DOUBLE_EQ(r.fitness.sample, AdjustForStability(scores, o.kappa).sample);
 }
 
 TEST(CandidateTest, EarlyStopScoresFromTheFirstChunk) {

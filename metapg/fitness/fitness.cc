@@ -51,15 +51,18 @@ SeedScore ScoreSeed(const EvaluationReturns& returns, const ReturnBounds& bounds
 StabilityAdjusted AdjustForStability(const std::vector<SeedScore>& scores, double kappa) {
   StabilityAdjusted result;
   result.seeds = static_cast<int>(scores.size());
-  std::vector<double> perf, gen;
+  std::vector<double> perf, gen, sample;
   for (const SeedScore& s : scores) {
     perf.push_back(s.perf);
     gen.push_back(s.gen);
+    sample.push_back(s.sample);
   }
   MeanAndStd(perf, result.perf_mean, result.perf_std);
   MeanAndStd(gen, result.gen_mean, result.gen_std);
+  MeanAndStd(sample, result.sample_mean, result.sample_std);
   result.perf = result.perf_mean - kappa * result.perf_std;
   result.gen = result.gen_mean - kappa * result.gen_std;
+  result.sample = result.sample_mean - kappa * result.sample_std;
   return result;
 }
 

@@ -6,7 +6,8 @@
 //   f_gen   (Eq. 2) = mean over a sweep's configurations of their mean normalized return,
 //                     averaged over the sweeps (Pendulum has two, mass and length: App. C),
 // and each is stability-adjusted over seeds (Eq. 3): mean − κ·std (population std). A
-// diverged seed scores 0 on both.
+// diverged seed scores 0 on both. f_sample, the optional third objective (sample_efficiency.h),
+// is adjusted the same way.
 
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@ double NormalizeReturn(double episode_return, const ReturnBounds& bounds);
 struct SeedScore {
   double perf = 0.0;
   double gen = 0.0;
+  double sample = 0.0;  // f_sample (sample_efficiency.h); 0 when diverged
 };
 
 // Eq. 1 and Eq. 2 for one seed.
@@ -32,6 +34,7 @@ struct StabilityAdjusted {
   double gen = 0.0;
   double perf_mean = 0.0, perf_std = 0.0;
   double gen_mean = 0.0, gen_std = 0.0;
+  double sample = 0.0, sample_mean = 0.0, sample_std = 0.0;
   int seeds = 0;
 };
 

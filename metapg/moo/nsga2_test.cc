@@ -4,6 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/nsga2.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+#include <pagmo/problems/dtlz.hpp>
+#include <pagmo/utils/hypervolume.hpp>
 
 #include "metapg/moo/hypervolume.h"
 #include "metapg/moo/non_dominated_sort.h"
@@ -132,6 +139,63 @@ TEST(Nsga2Test, IdenticalStartKeepsPopulationSizeAndSpreads) {
   ASSERT_EQ(final_population.size(), 40u);
   const NonDominatedSorting sorting = NonDominatedSort(ObjectivesOf(final_population));
   EXPECT_GT(sorting.fronts[0].size(), 1u);
+}
+
+// Three objectives: DTLZ2 (Deb et al. 2002) with pagmo2 as the oracle twice over: its dtlz
+// problem gives the objectives (minimized, negated here) and its own NSGA-II, run on the same
+// budget, the hypervolume a sound implementation reaches. The true front is the positive
+// octant of the unit sphere: with reference (1.1, 1.1, 1.1) its hypervolume is 1.1³ − π/6,
+// the bound no finite set reaches.
+TEST(Nsga2Test, ApproachesTheDtlz2FrontInThreeObjectivesLikePagmo) {
+  const size_t variables = 12, population = 60, generations = 300;
+  const pagmo::problem dtlz2{pagmo::dtlz(/*prob_id=*/2, variables, /*fdim=*/3)};
+  const auto evaluate = [&](const std::vector<double>& x) {
+    Objectives f = dtlz2.fitness(x);
+    for (double& v : f) v = -v;
+    return f;
+  };
+  const Objectives reference = {-1.1, -1.1, -1.1};
+  const double true_hv = 1.1 * 1.1 * 1.1 - std::numbers::pi / 6.0;
+
+  Rng rng(65);
+  const std::vector<Nsga2Individual> ours = RunNsga2(
+      RandomGenomes(population, variables, rng), GaussianMutation(/*sigma=*/0.1), evaluate,
+      [&] {
+        Nsga2Options o;
+        o.generations = generations;
+        return o;
+      }(),
+      rng);
+  ASSERT_EQ(ours.size(), population);
+  for (const Nsga2Individual& i : ours) ASSERT_EQ(i.objectives.size(), 3u);
+  const double our_hv = Hypervolume(ObjectivesOf(ours), reference);
+
+  pagmo::population theirs(dtlz2, population, /*seed=*/65);
+  theirs = pagmo::algorithm(pagmo::nsga2(generations, 0.95, 10., 1.0 / variables, 20., 65))
+               .evolve(theirs);
+  // pagmo's hypervolume of its own minimized points, only those inside the reference box
+  std::vector<std::vector<double>> inside;
+  for (const std::vector<double>& f : theirs.get_f()) {
+    if (std::all_of(f.begin(), f.end(), [](double v) { return v < 1.1; })) inside.push_back(f);
+  }
+  const double pagmo_hv = pagmo::hypervolume(inside).compute({1.1, 1.1, 1.1});
+  std::printf("DTLZ2, 3 objectives: ours %.4f, pagmo's NSGA-II %.4f, true front %.4f\n", our_hv,
+              pagmo_hv, true_hv);
+  EXPECT_LE(our_hv, true_hv + 1e-9);
+  // 60 points cannot cover the sphere: both reach about 84% of the continuous front's volume
+  EXPECT_GE(our_hv, 0.8 * true_hv);
+  EXPECT_GE(our_hv, 0.95 * pagmo_hv);
+  // converged: the points lie on the unit sphere (the front) on average, none far behind it
+  double mean_norm = 0.0, max_norm = 0.0;
+  for (const Nsga2Individual& i : ours) {
+    double norm = 0.0;
+    for (double v : i.objectives) norm += v * v;
+    mean_norm += std::sqrt(norm) / static_cast<double>(ours.size());
+    max_norm = std::max(max_norm, std::sqrt(norm));
+  }
+  std::printf("distance from the origin: mean %.4f, largest %.4f\n", mean_norm, max_norm);
+  EXPECT_LT(mean_norm, 1.02);
+  EXPECT_LT(max_norm, 1.15);
 }
 
 }  // namespace
