@@ -45,6 +45,9 @@ if(METAPG_BUILD_TESTS)
   add_test(NAME metapg_evolve_on_policy_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/evolve_on_policy_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_evolve_on_policy_test PROPERTIES TIMEOUT 120)
+  add_test(NAME metapg_evolve_sample_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/evolve_sample_test.sh $<TARGET_FILE:metapg>)
+  set_tests_properties(metapg_evolve_sample_test PROPERTIES TIMEOUT 180)
   add_test(NAME metapg_tune_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:metapg>)
   set_tests_properties(metapg_tune_test PROPERTIES TIMEOUT 900)

@@ -26,6 +26,7 @@
 #include "metapg/search/evolution_eta.h"
 #include "metapg/search/failed_evaluations.h"
 #include "metapg/search/interrupt.h"
+#include "metapg/search/objective_set.h"
 #include "metapg/search/results_output.h"
 #include "metapg/search/run_tables.h"
 #include "metapg/search/stored_data.h"
@@ -225,6 +226,10 @@ void Evolve(const EvolveArgs& args) {
         // fields before any difference can be listed
         throw InputError("refusing to resume " + out + ": " + e.what());
       }
+      // other objectives would rank the stored generations by another fitness: one line
+      if (const std::string reason = ObjectivesChangeReason(config, given); !reason.empty()) {
+        throw InputError("refusing to resume " + out + ": " + reason);
+      }
       std::vector<std::string> differences;
       for (const std::string& d : ConfigDifferences(config, given)) {
         if (d.rfind("workers.", 0) != 0) differences.push_back(d);  // workers do not change results
@@ -290,8 +295,10 @@ void Evolve(const EvolveArgs& args) {
   }
   store->SetMeta("state", "finished");  // workers of their own exit
   const std::vector<ParetoEntry> results = evolution.Results();
-  WriteResults(out, results, *store);
-  std::printf("\n%s", FormatParetoTable(results, {.all = false, .dir = out}).c_str());
+  WriteResults(out, results, *store, HasSampleObjective(config));
+  std::printf("\n%s", FormatParetoTable(
+                          results, {.all = false, .dir = out, .sample = HasSampleObjective(config)})
+                          .c_str());
   std::printf("%s", FormatRunSummary(evolution.Summarize()).c_str());
   std::printf("\nwrote %s/pareto.json, %s/pareto.csv and %s/graphs/\n", out.c_str(), out.c_str(),
               out.c_str());
@@ -338,7 +345,7 @@ void Show(const ShowArgs& args) {
     std::printf("%s", RunComparisonMarkdown(config, results, sac).c_str());
     if (!args.csv.empty()) {
       std::ofstream(args.csv) << ScoreTableCsv(
-          RunComparisonRows(results, sac, config.evolution.warm_start));
+          RunComparisonRows(results, sac, config.evolution.warm_start), HasSampleObjective(config));
       std::printf("\nwrote %s\n", args.csv.c_str());
     }
     ThrowIfFailed(ScoreTableFailures(RunComparisonRows(results, sac, config.evolution.warm_start)),
@@ -355,7 +362,9 @@ void Show(const ShowArgs& args) {
   if (results.empty()) {
     std::printf("meta-validation has not run yet.\n%s", FormatTrainingFront(*store).c_str());
   } else {
-    std::printf("%s", FormatParetoTable(results, {.all = all, .dir = dir}).c_str());
+    std::printf("%s", FormatParetoTable(
+                          results, {.all = all, .dir = dir, .sample = HasSampleObjective(config)})
+                          .c_str());
   }
   std::printf("%s", FormatRunSummary(evolution.Summarize()).c_str());
   ThrowIfFailed(ParetoTableFailures(results), dir);  // after the table: exit 4, one line

@@ -77,6 +77,20 @@ Check Known(void (*probe)(const std::string&)) {
   };
 }
 
+// The fitness objectives NSGA-II maximizes: perf and gen, then optionally sample.
+Check ObjectiveList() {
+  return [](const FieldValue& v) -> std::string {
+    const auto& list = std::get<std::vector<std::string>>(v);
+    if (list == std::vector<std::string>{"perf", "gen"} ||
+        list == std::vector<std::string>{"perf", "gen", "sample"}) {
+      return "";
+    }
+    std::string got;
+    for (const std::string& s : list) got += (got.empty() ? "" : ", ") + ("\"" + s + "\"");
+    return "expected [\"perf\", \"gen\"] or [\"perf\", \"gen\", \"sample\"], got [" + got + "]";
+  };
+}
+
 Check OneOf(std::vector<std::string> choices) {
   return [choices](const FieldValue& v) -> std::string {
     const std::string& s = std::get<std::string>(v);
@@ -92,6 +106,7 @@ Check OneOf(std::vector<std::string> choices) {
 template <typename T>
 constexpr FieldType TypeOf() {
   if constexpr (std::is_same_v<T, std::string>) return FieldType::kString;
+  if constexpr (std::is_same_v<T, std::vector<std::string>>) return FieldType::kStringList;
   if constexpr (std::is_same_v<T, bool>) return FieldType::kBoolean;
   if constexpr (std::is_floating_point_v<T>) return FieldType::kFloat;
   if constexpr (std::is_integral_v<T>) return FieldType::kInteger;
@@ -100,7 +115,10 @@ constexpr FieldType TypeOf() {
 
 template <typename T>
 FieldValue ToValue(const T& x) {
-  if constexpr (std::is_same_v<T, std::string> || std::is_same_v<T, bool>) return x;
+  if constexpr (std::is_same_v<T, std::string> || std::is_same_v<T, bool> ||
+                std::is_same_v<T, std::vector<std::string>>) {
+    return x;
+  }
   if constexpr (std::is_floating_point_v<T>) return static_cast<double>(x);
   if constexpr (std::is_integral_v<T>) return static_cast<int64_t>(x);
   if constexpr (std::is_same_v<T, std::vector<uint64_t>>) {
@@ -110,7 +128,10 @@ FieldValue ToValue(const T& x) {
 
 template <typename T>
 void FromValue(const FieldValue& v, T& x) {
-  if constexpr (std::is_same_v<T, std::string> || std::is_same_v<T, bool>) x = std::get<T>(v);
+  if constexpr (std::is_same_v<T, std::string> || std::is_same_v<T, bool> ||
+                std::is_same_v<T, std::vector<std::string>>) {
+    x = std::get<T>(v);
+  }
   if constexpr (std::is_floating_point_v<T>) x = static_cast<T>(std::get<double>(v));
   if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
     x = static_cast<T>(std::get<int64_t>(v));
@@ -173,6 +194,10 @@ std::vector<ConfigField> BuildFields() {
       Field(kExp, "validate",
             "what meta-validation re-evaluates: \"final\" population or \"all\" distinct graphs",
             METAPG_FIELD(evolution.validate), OneOf({"final", "all"})),
+      Field(kExp, "objectives",
+            "fitness objectives NSGA-II maximizes: [\"perf\", \"gen\"] (the paper's) or "
+            "[\"perf\", \"gen\", \"sample\"] (f_sample: the area under the training return curve)",
+            METAPG_FIELD(evolution.objectives), ObjectiveList()),
       Field(kWork, "count", "worker processes; 0 is one per core", METAPG_FIELD(workers.count),
             AtLeast(0)),
       Field(kWork, "evaluation_timeout_seconds", "a candidate running longer fails its attempt",
@@ -241,6 +266,8 @@ std::string_view ExpectedText(FieldType type) {
       return "a string";
     case FieldType::kIntegerList:
       return "an array of integers";
+    case FieldType::kStringList:
+      return "an array of strings";
   }
   return "";
 }
@@ -257,6 +284,8 @@ std::string_view TypeName(FieldType type) {
       return "string";
     case FieldType::kIntegerList:
       return "integer array";
+    case FieldType::kStringList:
+      return "string array";
   }
   return "";
 }
@@ -283,6 +312,11 @@ std::string TomlLiteral(const FieldValue& value) {
       return s;
     }
     std::string operator()(bool x) const { return x ? "true" : "false"; }
+    std::string operator()(const std::vector<std::string>& x) const {
+      std::string out = "[";
+      for (size_t i = 0; i < x.size(); ++i) out += (i > 0 ? ", " : "") + (*this)(x[i]);
+      return out + "]";
+    }
     std::string operator()(const std::string& x) const {
       std::string out = "\"";
       for (unsigned char c : x) {

@@ -17,13 +17,14 @@ namespace metapg {
 
 struct ExperimentConfig;
 
-enum class FieldType { kInteger, kFloat, kBoolean, kString, kIntegerList };
+enum class FieldType { kInteger, kFloat, kBoolean, kString, kIntegerList, kStringList };
 
 // "an integer", "a number", ... for messages.
 std::string_view ExpectedText(FieldType type);
 std::string_view TypeName(FieldType type);  // "integer", "float", ... for the docs
 
-using FieldValue = std::variant<int64_t, double, bool, std::string, std::vector<int64_t>>;
+using FieldValue = std::variant<int64_t, double, bool, std::string, std::vector<int64_t>,
+                                std::vector<std::string>>;
 
 struct ConfigField {
   std::string_view section;  // "experiment" or "workers"
@@ -43,7 +44,7 @@ const std::vector<ConfigField>& ConfigFields();
 // The type of a TrainingSettings() key; InternalError for unknown keys.
 FieldType TrainingSettingType(std::string_view key);
 
-// A value as a TOML literal: 64, 0.5, 3600.0, true, "sac", [1000, 1001].
+// A value as a TOML literal: 64, 0.5, 3600.0, true, "sac", [1000, 1001], ["perf", "gen"].
 std::string TomlLiteral(const FieldValue& value);
 
 // A training setting's text (GetSetting's "64,64") as a TOML literal of the key's type.

@@ -74,6 +74,17 @@ std::optional<FieldValue> ValueOf(const toml::node& node, FieldType type) {
         return FieldValue(std::move(list));
       }
       break;
+    case FieldType::kStringList:
+      if (const auto* a = node.as_array()) {
+        std::vector<std::string> list;
+        for (const toml::node& item : *a) {
+          const auto* text = item.as_string();
+          if (text == nullptr) return std::nullopt;
+          list.push_back(text->get());
+        }
+        return FieldValue(std::move(list));
+      }
+      break;
   }
   return std::nullopt;
 }
@@ -89,6 +100,11 @@ std::string SettingText(const FieldValue& value) {
     }
     std::string operator()(bool x) const { return x ? "true" : "false"; }
     std::string operator()(const std::string& x) const { return x; }
+    std::string operator()(const std::vector<std::string>& x) const {
+      std::string s;
+      for (size_t i = 0; i < x.size(); ++i) s += (i > 0 ? "," : "") + x[i];
+      return s;
+    }
     std::string operator()(const std::vector<int64_t>& x) const {
       std::string s;
       for (size_t i = 0; i < x.size(); ++i) {

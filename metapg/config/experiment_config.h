@@ -38,6 +38,9 @@ struct EvolutionSettings {
                                             1005, 1006, 1007, 1008, 1009};
   std::string validate = "final";  // "final" or "all"
   double node_mutation_probability = 0.5;
+  // what NSGA-II maximizes: {"perf", "gen"} (Eq. 1-3) or {"perf", "gen", "sample"}
+  // (fitness/sample_efficiency.h)
+  std::vector<std::string> objectives = {"perf", "gen"};
 };
 
 struct WorkerSettings {

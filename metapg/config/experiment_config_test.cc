@@ -467,3 +467,48 @@ TEST(ExperimentConfigTest, TrainingOverridesApplyAreRecordedAndCheckedAcrossFiel
 
 }  // namespace
 }  // namespace metapg
+
+namespace metapg {
+namespace {
+
+// [experiment] objectives: the paper's two by default, or f_sample as a third; the resolved
+// config writes the list back, and a resume compares it like any other key.
+TEST(ExperimentConfigTest, ObjectivesAreTwoByDefaultOrThreeWithSample) {
+  const ExperimentConfig two =
+      ParseExperimentConfig("[experiment]\npreset = \"quick\"\n", "a.toml");
+  EXPECT_EQ(two.evolution.objectives, (std::vector<std::string>{"perf", "gen"}));
+  const ExperimentConfig three = ParseExperimentConfig(
+      "[experiment]\npreset = \"quick\"\nobjectives = [\"perf\", \"gen\", \"sample\"]\n", "b.toml");
+  EXPECT_EQ(three.evolution.objectives, (std::vector<std::string>{"perf", "gen", "sample"}));
+  const std::string resolved = ResolvedConfigToml(three);
+  EXPECT_NE(resolved.find("objectives = [\"perf\", \"gen\", \"sample\"]\n"), std::string::npos)
+      << resolved;
+  EXPECT_EQ(ParseExperimentConfig(resolved, "resolved.toml").evolution.objectives,
+            three.evolution.objectives);
+  EXPECT_EQ(ConfigHash(ParseExperimentConfig(resolved, "resolved.toml")), ConfigHash(three));
+  EXPECT_NE(ConfigHash(two), ConfigHash(three));
+  EXPECT_EQ(ConfigDifferences(two, three),
+            (std::vector<std::string>{
+                "experiment.objectives: [\"perf\", \"gen\"] -> [\"perf\", \"gen\", \"sample\"]"}));
+  // a config that names the default is the default
+  EXPECT_TRUE(ConfigDifferences(two, ParseExperimentConfig("[experiment]\npreset = \"quick\"\n"
+                                                           "objectives = [\"perf\", \"gen\"]\n",
+                                                           "c.toml"))
+                  .empty());
+}
+
+TEST(ExperimentConfigTest, BadObjectivesAreOneLineNamingTheField) {
+  ExpectError("[experiment]\nobjectives = [\"perf\", \"speed\"]\n", 2, "experiment.objectives",
+              "expected [\"perf\", \"gen\"] or [\"perf\", \"gen\", \"sample\"], got [\"perf\", "
+              "\"speed\"]");
+  ExpectError("[experiment]\nobjectives = [\"gen\", \"perf\", \"sample\"]\n", 2,
+              "experiment.objectives", "expected [\"perf\", \"gen\"] or");
+  ExpectError("[experiment]\nobjectives = [\"perf\"]\n", 2, "experiment.objectives", "expected");
+  ExpectError("[experiment]\nobjectives = \"perf,gen\"\n", 2, "experiment.objectives",
+              "expected an array of strings, got");
+  ExpectError("[experiment]\nobjectives = [\"perf\", 2]\n", 2, "experiment.objectives",
+              "expected an array of strings");
+}
+
+}  // namespace
+}  // namespace metapg

@@ -4,10 +4,11 @@ metapg_library(metapg_search
           tune_space.cc tune_trial.cc tune_ranking.cc tune.cc tune_output.cc tune_session.cc
           tune_eta.cc evaluation_cost.cc
           comparison_table.cc algorithm_source.cc run_tables.cc memory_watchdog.cc
-          failed_evaluations.cc
+          failed_evaluations.cc objective_set.cc
   DEPS metapg_graph metapg_moo metapg_loss metapg_fitness metapg_store metapg_config)
 metapg_test(metapg_search_test TIMEOUT 120 SOURCES mutation_test.cc evolution_test.cc results_output_test.cc
   evolution_eta_test.cc random_graph_check_test.cc memory_watchdog_test.cc evaluate_job_test.cc
+  objective_set_test.cc evolution_sample_test.cc
   DEPS metapg_search)
 metapg_test(metapg_tune_test TIMEOUT 120 SOURCES tune_space_test.cc tune_ranking_test.cc tune_test.cc tune_eta_test.cc
   comparison_table_test.cc run_tables_test.cc algorithm_source_test.cc

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "metapg/search/objective_set.h"
+
 namespace metapg {
 namespace {
 
@@ -15,6 +17,12 @@ std::string Cell(const std::optional<EvaluationRecord>& record, bool gen) {
   if (!record) return "not run";
   if (IsFailed(record)) return "failed";
   return FormatMeanSem(gen ? GenMeanSem(*record) : PerfMeanSem(*record));
+}
+
+std::string SampleCell(const std::optional<EvaluationRecord>& record) {
+  if (!record) return "not run";
+  if (IsFailed(record)) return "failed";
+  return FormatMeanSem(SampleMeanSem(*record));
 }
 
 std::string CsvNumber(double value) {
@@ -60,6 +68,9 @@ nlohmann::json ScoresJson(const std::optional<EvaluationRecord>& record,
 
 MeanSem PerfMeanSem(const EvaluationRecord& r) { return {r.perf_mean, Sem(r.perf_std, r.seeds)}; }
 MeanSem GenMeanSem(const EvaluationRecord& r) { return {r.gen_mean, Sem(r.gen_std, r.seeds)}; }
+MeanSem SampleMeanSem(const EvaluationRecord& r) {
+  return {SampleMeanOf(r), Sem(SampleStdOf(r), r.seeds)};
+}
 
 std::string FormatMeanSem(const MeanSem& value) {
   char buffer[48];
@@ -67,20 +78,36 @@ std::string FormatMeanSem(const MeanSem& value) {
   return buffer;
 }
 
-std::string ScoreTableMarkdown(const std::string& title, const std::vector<ScoreRow>& rows) {
-  std::string out = title + "\n\n| algorithm | f_perf | f_gen |\n|---|---|---|\n";
+std::string ScoreTableMarkdown(const std::string& title, const std::vector<ScoreRow>& rows,
+                               bool sample) {
+  std::string out =
+      title + (sample ? "\n\n| algorithm | f_perf | f_gen | f_sample |\n|---|---|---|---|\n"
+                      : "\n\n| algorithm | f_perf | f_gen |\n|---|---|---|\n");
   for (const ScoreRow& row : rows) {
     out += "| " + row.label + " | " + Cell(row.validation, false) + " | " +
-           Cell(row.validation, true) + " |\n";
+           Cell(row.validation, true) + " |" +
+           (sample ? " " + SampleCell(row.validation) + " |" : "") + "\n";
   }
   return out + ScoreTableFailures(rows).Note();
 }
 
-std::string ScoreTableCsv(const std::vector<ScoreRow>& rows) {
-  std::string out = "algorithm,f_perf_mean,f_perf_sem,f_gen_mean,f_gen_sem,status\n";
+std::string ScoreTableCsv(const std::vector<ScoreRow>& rows, bool sample) {
+  std::string out = sample ? "algorithm,f_perf_mean,f_perf_sem,f_gen_mean,f_gen_sem,f_sample_mean,"
+                             "f_sample_sem,status\n"
+                           : "algorithm,f_perf_mean,f_perf_sem,f_gen_mean,f_gen_sem,status\n";
   for (const ScoreRow& row : rows) {
-    out += CsvQuoted(row.label) + "," + CsvCells(row.validation) + "," + CsvStatus(row.validation) +
-           "\n";
+    std::string sample_cells;
+    if (sample) {
+      const std::optional<EvaluationRecord>& r = row.validation;
+      if (!r || IsFailed(r)) {
+        sample_cells = ",,";
+      } else {
+        const MeanSem m = SampleMeanSem(*r);
+        sample_cells = "," + CsvNumber(m.mean) + "," + CsvNumber(m.sem);
+      }
+    }
+    out += CsvQuoted(row.label) + "," + CsvCells(row.validation) + sample_cells + "," +
+           CsvStatus(row.validation) + "\n";
   }
   return out;
 }

@@ -24,15 +24,20 @@ struct MeanSem {
 };
 MeanSem PerfMeanSem(const EvaluationRecord& record);
 MeanSem GenMeanSem(const EvaluationRecord& record);
+// f_sample's, from the record's result JSON (objective_set.h); 0 ± 0 when it records none.
+MeanSem SampleMeanSem(const EvaluationRecord& record);
 std::string FormatMeanSem(const MeanSem& value);  // "0.879 ± 0.022"
 
 struct ScoreRow {
   std::string label;
   std::optional<EvaluationRecord> validation;  // missing: "not run"
 };
-// | algorithm | f_perf | f_gen |, a title line first, the failures' note last.
-std::string ScoreTableMarkdown(const std::string& title, const std::vector<ScoreRow>& rows);
-std::string ScoreTableCsv(const std::vector<ScoreRow>& rows);  // a status column last
+// | algorithm | f_perf | f_gen |, a title line first, the failures' note last; `sample` adds an
+// f_sample column (a three-objective run's tables).
+std::string ScoreTableMarkdown(const std::string& title, const std::vector<ScoreRow>& rows,
+                               bool sample = false);
+// a status column last; `sample` adds f_sample_mean,f_sample_sem before it
+std::string ScoreTableCsv(const std::vector<ScoreRow>& rows, bool sample = false);
 FailureTally ScoreTableFailures(const std::vector<ScoreRow>& rows);
 
 struct TransferRow {

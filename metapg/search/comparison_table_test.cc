@@ -132,3 +132,43 @@ TEST(ComparisonTableTest, FailedEvaluationsAreMarkedNeverScored) {
 
 }  // namespace
 }  // namespace metapg
+
+namespace metapg {
+namespace {
+
+// A three-objective run's tables: an f_sample column from the result JSON, mean ± s.e.m.
+TEST(ComparisonTableTest, AThreeObjectiveTableHasAnFSampleColumn) {
+  EvaluationRecord r;
+  r.perf_mean = 0.9;
+  r.gen_mean = 0.5;
+  r.seeds = 3;
+  r.phase = EvaluationPhase::kValidate;
+  // population std sqrt(2/3)·0.1 over 3 seeds: s.e.m. 0.1/sqrt(3)
+  r.result_json =
+      nlohmann::json{
+          {"fitness",
+           {{"sample", 0.6}, {"sample_mean", 0.7}, {"sample_std", 0.1 * std::sqrt(2.0 / 3.0)}}}}
+          .dump();
+  EXPECT_NEAR(SampleMeanSem(r).sem, 0.1 / std::sqrt(3.0), 1e-12);
+  EXPECT_DOUBLE_EQ(SampleMeanSem(r).mean, 0.7);
+  const std::vector<ScoreRow> rows = {{"Pareto 1", r}, {"SAC HPT Perf", std::nullopt}};
+  const std::string md = ScoreTableMarkdown("Pendulum", rows, /*sample=*/true);
+  EXPECT_NE(md.find("| algorithm | f_perf | f_gen | f_sample |\n|---|---|---|---|\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| Pareto 1 | 0.900 ± 0.000 | 0.500 ± 0.000 | 0.700 ± 0.058 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| SAC HPT Perf | not run | not run | not run |"), std::string::npos) << md;
+  EXPECT_EQ(ScoreTableCsv(rows, /*sample=*/true),
+            "algorithm,f_perf_mean,f_perf_sem,f_gen_mean,f_gen_sem,f_sample_mean,f_sample_sem,"
+            "status\n"
+            "\"Pareto 1\",0.900000,0.000000,0.500000,0.000000,0.700000,0.057735,ok\n"
+            "\"SAC HPT Perf\",,,,,,,not run\n");
+  // two objectives: the tables as before
+  EXPECT_EQ(ScoreTableMarkdown("Pendulum", rows), ScoreTableMarkdown("Pendulum", rows, false));
+  EXPECT_EQ(ScoreTableMarkdown("Pendulum", rows).find("f_sample"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace metapg

@@ -19,6 +19,7 @@
 #include "metapg/rl/task_inputs.h"
 #include "metapg/search/evaluation_cost.h"
 #include "metapg/search/mutation.h"
+#include "metapg/search/objective_set.h"
 #include "metapg/search/stored_data.h"
 #include "metapg/store/damaged_store.h"
 
@@ -66,11 +67,11 @@ Evolution::Individual Evolution::Load(int64_t graph_id) {
 
 Objectives Evolution::FitnessOf(const Individual& individual) {
   // an invalid graph, or one not evaluated, scores the normalized minimum
-  if (individual.hash.empty()) return {0.0, 0.0};
+  if (individual.hash.empty()) return WorstObjectives(config_);
   const std::optional<EvaluationRecord> r =
       store_.FindEvaluation(individual.hash, EvaluationPhase::kTrain);
-  if (!r) return {0.0, 0.0};
-  return {r->perf, r->gen};
+  if (!r) return WorstObjectives(config_);
+  return ObjectivesOf(*r, config_);
 }
 
 std::vector<Objectives> Evolution::FitnessOf(const std::vector<Individual>& individuals) {
@@ -247,7 +248,7 @@ std::vector<ParetoEntry> Evolution::Results() {
     entries.push_back(e);
   }
   std::vector<Objectives> points;
-  for (const ParetoEntry& e : entries) points.push_back({e.validation.perf, e.validation.gen});
+  for (const ParetoEntry& e : entries) points.push_back(ObjectivesOf(e.validation, config_));
   const NonDominatedSorting sorted = NonDominatedSort(points);
   if (!sorted.fronts.empty()) {
     for (size_t i : sorted.fronts[0]) entries[i].on_front = true;
@@ -326,15 +327,15 @@ void Evolution::Report(const std::string& stage, const std::vector<Individual>& 
   if (!population.empty()) {
     const std::vector<Objectives> fitness = FitnessOf(population);
     const NonDominatedSorting sorted = NonDominatedSort(fitness);
-    std::set<std::pair<double, double>> front;
+    std::set<Objectives> front;
     std::vector<Objectives> front_points;
     if (!sorted.fronts.empty()) {
       for (size_t i : sorted.fronts[0]) {
-        if (front.insert({fitness[i][0], fitness[i][1]}).second) front_points.push_back(fitness[i]);
+        if (front.insert(fitness[i]).second) front_points.push_back(fitness[i]);
       }
     }
     progress_.front_size = static_cast<int>(front.size());
-    progress_.hypervolume = Hypervolume(front_points, {0.0, 0.0});
+    progress_.hypervolume = Hypervolume(front_points, WorstObjectives(config_));
   }
   const EvaluationCounts trained = store_.CountEvaluations(EvaluationPhase::kTrain);
   progress_.diverged = trained.diverged;

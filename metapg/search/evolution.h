@@ -40,7 +40,7 @@ struct EvolutionProgress {
   int diverged = 0;          // meta-training evaluations whose every seed diverged
   int failed = 0;            // meta-training evaluations that failed after every attempt
   int front_size = 0;        // first front of the current population (training fitness)
-  double hypervolume = 0.0;  // of that front, reference (0, 0)
+  double hypervolume = 0.0;  // of that front, reference 0 in every objective
   double elapsed_seconds = 0.0;
   double eta_seconds = -1.0;  // to the end of the run; negative until there is a pace
 };
@@ -58,7 +58,7 @@ struct ParetoEntry {
   int64_t graph_id = 0;
   std::string functional_hash;
   bool warm_start = false;
-  bool on_front = false;  // Pareto-optimal on meta-validation fitness
+  bool on_front = false;  // Pareto-optimal on meta-validation fitness (every objective)
   EvaluationRecord train;
   EvaluationRecord validation;
 };

@@ -13,6 +13,7 @@
 #include "metapg/graph/graph_file.h"
 #include "metapg/moo/non_dominated_sort.h"
 #include "metapg/search/failed_evaluations.h"
+#include "metapg/search/objective_set.h"
 #include "metapg/search/stored_data.h"
 
 namespace metapg {
@@ -34,6 +35,32 @@ json Scores(const EvaluationRecord& r) {
           {"gen_mean", r.gen_mean},   {"gen_std", r.gen_std},
           {"seeds", r.seeds},         {"status", std::string(StatusName(r.status))},
           {"reason", r.reason},       {"seconds", r.seconds}};
+}
+
+// Scores with f_sample's, for a three-objective run.
+json ScoresWithSample(const EvaluationRecord& r) {
+  json scores = Scores(r);
+  const bool failed = Failed(r);
+  scores["sample"] = failed ? json(nullptr) : json(SampleOf(r));
+  scores["sample_mean"] = failed ? json(nullptr) : json(SampleMeanOf(r));
+  scores["sample_std"] = failed ? json(nullptr) : json(SampleStdOf(r));
+  return scores;
+}
+
+// sample,sample_mean,sample_std; empty fields when the evaluation failed.
+std::string CsvSample(const EvaluationRecord& r) {
+  if (Failed(r)) return ",,";
+  char cells[128];
+  std::snprintf(cells, sizeof cells, "%.6f,%.6f,%.6f", SampleOf(r), SampleMeanOf(r),
+                SampleStdOf(r));
+  return cells;
+}
+
+std::string SampleCell(const EvaluationRecord& r) {
+  if (Failed(r)) return "failed";
+  char c[64];
+  std::snprintf(c, sizeof c, "%.3f (%.3f±%.3f)", SampleOf(r), SampleMeanOf(r), SampleStdOf(r));
+  return c;
 }
 
 void WriteFile(const std::filesystem::path& path, const std::string& text) {
@@ -72,7 +99,7 @@ std::string Name(const ParetoEntry& e, int rank) {
 }  // namespace
 
 void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entries,
-                  ExperimentStore& store) {
+                  ExperimentStore& store, bool sample) {
   namespace fs = std::filesystem;
   const fs::path root(dir);
   fs::create_directories(root / "graphs");
@@ -80,7 +107,11 @@ void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entrie
   std::ostringstream csv;
   csv << "rank,functional_hash,warm_start,pareto,valid_perf,valid_gen,valid_perf_mean,"
          "valid_perf_std,valid_gen_mean,valid_gen_std,train_perf,train_gen,train_perf_mean,"
-         "train_perf_std,train_gen_mean,train_gen_std,train_status,graph_file,valid_status\n";
+         "train_perf_std,train_gen_mean,train_gen_std,train_status,graph_file,valid_status"
+      << (sample ? ",valid_sample,valid_sample_mean,valid_sample_std,train_sample,"
+                   "train_sample_mean,train_sample_std"
+                 : "")
+      << "\n";
   int rank = 0;
   for (const ParetoEntry& e : entries) {
     ++rank;
@@ -99,12 +130,14 @@ void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entrie
                     {"pareto", e.on_front},
                     {"graph_file", file},
                     {"equations", PrintEquations(graph)},
-                    {"validation", Scores(e.validation)},
-                    {"training", Scores(e.train)}});
+                    {"validation", sample ? ScoresWithSample(e.validation) : Scores(e.validation)},
+                    {"training", sample ? ScoresWithSample(e.train) : Scores(e.train)}});
     // valid_status last: the columns before it are where earlier readers expect them
     csv << rank << "," << e.functional_hash << "," << e.warm_start << "," << e.on_front << ","
         << CsvScores(e.validation) << "," << CsvScores(e.train) << "," << StatusName(e.train.status)
-        << "," << file << "," << StatusName(e.validation.status) << "\n";
+        << "," << file << "," << StatusName(e.validation.status);
+    if (sample) csv << "," << CsvSample(e.validation) << "," << CsvSample(e.train);
+    csv << "\n";
   }
   WriteFile(root / "pareto.json", list.dump(1) + "\n");
   WriteFile(root / "pareto.csv", csv.str());
@@ -114,9 +147,14 @@ std::string FormatParetoTable(const std::vector<ParetoEntry>& entries,
                               const ParetoTableOptions& options) {
   std::ostringstream out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-4s %-6s %-16s %-22s %-22s %-22s %-22s\n", "rank", "front",
+  std::snprintf(line, sizeof line, "%-4s %-6s %-16s %-22s %-22s %-22s %-22s", "rank", "front",
                 "hash", "valid perf (mean±std)", "valid gen (mean±std)", "train perf", "train gen");
   out << line;
+  if (options.sample) {
+    std::snprintf(line, sizeof line, " %-22s %-22s", "valid sample (mean±std)", "train sample");
+    out << line;
+  }
+  out << "\n";
   int rank = 0, next = 0, hidden = 0;
   for (const ParetoEntry& e : entries) {
     ++rank;
@@ -124,12 +162,17 @@ std::string FormatParetoTable(const std::vector<ParetoEntry>& entries,
       ++hidden;
       continue;
     }
-    std::snprintf(line, sizeof line, "%-4d %-6s %-16s %-22s %-22s %-22s %-22s%s\n", rank,
+    std::snprintf(line, sizeof line, "%-4d %-6s %-16s %-22s %-22s %-22s %-22s", rank,
                   e.on_front ? "*" : "", e.functional_hash.c_str(),
                   Cell(e.validation, false).c_str(), Cell(e.validation, true).c_str(),
-                  Cell(e.train, false).c_str(), Cell(e.train, true).c_str(),
-                  e.warm_start ? "  <- warm start" : "");
+                  Cell(e.train, false).c_str(), Cell(e.train, true).c_str());
     out << line;
+    if (options.sample) {
+      std::snprintf(line, sizeof line, " %-22s %-22s", SampleCell(e.validation).c_str(),
+                    SampleCell(e.train).c_str());
+      out << line;
+    }
+    out << (e.warm_start ? "  <- warm start" : "") << "\n";
   }
   if (hidden > 0) {
     const std::string dir = options.dir.empty() ? "DIR" : options.dir;

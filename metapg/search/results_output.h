@@ -14,13 +14,17 @@
 
 namespace metapg {
 
+// `sample` (a run whose objectives include f_sample) adds its scores: "sample", "sample_mean"
+// and "sample_std" in pareto.json, and six last columns valid_sample, valid_sample_mean,
+// valid_sample_std, train_sample, train_sample_mean, train_sample_std in pareto.csv.
 void WriteResults(const std::string& dir, const std::vector<ParetoEntry>& entries,
-                  ExperimentStore& store);
+                  ExperimentStore& store, bool sample = false);
 
 struct ParetoTableOptions {
-  bool all = false;   // every meta-validated algorithm (`metapg show DIR --all`)
-  int next_rows = 5;  // otherwise the front and the warm start, then this many more by rank
-  std::string dir;    // the experiment's directory, for the line that says how to see all
+  bool all = false;     // every meta-validated algorithm (`metapg show DIR --all`)
+  int next_rows = 5;    // otherwise the front and the warm start, then this many more by rank
+  std::string dir;      // the experiment's directory, for the line that says how to see all
+  bool sample = false;  // an f_sample column (a run whose objectives include it)
 };
 
 // The table `metapg evolve` prints at the end and `metapg show` prints any time: rows in

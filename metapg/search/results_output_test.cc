@@ -184,3 +184,54 @@ TEST(RunSummaryTest, IsOneLineOfTheWholeExperiment) {
 
 }  // namespace
 }  // namespace metapg
+
+namespace metapg {
+namespace {
+
+// A three-objective run's files and table: f_sample after the columns earlier readers know.
+TEST(ParetoFilesTest, AThreeObjectiveRunAddsFSampleLast) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "metapg_results_output_sample";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto store = ExperimentStore::Open((dir / "experiment.db").string());
+  std::vector<ParetoEntry> entries(2);
+  entries[0].graph_id = store->PutGraph(GraphToJson(SacGraph()), "sac", true, "");
+  entries[0].functional_hash = "sac";
+  entries[0].warm_start = entries[0].on_front = true;
+  entries[0].validation.result_json =
+      R"({"fitness":{"sample":0.5,"sample_mean":0.625,"sample_std":0.125}})";
+  entries[0].train.result_json = R"({"fitness":{"sample":0.25}})";
+  entries[1] = entries[0];
+  entries[1].functional_hash = "other";
+  entries[1].warm_start = entries[1].on_front = false;
+  entries[1].validation = Failed("out of memory");
+  WriteResults(dir.string(), entries, *store, /*sample=*/true);
+
+  std::ifstream csv(dir / "pareto.csv");
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(csv, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_NE(rows[0].find(",valid_status,valid_sample,valid_sample_mean,valid_sample_std,"
+                         "train_sample,train_sample_mean,train_sample_std"),
+            std::string::npos)
+      << rows[0];
+  EXPECT_NE(rows[1].find(",ok,0.500000,0.625000,0.125000,0.250000,0.250000,0.000000"),
+            std::string::npos)
+      << rows[1];
+  EXPECT_NE(rows[2].find(",failed,,,,0.250000,"), std::string::npos) << rows[2];
+  std::ifstream json_file(dir / "pareto.json");
+  const nlohmann::json list = nlohmann::json::parse(json_file);
+  EXPECT_EQ(list[0]["validation"]["sample"], 0.5);
+  EXPECT_EQ(list[0]["validation"]["sample_std"], 0.125);
+  EXPECT_TRUE(list[1]["validation"]["sample"].is_null());
+
+  const std::string table = FormatParetoTable(entries, {.all = true, .sample = true});
+  EXPECT_NE(table.find("valid sample (mean±std)"), std::string::npos) << table;
+  EXPECT_NE(table.find("0.500 (0.625±0.125)"), std::string::npos) << table;
+  EXPECT_EQ(FormatParetoTable(entries, {.all = true}).find("sample"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace metapg

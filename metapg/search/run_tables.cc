@@ -2,6 +2,7 @@
 
 #include "metapg/graph/warm_start.h"
 #include "metapg/search/algorithm_source.h"
+#include "metapg/search/objective_set.h"
 
 namespace metapg {
 
@@ -67,7 +68,8 @@ std::string RunComparisonMarkdown(const ExperimentConfig& run_config,
   std::string out = ScoreTableMarkdown(
       "Training environment: " + run_config.env + " (preset " + run_config.preset +
           "); mean ± s.e.m. over the validation seeds (" + seeds + ")",
-      RunComparisonRows(entries, tuned_sac, run_config.evolution.warm_start));
+      RunComparisonRows(entries, tuned_sac, run_config.evolution.warm_start),
+      /*sample=*/HasSampleObjective(run_config));
   if (tuned_sac) {
     if (tuned_sac->config.env != run_config.env) {
       out += "\nNote: the SAC tune ran on " + tuned_sac->config.env + ", not " + run_config.env +

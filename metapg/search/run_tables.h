@@ -30,7 +30,8 @@ std::vector<ScoreRow> RunComparisonRows(const std::vector<ParetoEntry>& entries,
                                         const std::optional<StoredTune>& tuned_sac,
                                         std::string_view warm_start);
 
-// Markdown with a title naming the environment, and a note when the tune's validation seeds
+// Markdown with a title naming the environment (an f_sample column on a run whose objectives
+// include it), and a note when the tune's validation seeds
 // or experiment seed differ from the run's (its numbers then do not compare like for like).
 std::string RunComparisonMarkdown(const ExperimentConfig& run_config,
                                   const std::vector<ParetoEntry>& entries,

@@ -73,7 +73,9 @@ void Fill(ExperimentStore& store, double& now) {
     r.perf_std = std::numeric_limits<double>::infinity();
     r.seeds = 3;
     r.seconds = 12.5;
-    r.result_json = "{\"seeds\":[" + std::to_string(i) + "]}";
+    // f_sample lives in the result JSON (fitness/sample_efficiency.h): the copy carries it
+    r.result_json = "{\"seeds\":[" + std::to_string(i) +
+                    "],\"fitness\":{\"sample\":0.12345678901234568,\"sample_std\":0.5}}";
     r.host = "node" + std::to_string(i);
     r.isa = "avx2";
     now += 1.5;
