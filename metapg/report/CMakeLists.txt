@@ -13,13 +13,14 @@ add_custom_target(metapg_git_version
 
 metapg_library(metapg_report
   SOURCES run_environment.cc graph_svg.cc report_data.cc report_charts.cc html_text.cc
-          algorithm_card.cc html_report.cc chart_style.cc search_charts.cc
+          algorithm_card.cc html_report.cc chart_style.cc search_charts.cc objective_charts.cc
   DEPS metapg_search metapg_export PkgConfig::GVC)
 add_dependencies(metapg_report metapg_git_version)
 target_include_directories(metapg_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_source_files_properties(html_report.cc PROPERTIES
   COMPILE_DEFINITIONS "METAPG_REPORT_WEB_DIR_DEFAULT=\"${CMAKE_CURRENT_SOURCE_DIR}/web\"")
 metapg_test(metapg_report_test TIMEOUT 120 SOURCES graph_svg_test.cc report_data_test.cc html_report_test.cc
+  objective_charts_test.cc
   DEPS metapg_report)
 
 if(METAPG_BUILD_TESTS)

@@ -21,6 +21,7 @@
 #include "metapg/report/run_environment.h"
 #include "metapg/search/comparison_table.h"
 #include "metapg/search/failed_evaluations.h"
+#include "metapg/search/objective_set.h"
 #include "metapg/search/run_tables.h"
 
 #ifndef METAPG_REPORT_WEB_DIR_DEFAULT
@@ -77,16 +78,25 @@ std::string ScoreText(const std::optional<EvaluationRecord>& r, double Evaluatio
 // The front and the warm start in a table beside the Pareto chart, each linked to its card.
 std::string FrontTable(const ReportData& d) {
   std::ostringstream out;
+  const bool sample = HasSampleObjective(d.config);
   out << "<figure class=\"front-table\"><table><tr><th>colour</th><th>algorithm</th><th>f_perf</th>"
-         "<th>f_gen</th><th>hash</th></tr>\n";
+         "<th>f_gen</th>"
+      << (sample ? "<th>f_sample</th>" : "") << "<th>hash</th></tr>\n";
   for (size_t i = 0; i < d.algorithms.size(); ++i) {
     const AlgorithmData& a = d.algorithms[i];
     const std::optional<EvaluationRecord>& r = d.validated ? a.validation : a.train;
     out << "<tr><td><span class=\"swatch\" style=\"background:" << AlgorithmColor(i)
         << "\"></span></td><td><a href=\"#card-" << HtmlEscape(a.hash) << "\">"
         << HtmlEscape(a.label) << "</a></td><td>" << ScoreText(r, &EvaluationRecord::perf)
-        << "</td><td>" << ScoreText(r, &EvaluationRecord::gen) << "</td><td><code>"
-        << HtmlEscape(a.hash) << "</code></td></tr>\n";
+        << "</td><td>" << ScoreText(r, &EvaluationRecord::gen) << "</td>";
+    if (sample) {
+      out << "<td>"
+          << (IsFailed(r) ? std::string("failed")
+              : r         ? Fixed(SampleOf(*r))
+                          : "")
+          << "</td>";
+    }
+    out << "<td><code>" << HtmlEscape(a.hash) << "</code></td></tr>\n";
   }
   out << "</table><figcaption>"
       << (d.validated ? "The validated front and the warm start (meta-validation scores)."
@@ -101,19 +111,25 @@ std::string FrontTable(const ReportData& d) {
 // over the validation seeds.
 std::string ComparisonTable(const ReportData& d) {
   std::ostringstream out;
+  const bool sample = HasSampleObjective(d.config);  // a three-objective run: its column too
   out << "<h3 id=\"comparison\">The paper's comparison (Table 1 layout)</h3>\n<table "
-         "class=\"comparison\"><tr><th>algorithm</th><th>f_perf</th><th>f_gen</th></tr>\n";
+         "class=\"comparison\"><tr><th>algorithm</th><th>f_perf</th><th>f_gen</th>"
+      << (sample ? "<th>f_sample</th>" : "") << "</tr>\n";
   const std::vector<ScoreRow> rows =
       RunComparisonRows(d.pareto, d.tuned_sac, d.config.evolution.warm_start);
   for (const ScoreRow& row : rows) {
     out << "<tr><td>" << HtmlEscape(row.label) << "</td>";
     if (IsFailed(row.validation)) {  // no score, whatever the store keeps for ranking
       out << "<td class=\"failed\">failed</td><td class=\"failed\">failed</td>";
+      if (sample) out << "<td class=\"failed\">failed</td>";
     } else if (row.validation) {
       out << "<td>" << HtmlEscape(FormatMeanSem(PerfMeanSem(*row.validation))) << "</td><td>"
           << HtmlEscape(FormatMeanSem(GenMeanSem(*row.validation))) << "</td>";
+      if (sample)
+        out << "<td>" << HtmlEscape(FormatMeanSem(SampleMeanSem(*row.validation))) << "</td>";
     } else {
       out << "<td>not run</td><td>not run</td>";
+      if (sample) out << "<td>not run</td>";
     }
     out << "</tr>\n";
   }
@@ -125,6 +141,10 @@ std::string ComparisonTable(const ReportData& d) {
   out << "<p class=\"note\">f_perf and f_gen as the mean ± standard error of the mean "
          "over the validation seeds (Eq. 1 and 2, not stability-adjusted), as the paper's tables "
          "give them. ";
+  if (sample) {
+    out << "f_sample likewise: the normalized area under the training return curve "
+           "(docs/CONFIG.md). ";
+  }
   if (d.tuned_sac) {
     out << "Tuned SAC: <code>" << HtmlEscape(d.tuned_sac_dir) << "</code> ("
         << HtmlEscape(d.tuned_sac->config.env)

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "metapg/report/chart_style.h"
+#include "metapg/report/objective_charts.h"
 #include "metapg/report/search_charts.h"
 
 namespace metapg {
@@ -299,6 +300,9 @@ std::string AlgorithmColor(size_t index) { return kPalette[std::min(index, kPale
 std::vector<ChartSpec> BuildCharts(const ReportData& data) {
   std::vector<ChartSpec> charts;
   if (data.validated) charts.push_back(ParetoChart(data));
+  if (std::optional<ChartSpec> projections = ObjectiveProjectionsChart(data)) {
+    charts.push_back(std::move(*projections));
+  }
   for (ChartSpec& c : BuildSearchCharts(data)) charts.push_back(std::move(c));
   for (const SweepInfo& sweep : data.sweeps) {
     if (AnySweepReturn(data, sweep)) charts.push_back(SweepChart(data, sweep));

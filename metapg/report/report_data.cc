@@ -14,6 +14,7 @@
 #include "metapg/report/run_environment.h"
 #include "metapg/rl/trainer.h"
 #include "metapg/search/job_runner.h"
+#include "metapg/search/objective_set.h"
 #include "metapg/search/stored_data.h"
 
 namespace metapg {
@@ -59,11 +60,13 @@ struct Outcome {
   EvaluationStatus status = EvaluationStatus::kOk;
   std::string reason;
   double perf = 0, gen = 0, seconds = 0;
+  Objectives objectives;  // the run's objectives, in its order
 };
 
 class OutcomeCache {
  public:
-  explicit OutcomeCache(ExperimentStore& store) : store_(store) {}
+  OutcomeCache(ExperimentStore& store, const ExperimentConfig& config)
+      : store_(store), config_(config) {}
   const std::optional<Outcome>& Find(const std::string& hash) {
     auto it = cache_.find(hash);
     if (it != cache_.end()) return it->second;
@@ -71,7 +74,8 @@ class OutcomeCache {
     if (!hash.empty()) {
       if (std::optional<EvaluationRecord> r =
               store_.FindEvaluation(hash, EvaluationPhase::kTrain)) {
-        outcome = Outcome{r->status, r->reason, r->perf, r->gen, r->seconds};
+        outcome =
+            Outcome{r->status, r->reason, r->perf, r->gen, r->seconds, ObjectivesOf(*r, config_)};
       }
     }
     return cache_.emplace(hash, std::move(outcome)).first->second;
@@ -79,12 +83,13 @@ class OutcomeCache {
 
  private:
   ExperimentStore& store_;
+  const ExperimentConfig& config_;
   std::unordered_map<std::string, std::optional<Outcome>> cache_;
 };
 
 std::vector<GenerationData> ReadGenerations(ExperimentStore& store, const ExperimentConfig& config,
                                             std::unordered_map<int64_t, std::string>& hashes) {
-  OutcomeCache outcomes(store);
+  OutcomeCache outcomes(store, config);
   std::vector<GenerationData> out;
   std::set<std::string> seen;
   auto hash_of = [&](int64_t id) -> const std::string& {
@@ -109,8 +114,7 @@ std::vector<GenerationData> ReadGenerations(ExperimentStore& store, const Experi
         const std::string& hash = hash_of(saved->population[i]);
         const std::optional<Outcome>& outcome = outcomes.Find(hash);
         if (i < parents) {
-          data.parents.push_back(outcome ? Objectives{outcome->perf, outcome->gen}
-                                         : Objectives{0.0, 0.0});
+          data.parents.push_back(outcome ? outcome->objectives : WorstObjectives(config));
         } else {
           ++data.children;
           if (hash.empty()) {
@@ -134,17 +138,15 @@ std::vector<GenerationData> ReadGenerations(ExperimentStore& store, const Experi
       }
       data.on_front.assign(data.parents.size(), false);
       const NonDominatedSorting sorted = NonDominatedSort(data.parents);
-      std::set<std::pair<double, double>> distinct;
+      std::set<Objectives> distinct;
       std::vector<Objectives> front;
       if (!sorted.fronts.empty()) {
         for (size_t i : sorted.fronts[0]) {
           data.on_front[i] = true;
-          if (distinct.insert({data.parents[i][0], data.parents[i][1]}).second) {
-            front.push_back(data.parents[i]);
-          }
+          if (distinct.insert(data.parents[i]).second) front.push_back(data.parents[i]);
         }
       }
-      data.hypervolume = Hypervolume(front, {0.0, 0.0});
+      data.hypervolume = Hypervolume(front, WorstObjectives(config));
       out.push_back(std::move(data));
     }
   }

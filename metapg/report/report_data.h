@@ -74,9 +74,11 @@ struct AlgorithmData {
 // and evaluating its children cost.
 struct GenerationData {
   int repeat = 0, generation = 0;
-  std::vector<Objectives> parents;  // training (perf, gen); 0, 0 for an invalid or unevaluated one
-  std::vector<bool> on_front;       // per parent: in the first front
-  double hypervolume = 0;           // of the front's distinct points, reference (0, 0)
+  // training fitness in the run's objectives ((perf, gen) or (perf, gen, sample)); all 0 for
+  // an invalid or unevaluated one
+  std::vector<Objectives> parents;
+  std::vector<bool> on_front;  // per parent: in the first front
+  double hypervolume = 0;      // of the front's distinct points, reference 0 in every objective
   int children = 0, cache_hits = 0, invalid = 0;
   int evaluations = 0;  // new functional hashes of the generation (warm start included in 0)
   int diverged = 0, early_stopped = 0, failed = 0;

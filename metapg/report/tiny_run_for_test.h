@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "metapg/config/experiment_config.h"
 #include "metapg/report/run_environment.h"
@@ -18,7 +19,8 @@ namespace metapg {
 
 class TinyRunForTest {
  public:
-  TinyRunForTest() : config_(TinyExperimentConfig()) {
+  TinyRunForTest() : TinyRunForTest(TinyExperimentConfig()) {}
+  explicit TinyRunForTest(ExperimentConfig config) : config_(std::move(config)) {
     store_ = ExperimentStore::Open(dir_.File("experiment.db"));
     store_->SetMeta("config", ResolvedConfigToml(config_));
     store_->SetMeta("config_hash", ConfigHash(config_));

@@ -5,12 +5,14 @@
 // click on a card's drawing does not open it at its own size. Saves screenshots.
 //   node browser_test.mjs REPORT.html SCREENSHOT_DIR [running]
 // "running": the report of a run before meta-validation, which has no Pareto chart.
+// "three": a three-objective run's report, which must also draw the pairwise projections.
 import fs from 'node:fs';
 import path from 'node:path';
 import puppeteer from 'puppeteer-core';
 
 const [reportPath, shotDir, mode] = process.argv.slice(2);
 const running = mode === 'running';
+const three = mode === 'three';
 if (!reportPath || !shotDir) {
   console.error('usage: node browser_test.mjs REPORT.html SCREENSHOT_DIR');
   process.exit(2);
@@ -64,6 +66,8 @@ try {
   for (const e of seen.errors) fail('chart error: ' + e);
   const ids = seen.charts.map((c) => c.id);
   if (running && ids.includes('pareto')) fail('a run before validation has a Pareto chart');
+  if (three && !ids.includes('projections')) fail('chart missing: projections (three objectives)');
+  if (!three && ids.includes('projections')) fail('a two-objective run draws the projections');
   for (const id of [...(running ? [] : ['pareto']), 'generation-fronts', 'hypervolume', 'generation-counts',
                     'generation-time', 'training-return', 'training-entropy',
                     'training-grad-norm']) {
@@ -193,6 +197,11 @@ try {
     }
   }
   await page.screenshot({ path: path.join(shotDir, 'report-full.png'), fullPage: true });
+  if (three) {
+    const columns = await page.evaluate(() => [...document.querySelectorAll('table.comparison th')]
+        .map((th) => th.textContent.trim()));
+    if (!columns.includes('f_sample')) fail('the comparison table has no f_sample column');
+  }
   for (const section of ['pareto', 'search', 'generalization', 'training', 'algorithms']) {
     const element = await page.$('#' + section);
     if (element) await element.screenshot({ path: path.join(shotDir, 'section-' + section + '.png') });

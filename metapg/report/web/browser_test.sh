@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The report in a real browser: a tiny evolution, `metapg report`, then headless Chromium
+# The report in a real browser: a tiny evolution (and the same with f_sample as a third
+# objective, whose report adds the pairwise projections), `metapg report`, then headless Chromium
 # (Debian's chromium, driven by puppeteer-core from node_modules here) opens the file from disk
 # (browser_test.mjs says what fails it). Screenshots go to $METAPG_SCREENSHOT_DIR, by default
 # ./report_screenshots in the directory ctest runs it in.
@@ -30,8 +31,15 @@ python3 -c "import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); db.execute(\"up
   || { echo "FAIL: could not make the unvalidated copy"; exit 1; }
 "$metapg" report "$tmp/running" >"$tmp/report.log" 2>&1 \
   || { echo "FAIL: metapg report of the unvalidated copy exited $?: $(cat "$tmp/report.log")"; exit 1; }
+# three objectives: the same tiny run ranked on (f_perf, f_gen, f_sample)
+sed 's/^validation_seeds = .*/&\nobjectives = ["perf", "gen", "sample"]/' "$config" >"$tmp/three.toml"
+grep -q '^objectives = \["perf", "gen", "sample"\]$' "$tmp/three.toml" \
+  || { echo "FAIL: could not write the three-objective config"; exit 1; }
+"$metapg" evolve "$tmp/three.toml" --out "$tmp/three" --workers 1 >"$tmp/three.log" 2>&1 \
+  || { echo "FAIL: the three-objective run exited $?: $(tail -5 "$tmp/three.log")"; exit 1; }
 cd "$here" || exit 1
 status=0
 node browser_test.mjs "$tmp/report.html" "$shots" || status=1
 node browser_test.mjs "$tmp/running/report.html" "$shots/running" running || status=1
+node browser_test.mjs "$tmp/three/report.html" "$shots/three" three || status=1
 exit $status
