@@ -4,6 +4,7 @@
 
 #include "metapg/report/blend_charts.h"
 #include "metapg/report/chart_style.h"
+#include "metapg/report/objective_charts.h"
 #include "metapg/report/search_charts.h"
 
 namespace metapg {
@@ -300,6 +301,9 @@ std::string AlgorithmColor(size_t index) { return kPalette[std::min(index, kPale
 std::vector<ChartSpec> BuildCharts(const ReportData& data) {
   std::vector<ChartSpec> charts;
   if (data.validated) charts.push_back(ParetoChart(data));
+  if (std::optional<ChartSpec> projections = ObjectiveProjectionsChart(data)) {
+    charts.push_back(std::move(*projections));
+  }
   for (ChartSpec& c : BuildBlendCharts(data)) charts.push_back(std::move(c));
   for (ChartSpec& c : BuildSearchCharts(data)) charts.push_back(std::move(c));
   for (const SweepInfo& sweep : data.sweeps) {

@@ -20,8 +20,8 @@ namespace metapg {
 class TinyRunForTest {
  public:
   // TinyGenomeExperimentConfig() for a run with [genome] settings
-  explicit TinyRunForTest(ExperimentConfig config = TinyExperimentConfig())
-      : config_(std::move(config)) {
+  TinyRunForTest() : TinyRunForTest(TinyExperimentConfig()) {}
+  explicit TinyRunForTest(ExperimentConfig config) : config_(std::move(config)) {
     store_ = ExperimentStore::Open(dir_.File("experiment.db"));
     store_->SetMeta("config", ResolvedConfigToml(config_));
     store_->SetMeta("config_hash", ConfigHash(config_));
