@@ -360,7 +360,8 @@ void Show(const ShowArgs& args) {
   Evolution evolution(config, *store, unused);
   const std::vector<ParetoEntry> results = evolution.Results();
   if (results.empty()) {
-    std::printf("meta-validation has not run yet.\n%s", FormatTrainingFront(*store).c_str());
+    std::printf("meta-validation has not run yet.\n%s",
+                FormatTrainingFront(*store, HasSampleObjective(config)).c_str());
   } else {
     std::printf("%s", FormatParetoTable(
                           results, {.all = all, .dir = dir, .sample = HasSampleObjective(config)})

@@ -68,10 +68,15 @@ Evolution::Individual Evolution::Load(int64_t graph_id) {
 Objectives Evolution::FitnessOf(const Individual& individual) {
   // an invalid graph, or one not evaluated, scores the normalized minimum
   if (individual.hash.empty()) return WorstObjectives(config_);
+  // an evaluation never changes once stored; f_sample is parsed from its result JSON (up to
+  // megabytes at the paper's scale), so each hash's vector is read once
+  if (auto known = fitness_cache_.find(individual.hash); known != fitness_cache_.end()) {
+    return known->second;
+  }
   const std::optional<EvaluationRecord> r =
       store_.FindEvaluation(individual.hash, EvaluationPhase::kTrain);
   if (!r) return WorstObjectives(config_);
-  return ObjectivesOf(*r, config_);
+  return fitness_cache_.emplace(individual.hash, ObjectivesOf(*r, config_)).first->second;
 }
 
 std::vector<Objectives> Evolution::FitnessOf(const std::vector<Individual>& individuals) {

@@ -13,6 +13,7 @@
 // and ends with exactly the Pareto set an uninterrupted run produces.
 
 #include <functional>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -129,6 +130,8 @@ class Evolution {
     double core_seconds = 0.0;
   };
   Cost train_cost_, validation_cost_;
+  // the meta-training fitness of each evaluated hash, in the run's objectives
+  std::map<std::string, Objectives> fitness_cache_;
 };
 
 }  // namespace metapg

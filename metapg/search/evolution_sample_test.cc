@@ -10,6 +10,7 @@
 #include "metapg/moo/non_dominated_sort.h"
 #include "metapg/search/evolution.h"
 #include "metapg/search/objective_set.h"
+#include "metapg/search/results_output.h"
 #include "metapg/search/tiny_experiment_for_test.h"
 #include "metapg/store/store_copy.h"
 #include "metapg/store/store_rows.h"
@@ -172,6 +173,40 @@ TEST(EvolutionSampleTest, StoreCopyCarriesFSample) {
   InProcessRunner runner(config);
   EXPECT_EQ(Summary(Evolution(config, *a, runner).Results(), config),
             Summary(Evolution(config, *b, runner).Results(), config));
+}
+
+}  // namespace
+}  // namespace metapg
+
+namespace metapg {
+namespace {
+
+// `metapg show` before meta-validation: the training front in the run's objectives.
+TEST(EvolutionSampleTest, TheTrainingFrontBeforeValidationRanksOnFSampleToo) {
+  auto store = ExperimentStore::Open(TempStore("training_front"));
+  int64_t graph = store->PutGraph("{}", "g", true, "");
+  // a, b and c trade off; b is dominated in (perf, gen) by a but not once f_sample counts
+  const std::vector<std::tuple<std::string, double, double, double>> scores = {
+      {"aaaa", 0.9, 0.7, 0.5}, {"bbbb", 0.8, 0.6, 0.7}, {"cccc", 0.5, 0.8, 0.1}};
+  for (const auto& [hash, perf, gen, sample] : scores) {
+    store->EnqueueJob(hash, EvaluationPhase::kTrain, graph);
+    const std::optional<Job> job = store->ClaimJob("w", 60);
+    EvaluationRecord r;
+    r.functional_hash = hash;
+    r.perf = perf;
+    r.gen = gen;
+    r.seeds = 1;
+    r.result_json = nlohmann::json{{"fitness", {{"sample", sample}}}}.dump();
+    ASSERT_TRUE(store->CompleteJob(job->id, "w", r));
+  }
+  const std::string two = FormatTrainingFront(*store);
+  EXPECT_NE(two.find("aaaa"), std::string::npos);
+  EXPECT_EQ(two.find("bbbb"), std::string::npos) << two;
+  EXPECT_EQ(two.find("train sample"), std::string::npos);
+  const std::string three = FormatTrainingFront(*store, /*sample=*/true);
+  EXPECT_NE(three.find("bbbb"), std::string::npos) << three;
+  EXPECT_NE(three.find("train sample"), std::string::npos);
+  EXPECT_NE(three.find("0.700 (0.700±0.000)"), std::string::npos) << three;
 }
 
 }  // namespace

@@ -205,23 +205,26 @@ std::string FormatRunSummary(const RunSummary& s) {
   return line;
 }
 
-std::string FormatTrainingFront(ExperimentStore& store) {
+std::string FormatTrainingFront(ExperimentStore& store, bool sample) {
   const std::vector<EvaluationRecord> all = store.AllEvaluations(EvaluationPhase::kTrain);
   std::vector<Objectives> points;
-  for (const EvaluationRecord& e : all) points.push_back({e.perf, e.gen});
+  for (const EvaluationRecord& e : all) {
+    points.push_back(sample ? Objectives{e.perf, e.gen, SampleOf(e)} : Objectives{e.perf, e.gen});
+  }
   std::ostringstream out;
   out << all.size() << " algorithms meta-trained so far; first front on training fitness:\n";
   if (points.empty()) return out.str();
   char line[256];
-  std::snprintf(line, sizeof line, "%-16s %-22s %-22s %s\n", "hash", "train perf", "train gen",
-                "status");
+  std::snprintf(line, sizeof line, "%-16s %-22s %-22s %s", "hash", "train perf", "train gen",
+                sample ? "train sample           status\n" : "status\n");
   out << line;
   // a named result: ranging over fronts[0] of a temporary would dangle
   const NonDominatedSorting sorted = NonDominatedSort(points);
   for (size_t i : sorted.fronts[0]) {
     const EvaluationRecord& e = all[i];
-    std::snprintf(line, sizeof line, "%-16s %s   %s   %s\n", e.functional_hash.c_str(),
+    std::snprintf(line, sizeof line, "%-16s %s   %s   %s%s\n", e.functional_hash.c_str(),
                   Cell(e, false).c_str(), Cell(e, true).c_str(),
+                  sample ? (SampleCell(e) + "   ").c_str() : "",
                   std::string(StatusName(e.status)).c_str());
     out << line;
   }

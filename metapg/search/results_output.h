@@ -47,7 +47,8 @@ FailureTally ParetoTableFailures(const std::vector<ParetoEntry>& entries);
 // that was interrupted and resumed as for one that was not.
 std::string FormatRunSummary(const RunSummary& summary);
 
-// While an experiment runs: the first front of everything meta-trained so far.
-std::string FormatTrainingFront(ExperimentStore& store);
+// While an experiment runs: the first front of everything meta-trained so far; `sample` ranks
+// on f_sample too and shows it (a three-objective run).
+std::string FormatTrainingFront(ExperimentStore& store, bool sample = false);
 
 }  // namespace metapg
