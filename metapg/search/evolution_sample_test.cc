@@ -211,3 +211,45 @@ TEST(EvolutionSampleTest, TheTrainingFrontBeforeValidationRanksOnFSampleToo) {
 
 }  // namespace
 }  // namespace metapg
+
+namespace metapg {
+namespace {
+
+// Stops after a number of evaluations, as a killed coordinator would.
+class StopAfter : public JobRunner {
+ public:
+  StopAfter(const ExperimentConfig& config, int jobs) : config_(config), left_(jobs) {}
+  void Drain(ExperimentStore& store, const std::function<void()>&) override {
+    while (true) {
+      if (left_-- == 0) throw std::runtime_error("simulated crash");
+      if (!RunOneJob(config_, store, "stopping")) return;
+    }
+  }
+
+ private:
+  const ExperimentConfig& config_;
+  int left_;
+};
+
+TEST(EvolutionSampleTest, AnInterruptedThreeObjectiveRunResumesToTheSameFront) {
+  const ExperimentConfig config = ThreeObjectives();
+  InProcessRunner runner(config);
+  auto reference_store = ExperimentStore::Open(TempStore("resume_reference"));
+  Evolution reference(config, *reference_store, runner);
+  reference.Run();
+
+  const std::string path = TempStore("resumed");
+  for (int jobs : {2, 5}) {
+    auto store = ExperimentStore::Open(path);
+    StopAfter stopping(config, jobs);
+    Evolution interrupted(config, *store, stopping);
+    EXPECT_THROW(interrupted.Run(), std::runtime_error);
+  }
+  auto store = ExperimentStore::Open(path);
+  Evolution resumed(config, *store, runner);
+  resumed.Run();
+  EXPECT_EQ(Summary(resumed.Results(), config), Summary(reference.Results(), config));
+}
+
+}  // namespace
+}  // namespace metapg
