@@ -17,6 +17,7 @@
 // (genome_mutation.h).
 
 #include <functional>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -136,6 +137,8 @@ class Evolution {
     double core_seconds = 0.0;
   };
   Cost train_cost_, validation_cost_;
+  // the meta-training fitness of each evaluated hash, in the run's objectives
+  std::map<std::string, Objectives> fitness_cache_;
 };
 
 }  // namespace metapg
