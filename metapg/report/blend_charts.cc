@@ -68,14 +68,8 @@ std::vector<ChartSpec> BuildBlendCharts(const ReportData& data) {
                       {"type", "nominal"},
                       {"title", nullptr},
                       {"scale", {{"domain", kinds}, {"range", colors}}}};
-  const json x = {{"field", "f_perf"},
-                  {"type", "quantitative"},
-                  {"title", "f_perf (stability-adjusted performance)"},
-                  {"scale", {{"zero", false}}}};
-  const json y = {{"field", "f_gen"},
-                  {"type", "quantitative"},
-                  {"title", "f_gen (stability-adjusted generalizability)"},
-                  {"scale", {{"zero", false}}}};
+  const json x = PerfAxis();
+  const json y = GenAxis();
   json spec = ChartBase("Blended losses over the validated Pareto set", 580, 400);
   spec["data"] = {{"values", rows}};
   spec["layer"] = json::array(

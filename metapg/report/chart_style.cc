@@ -21,4 +21,17 @@ nlohmann::json ChartBase(const std::string& title, int width, int height) {
             {"title", {{"fontSize", 15}}}}}};
 }
 
+nlohmann::json FitnessAxis(const std::string& field, const std::string& title) {
+  return {
+      {"field", field}, {"type", "quantitative"}, {"title", title}, {"scale", {{"zero", false}}}};
+}
+
+nlohmann::json PerfAxis() {
+  return FitnessAxis("f_perf", "f_perf (stability-adjusted performance)");
+}
+
+nlohmann::json GenAxis() {
+  return FitnessAxis("f_gen", "f_gen (stability-adjusted generalizability)");
+}
+
 }  // namespace metapg

@@ -12,4 +12,11 @@ namespace metapg {
 // fonts; the caller adds data, marks and encodings.
 nlohmann::json ChartBase(const std::string& title, int width = 400, int height = 260);
 
+// A quantitative x or y encoding of a fitness field ("f_perf", ...) whose scale need not
+// start at zero (scores cluster far from it).
+nlohmann::json FitnessAxis(const std::string& field, const std::string& title);
+// The Pareto charts' two axes: "f_perf (stability-adjusted performance)" and the like.
+nlohmann::json PerfAxis();
+nlohmann::json GenAxis();
+
 }  // namespace metapg

@@ -59,10 +59,6 @@ std::optional<ChartSpec> ObjectiveProjectionsChart(const ReportData& data) {
                       {"type", "nominal"},
                       {"title", nullptr},
                       {"scale", {{"domain", kinds}, {"range", shapes}}}};
-  const auto axis = [](const char* field, const char* title) {
-    return json{
-        {"field", field}, {"type", "quantitative"}, {"title", title}, {"scale", {{"zero", false}}}};
-  };
   const std::array<std::array<const char*, 4>, 3> pairs = {{
       {"f_perf", "f_perf (performance)", "f_gen", "f_gen (generalizability)"},
       {"f_perf", "f_perf (performance)", "f_sample", "f_sample (sample efficiency)"},
@@ -74,8 +70,8 @@ std::optional<ChartSpec> ObjectiveProjectionsChart(const ReportData& data) {
                       {"height", 240},
                       {"mark", {{"type", "point"}, {"filled", true}, {"cursor", "pointer"}}},
                       {"encoding",
-                       {{"x", axis(x_field, x_title)},
-                        {"y", axis(y_field, y_title)},
+                       {{"x", FitnessAxis(x_field, x_title)},
+                        {"y", FitnessAxis(y_field, y_title)},
                         {"size",
                          {{"condition", {{"test", "datum.kind != 'validated'"}, {"value", 140}}},
                           {"value", 50}}},
