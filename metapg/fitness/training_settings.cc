@@ -391,6 +391,49 @@ std::vector<Setting> BuildSettings() {
         o.train.learner.agent.target_period = ParseInt("agent.target_period", v, 1);
       },
       [](auto& o) { return std::to_string(o.train.learner.agent.target_period); });
+  // CleanRL ppo_continuous_action.py's head and wrappers for the on-policy family (issue 24);
+  // appended for the same reason.
+  add(
+      "rollout.policy_head",
+      "on-policy, continuous tasks: gaussian (ppo_continuous_action.py: mean from the network, "
+      "state-independent log-std from 0, samples clipped to the bounds for the environment) or "
+      "tanh_gaussian (the paper's)",
+      [](auto& o, auto v) {
+        if (v == "gaussian") {
+          o.train.on_policy.policy_head = PolicyHead::kGaussian;
+        } else if (v == "tanh_gaussian") {
+          o.train.on_policy.policy_head = PolicyHead::kTanhGaussian;
+        } else {
+          Bad("rollout.policy_head", v, "gaussian or tanh_gaussian");
+        }
+      },
+      [](auto& o) { return std::string(ToString(o.train.on_policy.policy_head)); });
+  add(
+      "rollout.normalize_observations",
+      "on-policy: normalize observations by running mean and variance, frozen for evaluation "
+      "(ppo_continuous_action.py: true) (false)",
+      [](auto& o, auto v) {
+        o.train.on_policy.normalize_observations = ParseBool("rollout.normalize_observations", v);
+      },
+      [](auto& o) {
+        return std::string(o.train.on_policy.normalize_observations ? "true" : "false");
+      });
+  add(
+      "rollout.normalize_rewards",
+      "on-policy: scale rewards by the running std of the discounted return with "
+      "learner.discount (ppo_continuous_action.py: true) (false)",
+      [](auto& o, auto v) {
+        o.train.on_policy.normalize_rewards = ParseBool("rollout.normalize_rewards", v);
+      },
+      [](auto& o) { return std::string(o.train.on_policy.normalize_rewards ? "true" : "false"); });
+  add(
+      "rollout.normalization_clip",
+      "on-policy: normalized observations and rewards are clipped to ± this (10)",
+      [](auto& o, auto v) {
+        o.train.on_policy.normalization_clip =
+            static_cast<float>(ParseDouble("rollout.normalization_clip", v, 0, 1e9));
+      },
+      [](auto& o) { return Num(o.train.on_policy.normalization_clip); });
   return s;
 }
 

@@ -42,15 +42,16 @@ int CriticBuffer(const Node& node) {
 }  // namespace
 
 LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims,
-                         const Mlp* value)
+                         const Mlp* value, PolicyHead head)
     : graph_(Canonicalize(graph)), policy_(policy), critic_(critic), dims_(dims), value_(value) {
   const ActionSpace space = graph_.action_space();
   METAPG_CHECK(policy.shape().input_dim == dims.obs &&
-               policy.shape().output_dim == PolicyOutputDim(space, dims.action))
+               policy.shape().output_dim == PolicyOutputDim(space, dims.action, head))
       << "policy network shape does not match obs " << dims.obs << ", action " << dims.action;
   METAPG_CHECK(critic.shape().input_dim == CriticInputDim(space, dims.obs, dims.action) &&
                critic.shape().output_dim == CriticOutputDim(space, dims.action))
       << "critic network shape does not match";
+  policy_params_ = policy.parameter_count() + PolicyExtraParams(space, dims.action, head);
   const std::vector<ValueType> types = Validate(graph_);
   const int n = graph_.size();
   num_inputs_ = graph_.num_inputs();
@@ -94,7 +95,7 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
       sample_keys_[i] = structure[i];
     }
     for (int from : node.inputs) operands_[i].push_back(&values_[from]);
-    kernels_.push_back(&Kernel(node.op, space));
+    kernels_.push_back(&Kernel(node.op, space, head));
   }
 
   const int outputs[2] = {graph_.policy_loss_index(), graph_.critic_loss_index()};
@@ -195,7 +196,7 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
   bool written[4] = {false, false, false, false};
   Backward(kPolicyPass, grads, written);
   Backward(kCriticPass, grads, written);
-  if (!written[0]) std::memset(grads.policy, 0, policy_.parameter_count() * sizeof(float));
+  if (!written[0]) std::memset(grads.policy, 0, policy_params_ * sizeof(float));
   if (!written[1]) std::memset(grads.q1, 0, critic_.parameter_count() * sizeof(float));
   if (!written[2]) std::memset(grads.q2, 0, critic_.parameter_count() * sizeof(float));
   if (!written[3] && value_ != nullptr && grads.value != nullptr) {

@@ -74,8 +74,11 @@ class LossProgram {
   // discrete, dims.action = n actions: obs -> n logits, obs -> n values). Both must outlive
   // the program. The graph must be valid. `value` is the state-value network (obs -> 1) a
   // graph holding v applies; it must be given (and outlive the program) for such a graph.
+  // `head` is the continuous policy's distribution (nn/policy_head.h): with kGaussian the
+  // policy maps obs -> action (the mean) and the policy parameters and gradients given to Run
+  // hold the log-std [action] after the network's.
   LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims,
-              const Mlp* value = nullptr);
+              const Mlp* value = nullptr, PolicyHead head = PolicyHead::kTanhGaussian);
 
   LossValues Run(const LossBatch& batch, const NetworkParams& params, NoiseSource& noise,
                  const ParamGrads& grads);
@@ -114,6 +117,7 @@ class LossProgram {
   const Mlp* value_ = nullptr;
   int num_inputs_ = kNumInputs;  // of graph_
   int done_index_ = -1;          // the done_t node of graph_, or -1
+  size_t policy_params_ = 0;     // floats of the policy's parameter and gradient buffers
   NetworkBinding binding_;
 };
 

@@ -36,6 +36,7 @@ constexpr double kClip = 0.2;
 struct Case {
   std::string name;
   ActionSpace space;
+  PolicyHead head = PolicyHead::kTanhGaussian;  // continuous only
 };
 
 struct Rollout {
@@ -52,7 +53,18 @@ torch::Tensor NormalizedAdvantage(const torch::Tensor& adv) {
 struct PolicyTerms {
   torch::Tensor log_prob, entropy;
 };
-PolicyTerms Policy(const Mlp& policy, const torch::Tensor& p, const Rollout& r, ActionSpace space) {
+// With the Gaussian head (ppo_continuous_action.py's Normal(mean, exp(log_std)), log_std the
+// last action-dim entries of the policy's flat parameters), torch.distributions.Normal's
+// log_prob summed over the action dims, and its entropy.
+PolicyTerms Policy(const Mlp& policy, const torch::Tensor& p, const Rollout& r, ActionSpace space,
+                   PolicyHead head = PolicyHead::kTanhGaussian) {
+  if (space == ActionSpace::kContinuous && head == PolicyHead::kGaussian) {
+    const auto mean = torch_reference::MlpForward(policy, p, r.s);
+    const auto log_std = p.narrow(0, policy.parameter_count(), mean.size(1)).expand_as(mean);
+    const auto z = (r.a - mean) / log_std.exp();
+    const auto log_prob = (-0.5 * z * z - log_std - 0.5 * std::log(2.0 * M_PI)).sum(1);
+    return {log_prob, (log_std + 0.5 + 0.5 * std::log(2.0 * M_PI)).sum(1)};
+  }
   if (space == ActionSpace::kDiscrete) {
     const auto log_pi = torch::log_softmax(torch_reference::MlpForward(policy, p, r.s), 1);
     return {log_pi.gather(1, r.a.unsqueeze(1)).squeeze(1), -(log_pi.exp() * log_pi).sum(1)};
@@ -66,8 +78,8 @@ struct Losses {
 };
 
 Losses Ppo(const Mlp& policy, const Mlp& value, const torch::Tensor& p, const torch::Tensor& v,
-           const Rollout& r, ActionSpace space) {
-  const PolicyTerms pi = Policy(policy, p, r, space);
+           const Rollout& r, ActionSpace space, PolicyHead head = PolicyHead::kTanhGaussian) {
+  const PolicyTerms pi = Policy(policy, p, r, space, head);
   const auto ratio = (pi.log_prob - r.logp_old).exp();
   const auto adv = NormalizedAdvantage(r.adv);
   const auto pg1 = -adv * ratio;
@@ -116,16 +128,20 @@ void CheckAgainstLibTorch(const Case& c, int max_size, uint64_t seed) {
   SCOPED_TRACE(c.name + " padded to " + std::to_string(max_size));
   torch::set_num_threads(1);
   const int batch = 16, obs = 4, n = c.space == ActionSpace::kDiscrete ? 3 : 2, hidden = 8;
-  MlpShape policy_shape = PolicyShape(c.space, obs, n, {hidden, hidden});
+  MlpShape policy_shape = PolicyShape(c.space, obs, n, {hidden, hidden}, c.head);
   MlpShape critic_shape = CriticShape(c.space, obs, n, {hidden, hidden});
   policy_shape.activation = critic_shape.activation = Activation::kTanh;
   const Mlp policy(policy_shape), critic(critic_shape);
   const Mlp value(MlpShape{obs, {hidden, hidden}, 1, Activation::kTanh});
   Rng rng(seed);
-  std::vector<float> p(policy.parameter_count()), v(value.parameter_count()),
-      q(critic.parameter_count());
+  std::vector<float> p(policy.parameter_count() + PolicyExtraParams(c.space, n, c.head)),
+      v(value.parameter_count()), q(critic.parameter_count());
   // the policy's output gain 1 (not PPO's 0.01) so that log π moves with the parameters
   policy.InitializeOrthogonal(p.data(), rng, 1.4142135623730951, 1.0);
+  // a log-std away from its initial 0, different per action dim
+  for (size_t j = policy.parameter_count(); j < p.size(); ++j) {
+    p[j] = static_cast<float>(rng.Uniform(-0.7, 0.3));
+  }
   value.InitializeOrthogonal(v.data(), rng, 1.4142135623730951, 1.0);
   critic.Initialize(q.data(), rng);
   auto fill = [&](size_t count, double mean, double sd) {
@@ -140,13 +156,26 @@ void CheckAgainstLibTorch(const Case& c, int max_size, uint64_t seed) {
     x = c.space == ActionSpace::kDiscrete ? static_cast<float>(rng.UniformInt(n))
                                           : static_cast<float>(rng.Uniform(-0.9, 0.9));
   }
+  const bool gaussian = c.space == ActionSpace::kContinuous && c.head == PolicyHead::kGaussian;
+  // the Gaussian's samples are stored unclipped: some beyond the bounds
+  if (gaussian) a[0] = 1.4f, a[1] = -1.3f;
   // behaviour log-probabilities ±0.5 around a uniform policy's: ratios beyond both clips
   const double typical = c.space == ActionSpace::kDiscrete ? -std::log(3.0) : -1.0;
-  const std::vector<float> logp_old = fill(batch, typical, 0.5), v_old = fill(batch, 0, 0.6),
-                           adv = fill(batch, 0.3, 1.5), ret = fill(batch, 0, 1);
+  std::vector<float> logp_old = fill(batch, typical, 0.5);
+  const std::vector<float> v_old = fill(batch, 0, 0.6), adv = fill(batch, 0.3, 1.5),
+                           ret = fill(batch, 0, 1);
+  if (gaussian) {  // ±0.5 around the current log π, whose level depends on σ
+    Rollout now;
+    now.s = ToTorch(s.data(), {batch, obs});
+    now.a = ToTorch(a.data(), {batch, n});
+    const auto log_pi =
+        Policy(policy, ToTorch(p.data(), {static_cast<int64_t>(p.size())}), now, c.space, c.head)
+            .log_prob;
+    for (int i = 0; i < batch; ++i) logp_old[i] += log_pi[i].item<double>() - typical;
+  }
 
   const Graph graph = GraphOf(c.name, max_size, seed);
-  LossProgram program(graph, policy, critic, {batch, obs, n}, &value);
+  LossProgram program(graph, policy, critic, {batch, obs, n}, &value, c.head);
   ASSERT_TRUE(program.critic_loss_reaches_value());
   std::vector<float> gp(p.size()), g1(q.size()), g2(q.size()), gv(v.size());
   StreamNoise noise(seed);
@@ -177,7 +206,7 @@ void CheckAgainstLibTorch(const Case& c, int max_size, uint64_t seed) {
   t.ret = ToTorch(ret.data(), {batch});
   const Losses ref = c.name == "a2c"   ? A2c(policy, value, tp, tv, t)
                      : c.name == "dpo" ? Dpo(policy, value, tp, tv, t)
-                                       : Ppo(policy, value, tp, tv, t, c.space);
+                                       : Ppo(policy, value, tp, tv, t, c.space, c.head);
   EXPECT_NEAR(ours.policy_loss, ref.policy.item<double>(),
               kTolerance * (1 + std::abs(ref.policy.item<double>())));
   EXPECT_NEAR(ours.critic_loss, ref.critic.item<double>(),
@@ -195,7 +224,7 @@ void CheckAgainstLibTorch(const Case& c, int max_size, uint64_t seed) {
   EXPECT_GT(value_norm, 0.0);
   // the batch hits both clips of the ratio and of the value step, or the test shows nothing
   if (c.name != "a2c") {
-    const auto ratio = (Policy(policy, tp, t, c.space).log_prob - t.logp_old).exp();
+    const auto ratio = (Policy(policy, tp, t, c.space, c.head).log_prob - t.logp_old).exp();
     EXPECT_GT((ratio < 1 - kClip).sum().item<int64_t>(), 0);
     EXPECT_GT((ratio > 1 + kClip).sum().item<int64_t>(), 0);
     const auto step = torch_reference::MlpForward(value, tv, t.s).squeeze(1) - t.v_old;
@@ -212,6 +241,15 @@ TEST(OnPolicyOracleTest, PpoMatchesCleanRlsLossInLibTorch) {
 TEST(OnPolicyOracleTest, PpoContinuousMatchesCleanRlsLossInLibTorch) {
   CheckAgainstLibTorch({"ppo_continuous", ActionSpace::kContinuous}, 1, 21);
   CheckAgainstLibTorch({"ppo_continuous", ActionSpace::kContinuous}, kDefaultMaxGraphSize, 22);
+}
+
+// ppo_continuous_action.py's own head: the mean from the network, a state-independent log-std
+// (its gradient is the sum over the batch), actions beyond the bounds (the trainer stores the
+// unclipped sample) and no squashing.
+TEST(OnPolicyOracleTest, PpoContinuousOnTheGaussianHeadMatchesCleanRlsLossInLibTorch) {
+  const Case c{"ppo_continuous", ActionSpace::kContinuous, PolicyHead::kGaussian};
+  CheckAgainstLibTorch(c, 1, 23);
+  CheckAgainstLibTorch(c, kDefaultMaxGraphSize, 24);
 }
 
 // configs/graphs/dpo.json, the anchor an on-policy search should reach

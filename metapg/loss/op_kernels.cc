@@ -6,6 +6,7 @@
 
 #include "metapg/core/check.h"
 #include "metapg/loss/discrete_kernels.h"
+#include "metapg/loss/gaussian_kernels.h"
 #include "metapg/nn/mlp.h"
 #include "metapg/nn/tanh_gaussian.h"
 
@@ -570,6 +571,13 @@ const OpKernel& Kernel(Op op, ActionSpace space) {
     if (const OpKernel* discrete = DiscreteKernel(op)) return *discrete;
   }
   return Kernel(op);
+}
+
+const OpKernel& Kernel(Op op, ActionSpace space, PolicyHead head) {
+  if (space == ActionSpace::kContinuous && head == PolicyHead::kGaussian) {
+    if (const OpKernel* gaussian = GaussianKernel(op)) return *gaussian;
+  }
+  return Kernel(op, space);
 }
 
 int RowsOf(Shape shape, const Dims& dims) { return shape == Shape::kScalar ? 1 : dims.batch; }

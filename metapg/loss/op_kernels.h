@@ -10,6 +10,7 @@
 #include "metapg/graph/op.h"
 #include "metapg/loss/value.h"
 #include "metapg/nn/mlp.h"
+#include "metapg/nn/policy_head.h"
 
 namespace metapg {
 
@@ -51,6 +52,9 @@ const OpKernel& Kernel(Op op);
 // action_dist, q_value, sample and log_prob and the discrete-only ops (discrete_kernels.h),
 // the shared row for every other op.
 const OpKernel& Kernel(Op op, ActionSpace space);
+// The same for a continuous graph trained on `head`: the Gaussian head's action_dist, sample
+// and log_prob (gaussian_kernels.h) for PolicyHead::kGaussian.
+const OpKernel& Kernel(Op op, ActionSpace space, PolicyHead head);
 
 // Shapes a node's value takes for a batch, observation and action size.
 struct Dims {

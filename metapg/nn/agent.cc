@@ -1,7 +1,10 @@
 #include "metapg/nn/agent.h"
 
+#include <utility>
+
 #include "metapg/core/check.h"
 #include "metapg/nn/categorical.h"
+#include "metapg/nn/gaussian.h"
 #include "metapg/nn/network_shapes.h"
 #include "metapg/nn/tanh_gaussian.h"
 
@@ -27,28 +30,31 @@ ActorWorkspace::ActorWorkspace(const Agent& agent, int max_batch)
       critic_(agent.critic(), agent.action_space() == ActionSpace::kDiscrete ? max_batch : 0),
       loc_(max_batch, agent.action_dim()),
       scale_(max_batch, agent.action_dim()),
-      uniform_(max_batch, 1) {}
+      uniform_(max_batch, 1),
+      obs_(max_batch, agent.obs_dim()) {}
 
 Agent::Agent(int obs_dim, int action_dim, const AgentOptions& options, Rng& rng, ActionSpace space)
     : obs_dim_(obs_dim),
       action_dim_(action_dim),
       space_(space),
       options_(options),
-      policy_(WithActivation(PolicyShape(space, obs_dim, action_dim, options.hidden),
-                             options.activation)),
+      policy_(WithActivation(
+          PolicyShape(space, obs_dim, action_dim, options.hidden, options.policy_head),
+          options.activation)),
       critic_(WithActivation(CriticShape(space, obs_dim, action_dim, options.hidden),
                              options.activation)),
       value_(MlpShape{obs_dim, options.hidden, 1, options.activation}),
-      params_{FlatBuffer(policy_.parameter_count()),
+      params_{FlatBuffer(policy_.parameter_count() +
+                         PolicyExtraParams(space, action_dim, options.policy_head)),
               FlatBuffer(critic_.parameter_count()),
               FlatBuffer(critic_.parameter_count()),
               FlatBuffer(critic_.parameter_count()),
               FlatBuffer(critic_.parameter_count()),
               FlatBuffer(options.value_network ? value_.parameter_count() : 0)},
-      grads_{FlatBuffer(policy_.parameter_count()), FlatBuffer(critic_.parameter_count()),
+      grads_{FlatBuffer(params_[0].size()), FlatBuffer(critic_.parameter_count()),
              FlatBuffer(critic_.parameter_count()),
              FlatBuffer(options.value_network ? value_.parameter_count() : 0)},
-      policy_adam_(policy_.parameter_count(), options.policy_adam),
+      policy_adam_(params_[0].size(), options.policy_adam),
       q1_adam_(critic_.parameter_count(), options.critic_adam),
       q2_adam_(critic_.parameter_count(), options.critic_adam),
       value_adam_(options.value_network ? value_.parameter_count() : 0, options.critic_adam) {
@@ -115,12 +121,34 @@ void Agent::SetLearningRate(float learning_rate) {
 
 int Agent::action_floats() const { return ActionFloats(space_, action_dim_); }
 
-void Agent::PolicyHead(const float* obs, int batch, ActorWorkspace& ws) const {
+int Agent::policy_extra_params() const {
+  return PolicyExtraParams(space_, action_dim_, options_.policy_head);
+}
+
+void Agent::SetObservationNormalization(ObservationNormalization normalization) {
+  METAPG_CHECK(!normalization.enabled() ||
+               (static_cast<int>(normalization.mean.size()) == obs_dim_ &&
+                normalization.var.size() == normalization.mean.size()))
+      << "observation normalization of " << normalization.mean.size() << " dims, obs_dim "
+      << obs_dim_;
+  obs_norm_ = std::move(normalization);
+}
+
+void Agent::RunPolicyHead(const float* obs, int batch, ActorWorkspace& ws) const {
   METAPG_CHECK(batch >= 0 && batch <= ws.max_batch())
       << "batch " << batch << " over the workspace's " << ws.max_batch();
+  if (obs_norm_.enabled()) {
+    NormalizeObservations(obs_norm_, obs, batch, ws.obs_.data());
+    obs = ws.obs_.data();
+  }
   MlpForward(policy_, params_[0].data(), obs, batch, ws.mlp_);
   if (space_ == ActionSpace::kDiscrete) {
     CategoricalLogSoftmax(ws.mlp_.output(), batch, action_dim_, ws.loc_.data());
+    return;
+  }
+  if (options_.policy_head == PolicyHead::kGaussian) {
+    GaussianHeadForward(ws.mlp_.output(), params_[0].data() + policy_.parameter_count(), batch,
+                        action_dim_, ws.loc_.data(), ws.scale_.data());
     return;
   }
   PolicyHeadForward(ws.mlp_.output(), batch, action_dim_, ws.loc_.data(), ws.scale_.data());
@@ -131,9 +159,13 @@ void Agent::Act(const float* obs, int batch, ActorWorkspace& ws, float* actions)
     ActGreedyOnCritic(obs, batch, ws, actions);
     return;
   }
-  PolicyHead(obs, batch, ws);
+  RunPolicyHead(obs, batch, ws);
   if (space_ == ActionSpace::kDiscrete) {
     CategoricalMode(ws.loc_.data(), batch, action_dim_, actions);
+    return;
+  }
+  if (options_.policy_head == PolicyHead::kGaussian) {
+    ClipToActionBounds(ws.loc_.data(), batch * action_dim_, actions);
     return;
   }
   TanhGaussianMode(ws.loc_.data(), batch * action_dim_, actions);
@@ -141,10 +173,15 @@ void Agent::Act(const float* obs, int batch, ActorWorkspace& ws, float* actions)
 
 void Agent::SampleAction(const float* obs, int batch, const float* noise, ActorWorkspace& ws,
                          float* actions) const {
-  PolicyHead(obs, batch, ws);
+  RunPolicyHead(obs, batch, ws);
   if (space_ == ActionSpace::kDiscrete) {
     for (int i = 0; i < batch; ++i) ws.uniform_.data()[i] = UniformFromNormal(noise[i]);
     CategoricalSample(ws.loc_.data(), ws.uniform_.data(), batch, action_dim_, actions);
+    return;
+  }
+  if (options_.policy_head == PolicyHead::kGaussian) {
+    GaussianSample(ws.loc_.data(), ws.scale_.data(), noise, batch * action_dim_, actions);
+    ClipToActionBounds(actions, batch * action_dim_, actions);
     return;
   }
   TanhGaussianSample(ws.loc_.data(), ws.scale_.data(), noise, batch * action_dim_, actions);

@@ -18,6 +18,8 @@
 #include "metapg/core/rng.h"
 #include "metapg/nn/adam.h"
 #include "metapg/nn/mlp.h"
+#include "metapg/nn/observation_normalization.h"
+#include "metapg/nn/policy_head.h"
 #include "metapg/tensor/matrix.h"
 
 namespace metapg {
@@ -41,6 +43,11 @@ struct AgentOptions {
   bool value_network = false;
   Activation activation = Activation::kRelu;
   bool orthogonal_init = false;
+  // Continuous only: the tanh-Gaussian of the paper, or CleanRL ppo_continuous_action.py's
+  // Gaussian with a state-independent log-std (gaussian.h), which the policy's flat buffer
+  // holds after the network's parameters (initialized to 0; Adam and gradient clipping treat
+  // it as one more policy parameter).
+  PolicyHead policy_head = PolicyHead::kTanhGaussian;
 };
 
 // The parameter buffers, in the order of the graph's network inputs (v, an on-policy input,
@@ -63,6 +70,7 @@ class ActorWorkspace {
   Matrix loc_;
   Matrix scale_;
   Matrix uniform_;
+  Matrix obs_;  // normalized observations (Agent::SetObservationNormalization)
 };
 
 class Agent {
@@ -91,6 +99,15 @@ class Agent {
   // The state-value network (its parameters are empty unless options().value_network).
   const Mlp& value() const { return value_; }
   bool has_value_network() const { return options_.value_network; }
+  PolicyHead policy_head() const { return options_.policy_head; }
+  // Floats of the policy's flat buffer after the network's (the Gaussian's log-std).
+  int policy_extra_params() const;
+
+  // From now on Act and SampleAction normalize the observations they are given with these
+  // fixed statistics first (the rollout trainer's, frozen at the end of training); an empty
+  // normalization (the default) leaves them as they are.
+  void SetObservationNormalization(ObservationNormalization normalization);
+  const ObservationNormalization& observation_normalization() const { return obs_norm_; }
 
   // The agent's buffers, stable for its lifetime. (metapg/loss's NetworkParams and
   // ParamGrads are built from these in metapg/rl: nn sits below loss and cannot name them.)
@@ -108,11 +125,13 @@ class Agent {
   void SetLearningRate(float learning_rate);
 
   // Deterministic evaluation action for obs [batch, obs_dim] -> actions [batch,
-  // action_floats()]; batch <= ws.max_batch(). Continuous: tanh(loc) (ACME's mode());
+  // action_floats()]; batch <= ws.max_batch(). Continuous: tanh(loc) (ACME's mode()), or
+  // for the Gaussian head the mean clipped to [-1, 1] (CleanRL's ClipAction);
   // discrete: the most probable action, or with options().act_on_critic the greedy one on Q1.
   void Act(const float* obs, int batch, ActorWorkspace& ws, float* actions) const;
   // Training / warm-up action with ε [batch, action_floats()] ~ N(0, 1) from the caller.
-  // Continuous: tanh(loc + scale·ε); discrete: the categorical sample at the uniform Φ(ε).
+  // Continuous: tanh(loc + scale·ε) (Gaussian head: loc + scale·ε clipped to [-1, 1]);
+  // discrete: the categorical sample at the uniform Φ(ε).
   void SampleAction(const float* obs, int batch, const float* noise, ActorWorkspace& ws,
                     float* actions) const;
   // Discrete only: the action of largest Q1(s, ·) per row (greedy acting on the critic, as
@@ -121,7 +140,7 @@ class Agent {
 
  private:
   // Runs the policy network and head on obs into ws.loc_ and ws.scale_.
-  void PolicyHead(const float* obs, int batch, ActorWorkspace& ws) const;
+  void RunPolicyHead(const float* obs, int batch, ActorWorkspace& ws) const;
 
   int obs_dim_;
   int action_dim_;
@@ -137,6 +156,7 @@ class Agent {
   Adam q1_adam_;
   Adam q2_adam_;
   Adam value_adam_;
+  ObservationNormalization obs_norm_;
 };
 
 }  // namespace metapg

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -170,6 +171,75 @@ TEST(AgentTest, DiscreteAgentHasLogitsAndPerActionCriticsAndActsByIndex) {
     EXPECT_EQ(first[i], 0.0f);
     EXPECT_EQ(last[i], n - 1.0f);
   }
+}
+
+// ppo_continuous_action.py's head: the policy outputs the mean alone, the log-std [A] follows
+// the network's parameters in the policy's buffer (initialized to 0), the greedy action is
+// the mean clipped to [-1, 1] and a sample is mean + σ·ε, clipped for the environment.
+TEST(AgentTest, TheGaussianHeadKeepsAStateIndependentLogStdAfterThePolicyNetwork) {
+  AgentOptions o = Small();
+  o.policy_head = PolicyHead::kGaussian;
+  o.orthogonal_init = true;
+  o.activation = Activation::kTanh;
+  Rng rng(3);
+  Agent agent(3, 2, o, rng);
+  EXPECT_EQ(agent.policy().shape().output_dim, 2);
+  const size_t net = agent.policy().parameter_count();
+  ASSERT_EQ(agent.parameters(Network::kPolicy).size(), net + 2);
+  ASSERT_EQ(agent.gradients(Network::kPolicy).size(), net + 2);
+  EXPECT_EQ(agent.parameters(Network::kPolicy)[net], 0.0f);
+  EXPECT_EQ(agent.parameters(Network::kPolicy)[net + 1], 0.0f);
+  // output biases that put the first dim's mean beyond the bounds in every row
+  std::span<float> p = agent.mutable_parameters(Network::kPolicy);
+  const int last = agent.policy().num_layers() - 1;
+  p[agent.policy().bias_offset(last)] = 1.5f;
+  p[agent.policy().bias_offset(last) + 1] = -0.2f;
+  p[net] = std::log(0.5f);
+  const int batch = 16;
+  std::vector<float> obs(batch * 3);
+  for (size_t i = 0; i < obs.size(); ++i) obs[i] = std::sin(1.7 * i);
+  ActorWorkspace ws(agent, batch);
+  std::vector<float> greedy(batch * 2), sample(batch * 2), noise(batch * 2, 1.0f);
+  agent.Act(obs.data(), batch, ws, greedy.data());
+  agent.SampleAction(obs.data(), batch, noise.data(), ws, sample.data());
+  MlpWorkspace mlp(agent.policy(), batch);
+  MlpForward(agent.policy(), p.data(), obs.data(), batch, mlp);
+  int outside = 0;
+  for (int i = 0; i < batch; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      const float mean = mlp.output()[i * 2 + j];
+      outside += std::abs(mean) > 1.0f;
+      EXPECT_EQ(greedy[i * 2 + j], std::clamp(mean, -1.0f, 1.0f));
+      const float sigma = j == 0 ? 0.5f : 1.0f;
+      EXPECT_FLOAT_EQ(sample[i * 2 + j], std::clamp(mean + sigma, -1.0f, 1.0f));
+    }
+  }
+  EXPECT_GT(outside, 0) << "no mean left the bounds: the clip was not tested";
+}
+
+// Act and SampleAction given raw observations, with the normalization set, equal the same
+// agent given observations normalized beforehand.
+TEST(AgentTest, ObservationNormalizationIsAppliedBeforeThePolicy) {
+  Rng rng(4);
+  Agent agent(3, 2, Small(), rng);
+  const int batch = 5;
+  std::vector<float> obs(batch * 3);
+  for (size_t i = 0; i < obs.size(); ++i) obs[i] = 20.0f * std::cos(0.9 * i);
+  ObservationNormalization n{.mean = {1.0, -2.0, 0.5}, .var = {4.0, 0.25, 9.0}, .clip = 3.0};
+  std::vector<float> normalized(obs.size());
+  NormalizeObservations(n, obs.data(), batch, normalized.data());
+  EXPECT_FLOAT_EQ(normalized[0], 3.0f);  // (20 − 1)/2 clipped to 3
+  ActorWorkspace ws(agent, batch);
+  std::vector<float> expected(batch * 2), ours(batch * 2), noise(batch * 2, 0.3f);
+  agent.Act(normalized.data(), batch, ws, expected.data());
+  agent.SetObservationNormalization(n);
+  agent.Act(obs.data(), batch, ws, ours.data());
+  EXPECT_EQ(ours, expected);
+  agent.SetObservationNormalization({});
+  agent.SampleAction(normalized.data(), batch, noise.data(), ws, expected.data());
+  agent.SetObservationNormalization(n);
+  agent.SampleAction(obs.data(), batch, noise.data(), ws, ours.data());
+  EXPECT_EQ(ours, expected);
 }
 
 }  // namespace

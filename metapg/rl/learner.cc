@@ -79,7 +79,7 @@ Learner::Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerO
       agent_(obs_dim, action_dim, options.agent, rng, graph.action_space()),
       program_(RequireValueNetworkFor(graph, agent_), agent_.policy(), agent_.critic(),
                Dims{options.batch, obs_dim, action_dim},
-               agent_.has_value_network() ? &agent_.value() : nullptr),
+               agent_.has_value_network() ? &agent_.value() : nullptr, options.agent.policy_head),
       scaled_rewards_(options.batch, 1) {
   METAPG_CHECK(options.batch > 0) << "batch " << options.batch;
   if (options.precision != Precision::kF32) {

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "metapg/nn/policy_head.h"
+
 namespace metapg {
 
 struct OnPolicyOptions {
@@ -26,6 +28,16 @@ struct OnPolicyOptions {
   // GAE bootstraps a truncated step from V of the episode's last observation; false treats a
   // truncation as a termination, as CleanRL's ppo.py does (FACTS §10.D), for comparisons.
   bool bootstrap_truncations = true;
+  // Continuous tasks: CleanRL ppo_continuous_action.py's Gaussian with a state-independent
+  // log-std, its samples clipped to the action bounds for the environment only (default), or
+  // the paper's tanh-Gaussian. Discrete tasks are categorical either way.
+  PolicyHead policy_head = PolicyHead::kGaussian;
+  // ppo_continuous_action.py's wrappers (off by default, as in ppo.py): observations
+  // normalized by running statistics, frozen for evaluation, and rewards scaled by the running
+  // std of the discounted return with γ; each clipped to ±normalization_clip.
+  bool normalize_observations = false;
+  bool normalize_rewards = false;
+  float normalization_clip = 10.0f;
 };
 
 }  // namespace metapg

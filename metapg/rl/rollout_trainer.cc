@@ -3,13 +3,16 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "metapg/core/rng.h"
 #include "metapg/graph/offered_inputs.h"
 #include "metapg/loss/noise_source.h"
 #include "metapg/nn/categorical.h"
+#include "metapg/nn/gaussian.h"
 #include "metapg/nn/tanh_gaussian.h"
 #include "metapg/rl/gae.h"
+#include "metapg/rl/normalizers.h"
 #include "metapg/rl/task_inputs.h"
 #include "metapg/tensor/gemm.h"
 
@@ -113,6 +116,15 @@ class Actor {
       for (int i = 0; i < batch; ++i) entropy += entropy_.data()[i];
       return entropy;
     }
+    if (agent_.policy_head() == PolicyHead::kGaussian) {
+      // the sample as drawn (the env gets it clipped); entropy exact, the same for every row
+      const float* log_std =
+          agent_.parameters(Network::kPolicy).data() + agent_.policy().parameter_count();
+      GaussianHeadForward(policy_ws_.output(), log_std, batch, n, head_.data(), scale_.data());
+      GaussianSample(head_.data(), scale_.data(), noise, batch * n, actions);
+      GaussianLogProb(head_.data(), scale_.data(), actions, batch, n, log_probs);
+      return batch * GaussianEntropy(log_std, n);
+    }
     PolicyHeadForward(policy_ws_.output(), batch, n, head_.data(), scale_.data());
     TanhGaussianSample(head_.data(), scale_.data(), noise, batch * n, actions);
     TanhGaussianLogProb(head_.data(), scale_.data(), actions, batch, n, log_probs);
@@ -147,6 +159,7 @@ LearnerOptions OnPolicyLearnerOptions(const TrainOptions& options, int minibatch
   l.agent.value_network = true;
   l.agent.activation = Activation::kTanh;
   l.agent.orthogonal_init = true;
+  l.agent.policy_head = p.policy_head;
   l.agent.policy_adam = {.learning_rate = p.learning_rate, .epsilon = p.adam_epsilon};
   l.agent.critic_adam = l.agent.policy_adam;
   return l;
@@ -192,7 +205,19 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
   std::vector<uint8_t> faults(envs), truncated(envs), terminated(envs);
   std::vector<double> episode_returns(envs, 0.0);
   std::vector<int> order(rows);
+  // CleanRL's ClipAction: the environment gets the Gaussian's samples clipped to its bounds
+  const bool clip_actions = env->spec().action_space == ActionSpace::kContinuous &&
+                            agent.policy_head() == PolicyHead::kGaussian;
+  std::vector<float> env_actions(clip_actions ? envs * action_floats : 0);
+  std::optional<ObservationNormalizer> obs_norm;
+  std::optional<RewardNormalizer> reward_norm;
+  if (p.normalize_observations) obs_norm.emplace(obs_dim, p.normalization_clip);
+  if (p.normalize_rewards) reward_norm.emplace(envs, gamma, p.normalization_clip);
+  auto normalize_obs = [&](float* o) {
+    if (obs_norm) obs_norm->UpdateAndNormalize(o, o);
+  };
   env->ResetAll(obs.data());
+  for (int e = 0; e < envs; ++e) normalize_obs(obs.data() + e * obs_dim);
 
   for (int64_t it = 0; it < iterations && result.status == SeedStatus::kOk; ++it) {
     if (p.anneal_lr) {
@@ -211,8 +236,13 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
       float* actions = rollout.actions.data() + row * action_floats;
       entropy += actor.Act(obs.data(), envs, noise.data(), actions, rollout.log_probs.data() + row);
       actor.Values(obs.data(), envs, rollout.values.data() + row);
-      env->Step(actions, {next_obs.data(), step_rewards.data(), faults.data(), truncated.data(),
-                          terminated.data()});
+      const float* to_env = actions;
+      if (clip_actions) {
+        ClipToActionBounds(actions, envs * action_floats, env_actions.data());
+        to_env = env_actions.data();
+      }
+      env->Step(to_env, {next_obs.data(), step_rewards.data(), faults.data(), truncated.data(),
+                         terminated.data()});
       result.env_steps += envs;
       for (int e = 0; e < envs; ++e) {
         if (faults[e] != kFaultNone) {
@@ -222,9 +252,13 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
           break;
         }
         const size_t i = row + e;
+        normalize_obs(next_obs.data() + e * obs_dim);
         std::copy_n(next_obs.data() + e * obs_dim, obs_dim,
                     rollout.next_states.data() + i * obs_dim);
-        rollout.rewards[i] = step_rewards[e];
+        // the graph's r_t is the normalized reward (CleanRL's buffer holds it), the episode's
+        // return the environment's
+        rollout.rewards[i] = reward_norm ? reward_norm->Normalize(e, step_rewards[e], terminated[e])
+                                         : step_rewards[e];
         // GAE's terminal flag: a truncation too only when asked to behave as CleanRL
         rollout.terminated[i] = terminated[e] || (!p.bootstrap_truncations && truncated[e]);
         rollout.dones[i] = terminated[e] ? 1.0f : 0.0f;  // done_t: terminations only
@@ -235,6 +269,7 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
           ++finished;
           episode_returns[e] = 0.0;
           env->Reset(e, obs.data() + e * obs_dim);
+          normalize_obs(obs.data() + e * obs_dim);
         } else {
           std::copy_n(next_obs.data() + e * obs_dim, obs_dim, obs.data() + e * obs_dim);
         }
@@ -288,6 +323,8 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
     result.episodes.push_back(record);
     if (on_episode) on_episode(seed, record, static_cast<int>(iterations));
   }
+  // evaluation sees observations through the statistics training ended with, frozen
+  if (obs_norm) learner.agent().SetObservationNormalization(obs_norm->Frozen());
   FinishSeed(learner, options, family, seed, start, result);
   return result;
 }

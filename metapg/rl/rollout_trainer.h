@@ -21,6 +21,16 @@
 // rollout.bootstrap_truncations=false asks for CleanRL's behaviour (for comparisons). The
 // step after the rollout's last bootstraps from V of the observation it reached.
 //
+// Continuous tasks act with ppo_continuous_action.py's Gaussian head by default
+// (rollout.policy_head; nn/gaussian.h): the sample is stored as drawn, with its log-probability,
+// and the environment gets it clipped to [-1, 1] (ClipAction). With
+// rollout.normalize_observations every observation the environments return (after a step or
+// a reset) updates running statistics and is normalized by them before anything sees it (the
+// rollout's s_t and s_t+1); the statistics at the end, frozen, normalize the evaluation's
+// observations (Agent::SetObservationNormalization). rollout.normalize_rewards scales the
+// graph's r_t by the running std of each environment's discounted return (metapg/rl/
+// normalizers.h); episode returns are the environment's, unscaled.
+//
 // The networks are CleanRL's: policy and v with tanh hidden layers (rollout.hidden) and
 // orthogonal weights, Adam (rollout.learning_rate, rollout.adam_epsilon) on both, the update's
 // products in float32 whatever engine.precision says (that setting is the replay trainer's),

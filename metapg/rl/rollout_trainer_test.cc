@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <numeric>
 
@@ -132,6 +133,77 @@ TEST(RolloutTrainerTest, OffPolicyGraphsTrainOnRolloutsToo) {
   const SeedResult r = TrainSeed(WarmStart("sac_discrete"), TinyCartPole(1024), 0);
   ASSERT_EQ(r.status, SeedStatus::kOk) << r.reason;
   EXPECT_EQ(r.updates, 2 * 16);
+}
+
+// ppo_continuous_action.py's loop (1 env x 2048, 10 epochs x 32 minibatches, Adam 3e-4) on
+// Pendulum with its Gaussian head and both normalizers, for `iterations` rollouts.
+TrainOptions PendulumAsCleanRl(int iterations) {
+  TrainOptions o;
+  o.env = "pendulum_v1";
+  o.trainer = TrainerFamily::kOnPolicy;
+  o.on_policy.total_steps = int64_t{iterations} * 2048;
+  o.on_policy.envs = 1;
+  o.on_policy.steps = 2048;
+  o.on_policy.epochs = 10;
+  o.on_policy.minibatches = 32;
+  o.on_policy.learning_rate = 3e-4f;
+  o.on_policy.normalize_observations = true;
+  o.on_policy.normalize_rewards = true;
+  o.evaluation.episodes = 10;
+  o.evaluation.sweeps = false;
+  return o;
+}
+
+// The first rollout acts with log-std 0 (σ = 1 in each of Pendulum's one action dim), and the
+// record holds the Gaussian's exact entropy ½ log 2πe; the paper's head gives a sampled one.
+TEST(RolloutTrainerTest, ContinuousTasksActWithTheGaussianHeadByDefault) {
+  TrainOptions o = PendulumAsCleanRl(1);
+  const SeedResult gaussian = TrainSeed(WarmStart("ppo_continuous"), o, 0);
+  ASSERT_EQ(gaussian.status, SeedStatus::kOk) << gaussian.reason;
+  EXPECT_NEAR(gaussian.episodes[0].policy_entropy, 0.5 * std::log(2 * M_PI * M_E), 1e-6);
+  o.on_policy.policy_head = PolicyHead::kTanhGaussian;
+  const SeedResult tanh = TrainSeed(WarmStart("ppo_continuous"), o, 0);
+  ASSERT_EQ(tanh.status, SeedStatus::kOk) << tanh.reason;
+  EXPECT_GT(std::abs(tanh.episodes[0].policy_entropy - gaussian.episodes[0].policy_entropy), 0.05);
+}
+
+// Reward normalization changes what the graph sees (r_t, so the value targets) and not what
+// the environment returns: the first rollout, acted before any update, scores the same.
+TEST(RolloutTrainerTest, RewardNormalizationScalesTheGraphsRewardsNotTheReturns) {
+  TrainOptions o = PendulumAsCleanRl(1);
+  o.on_policy.normalize_observations = false;
+  const SeedResult scaled = TrainSeed(WarmStart("ppo_continuous"), o, 1);
+  o.on_policy.normalize_rewards = false;
+  const SeedResult raw = TrainSeed(WarmStart("ppo_continuous"), o, 1);
+  ASSERT_EQ(scaled.status, SeedStatus::kOk) << scaled.reason;
+  EXPECT_EQ(scaled.episodes[0].episode_return, raw.episodes[0].episode_return);
+  EXPECT_LT(scaled.episodes[0].episode_return, -500.0);  // Pendulum's raw scale
+  // Pendulum's costs reach 16 a step: raw value targets are in the hundreds, normalized ones
+  // near 1
+  EXPECT_GT(raw.episodes[0].critic_loss, 100.0 * scaled.episodes[0].critic_loss);
+}
+
+// 30 rollouts (61k steps) of ppo_continuous_action.py, the learning rate held (not annealed
+// over so short a run), lift Pendulum's training returns from the untrained policy's ~-1200,
+// and the greedy evaluation, which runs through the frozen observation statistics, scores
+// on the trained policy's level; a second run gives the same returns.
+TEST(RolloutTrainerTest, CleanRlsContinuousPpoLearnsPendulumMeasurablyAndRepeatably) {
+  TrainOptions o = PendulumAsCleanRl(30);
+  o.on_policy.anneal_lr = false;
+  const SeedResult trained = TrainSeed(WarmStart("ppo_continuous"), o, 0);
+  const SeedResult again = TrainSeed(WarmStart("ppo_continuous"), o, 0);
+  ASSERT_EQ(trained.status, SeedStatus::kOk) << trained.reason;
+  const std::vector<EpisodeRecord>& e = trained.episodes;
+  const double first = (e[0].episode_return + e[1].episode_return + e[2].episode_return) / 3;
+  const double last = (e[27].episode_return + e[28].episode_return + e[29].episode_return) / 3;
+  const double greedy = Mean(trained.evaluation.train);
+  std::printf("pendulum_v1 training returns: first 3 rollouts %.1f, last 3 %.1f; greedy %.1f\n",
+              first, last, greedy);
+  EXPECT_LT(first, -1000.0);
+  EXPECT_GT(last, first + 400.0);
+  EXPECT_GT(greedy, -800.0);
+  EXPECT_EQ(trained.evaluation.train, again.evaluation.train);
+  EXPECT_EQ(trained.episodes.back().critic_loss, again.episodes.back().critic_loss);
 }
 
 }  // namespace
