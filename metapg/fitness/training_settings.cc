@@ -434,6 +434,17 @@ std::vector<Setting> BuildSettings() {
             static_cast<float>(ParseDouble("rollout.normalization_clip", v, 0, 1e9));
       },
       [](auto& o) { return Num(o.train.on_policy.normalization_clip); });
+  add(
+      "rollout.trajectory_minibatches",
+      "on-policy: each minibatch is whole environment streams in time order, so that a graph's "
+      "cumsum and discounted_cumsum run along trajectories, restarting at episode ends (the "
+      "paper's route to returns); false: rows at random, as CleanRL (false)",
+      [](auto& o, auto v) {
+        o.train.on_policy.trajectory_minibatches = ParseBool("rollout.trajectory_minibatches", v);
+      },
+      [](auto& o) {
+        return std::string(o.train.on_policy.trajectory_minibatches ? "true" : "false");
+      });
   return s;
 }
 

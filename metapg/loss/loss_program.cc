@@ -179,6 +179,7 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
   binding_.policy_params = params.policy;
   binding_.critic_params = {params.q1, params.q2, params.qtarg1, params.qtarg2};
   binding_.value_params = params.value;
+  segment_ends_ = batch.segment_ends;
 
   const int n = graph_.size();
   for (int i = num_inputs_; i < n; ++i) {
@@ -188,6 +189,7 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
       noise.Fill(sample_keys_[i], std::span<float>(out.noise.data(), out.noise.size()));
     }
     OpContext context{out, operands_[i], node.inputs, binding_, {}, nullptr};
+    context.segment_ends = segment_ends_;
     kernels_[i]->forward(context);
   }
 
@@ -227,6 +229,7 @@ void LossProgram::Backward(int pass, const ParamGrads& grads, bool written[4]) {
                       binding_,
                       std::span<const bool>(operand_needs_[pass][i].data(), node.inputs.size()),
                       buffer < 0 ? nullptr : buffers[buffer]};
+    context.segment_ends = segment_ends_;
     if (buffer >= 0) {
       context.param_grad_write =
           written[buffer] ? ParamGradWrite::kAccumulate : ParamGradWrite::kOverwrite;

@@ -42,6 +42,11 @@ struct LossBatch {
   const float* advantages = nullptr;
   const float* returns = nullptr;
   float clip_epsilon = 0.2f;
+  // The batch is whole trajectories in time order (the rollout trainer's
+  // rollout.trajectory_minibatches): [batch], nonzero at the last row of each segment (an
+  // episode's end, or the end of a stream); cumsum and discounted_cumsum over [batch] values
+  // restart after it. nullptr (the default): rows in no order, the scans run over the batch.
+  const float* segment_ends = nullptr;
 };
 
 struct NetworkParams {
@@ -115,9 +120,10 @@ class LossProgram {
   bool reaches_[2] = {false, false};
   bool reaches_value_ = false;
   const Mlp* value_ = nullptr;
-  int num_inputs_ = kNumInputs;  // of graph_
-  int done_index_ = -1;          // the done_t node of graph_, or -1
-  size_t policy_params_ = 0;     // floats of the policy's parameter and gradient buffers
+  int num_inputs_ = kNumInputs;          // of graph_
+  int done_index_ = -1;                  // the done_t node of graph_, or -1
+  size_t policy_params_ = 0;             // floats of the policy's parameter and gradient buffers
+  const float* segment_ends_ = nullptr;  // of the Run in progress
   NetworkBinding binding_;
 };
 

@@ -304,14 +304,26 @@ void ReduceBackward(OpContext& c) {
   }
 }
 
+// A [batch] value's scan runs along the batch axis; when the batch is a set of trajectories
+// in time order (OpContext::segment_ends) it restarts after every row that ends a segment.
+// Scans over a row's last axis ([batch, X]) never see segment ends.
+const float* SegmentEnds(const OpContext& c) {
+  return c.in[0]->type.shape == Shape::kBatch ? c.segment_ends : nullptr;
+}
+
+// y_j = x_j + y_(j-1), from the start of each lane (or segment).
 void CumsumForward(OpContext& c) {
   const Lanes l = LanesOf(*c.in[0], false);
   const float* x = c.in[0]->data.data();
+  const float* ends = SegmentEnds(c);
   float* y = c.out.data.data();
   for (int lane = 0; lane < l.lanes; ++lane) {
     const size_t base = static_cast<size_t>(lane) * l.length;
     double acc = 0.0;
-    for (int j = 0; j < l.length; ++j) y[base + j] = static_cast<float>(acc += x[base + j]);
+    for (int j = 0; j < l.length; ++j) {
+      if (ends != nullptr && j > 0 && ends[j - 1] != 0.0f) acc = 0.0;
+      y[base + j] = static_cast<float>(acc += x[base + j]);
+    }
   }
 }
 
@@ -319,24 +331,31 @@ void CumsumBackward(OpContext& c) {
   if (!c.operand_needs_grad[0]) return;
   const Lanes l = LanesOf(*c.in[0], false);
   const float* gy = c.out.grad.data();
+  const float* ends = SegmentEnds(c);
   float* gx = c.in[0]->grad.data();
   for (int lane = 0; lane < l.lanes; ++lane) {
     const size_t base = static_cast<size_t>(lane) * l.length;
     double acc = 0.0;
-    for (int j = l.length - 1; j >= 0; --j) gx[base + j] += static_cast<float>(acc += gy[base + j]);
+    for (int j = l.length - 1; j >= 0; --j) {
+      if (ends != nullptr && ends[j] != 0.0f) acc = 0.0;
+      gx[base + j] += static_cast<float>(acc += gy[base + j]);
+    }
   }
 }
 
-// y_j = x_j + d·y_(j+1), from the end of each lane (a discounted return).
+// y_j = x_j + d·y_(j+1), from the end of each lane (a discounted return); with segment ends,
+// y_j = x_j at a segment's last row (no bootstrap past it).
 void DiscountedCumsumForward(OpContext& c) {
   const Lanes l = LanesOf(*c.in[0], false);
   const float* x = c.in[0]->data.data();
   const double d = c.in[1]->data.data()[0];
+  const float* ends = SegmentEnds(c);
   float* y = c.out.data.data();
   for (int lane = 0; lane < l.lanes; ++lane) {
     const size_t base = static_cast<size_t>(lane) * l.length;
     double acc = 0.0;
     for (int j = l.length - 1; j >= 0; --j) {
+      if (ends != nullptr && ends[j] != 0.0f) acc = 0.0;
       acc = x[base + j] + d * acc;
       y[base + j] = static_cast<float>(acc);
     }
@@ -346,6 +365,7 @@ void DiscountedCumsumForward(OpContext& c) {
 void DiscountedCumsumBackward(OpContext& c) {
   const Lanes l = LanesOf(*c.in[0], false);
   const double d = c.in[1]->data.data()[0];
+  const float* ends = SegmentEnds(c);
   const float* y = c.out.data.data();
   const float* gy = c.out.grad.data();
   double g_discount = 0.0;
@@ -353,9 +373,12 @@ void DiscountedCumsumBackward(OpContext& c) {
     const size_t base = static_cast<size_t>(lane) * l.length;
     double total = 0.0;  // adjoint of y_j including what flows back from y_(j-1)
     for (int j = 0; j < l.length; ++j) {
+      // y_(j-1) reads y_j only inside one segment
+      if (ends != nullptr && j > 0 && ends[j - 1] != 0.0f) total = 0.0;
       total = gy[base + j] + d * total;
       if (c.operand_needs_grad[0]) c.in[0]->grad.data()[base + j] += static_cast<float>(total);
-      if (j + 1 < l.length) g_discount += total * y[base + j + 1];
+      const bool continues = j + 1 < l.length && (ends == nullptr || ends[j] == 0.0f);
+      if (continues) g_discount += total * y[base + j + 1];
     }
   }
   if (c.operand_needs_grad[1]) c.in[1]->grad.data()[0] += static_cast<float>(g_discount);

@@ -36,6 +36,10 @@ struct OpContext {
   std::span<const bool> operand_needs_grad;
   float* param_grad = nullptr;
   ParamGradWrite param_grad_write = ParamGradWrite::kAccumulate;
+  // [batch]: nonzero at the last row of each segment when the batch's rows are trajectories
+  // in time order (LossBatch::segment_ends); cumsum and discounted_cumsum of [batch] values
+  // restart there. nullptr: the rows are not in time order, the scans run over the batch.
+  const float* segment_ends = nullptr;
 };
 
 using KernelFn = void (*)(OpContext&);

@@ -132,7 +132,8 @@ UpdateResult Learner::Update(const float* states, const float* actions, const fl
   const std::span<float> gv = agent_.gradients(Network::kValue);  // empty off-policy
   const LossValues losses = program_.Run(
       {states, next_states, actions, scaled, options_.discount, dones, rollout.log_probs_old,
-       rollout.values_old, rollout.advantages, rollout.returns, options_.clip_epsilon},
+       rollout.values_old, rollout.advantages, rollout.returns, options_.clip_epsilon,
+       rollout.segment_ends},
       Params(), noise, {gp.data(), g1.data(), g2.data(), gv.empty() ? nullptr : gv.data()});
 
   UpdateResult result;

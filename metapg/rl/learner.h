@@ -41,6 +41,8 @@ struct RolloutColumns {
   const float* values_old = nullptr;
   const float* advantages = nullptr;
   const float* returns = nullptr;
+  // LossBatch::segment_ends: set when the minibatch is trajectories in time order.
+  const float* segment_ends = nullptr;
 };
 
 struct UpdateResult {

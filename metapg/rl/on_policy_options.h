@@ -38,6 +38,11 @@ struct OnPolicyOptions {
   bool normalize_observations = false;
   bool normalize_rewards = false;
   float normalization_clip = 10.0f;
+  // The paper's route to returns (its §3.2 ops): each minibatch is whole environment streams,
+  // envs / minibatches of them, each its `steps` rows in time order, and a graph's cumsum and
+  // discounted_cumsum over [batch] values restart at every episode end (termination or
+  // truncation) and at each stream's last row. false: CleanRL's rows drawn at random.
+  bool trajectory_minibatches = false;
 };
 
 }  // namespace metapg

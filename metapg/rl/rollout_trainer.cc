@@ -32,6 +32,11 @@ void CheckOptions(const TrainOptions& options) {
                      " does not split a rollout of rollout.envs x rollout.steps = " +
                      std::to_string(rollout) + " steps evenly");
   }
+  if (p.trajectory_minibatches && p.envs % p.minibatches != 0) {
+    throw InputError("rollout.minibatches: " + std::to_string(p.minibatches) +
+                     " does not split rollout.envs = " + std::to_string(p.envs) +
+                     " environment streams evenly (rollout.trajectory_minibatches=true)");
+  }
   if (p.total_steps < rollout) {
     throw InputError("rollout.total_steps: " + std::to_string(p.total_steps) +
                      " is less than one rollout of " + std::to_string(rollout) + " steps");
@@ -56,10 +61,11 @@ struct Rollout {
         next_values(rows),
         advantages(rows),
         returns(rows),
+        segment_ends(rows),
         terminated(rows),
         episode_end(rows) {}
   std::vector<float> states, next_states, actions, rewards, dones, log_probs, values, next_values,
-      advantages, returns;
+      advantages, returns, segment_ends;
   std::vector<uint8_t> terminated, episode_end;
 };
 
@@ -82,6 +88,7 @@ struct Minibatch {
     copy(from.values, rollout.values, 1);
     copy(from.advantages, rollout.advantages, 1);
     copy(from.returns, rollout.returns, 1);
+    copy(from.segment_ends, rollout.segment_ends, 1);
   }
   Rollout rollout;
 };
@@ -204,7 +211,7 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
       step_rewards(envs);
   std::vector<uint8_t> faults(envs), truncated(envs), terminated(envs);
   std::vector<double> episode_returns(envs, 0.0);
-  std::vector<int> order(rows);
+  std::vector<int> order(rows), streams(envs);
   // CleanRL's ClipAction: the environment gets the Gaussian's samples clipped to its bounds
   const bool clip_actions = env->spec().action_space == ActionSpace::kContinuous &&
                             agent.policy_head() == PolicyHead::kGaussian;
@@ -281,12 +288,32 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
     ComputeGae({p.steps, envs, rollout.rewards.data(), rollout.values.data(),
                 rollout.next_values.data(), rollout.terminated.data(), rollout.episode_end.data()},
                gamma, p.gae_lambda, rollout.advantages.data(), rollout.returns.data());
+    // a segment ends where an episode did and at the stream's last step
+    for (int t = 0; t < p.steps; ++t) {
+      for (int e = 0; e < envs; ++e) {
+        const size_t i = static_cast<size_t>(t) * envs + e;
+        rollout.segment_ends[i] = rollout.episode_end[i] || t == p.steps - 1 ? 1.0f : 0.0f;
+      }
+    }
     // learn
     int updates = 0;
     for (int epoch = 0; epoch < p.epochs && result.status == SeedStatus::kOk; ++epoch) {
-      std::iota(order.begin(), order.end(), 0);
-      for (int i = rows - 1; i > 0; --i) {
-        std::swap(order[i], order[shuffle_rng.UniformInt(static_cast<uint64_t>(i) + 1)]);
+      if (p.trajectory_minibatches) {
+        // a permutation of the streams; each minibatch takes the next envs/M of them, each
+        // stream's rows in time order
+        std::iota(streams.begin(), streams.end(), 0);
+        for (int i = envs - 1; i > 0; --i) {
+          std::swap(streams[i], streams[shuffle_rng.UniformInt(static_cast<uint64_t>(i) + 1)]);
+        }
+        int k = 0;
+        for (int e : streams) {
+          for (int t = 0; t < p.steps; ++t) order[k++] = t * envs + e;
+        }
+      } else {
+        std::iota(order.begin(), order.end(), 0);
+        for (int i = rows - 1; i > 0; --i) {
+          std::swap(order[i], order[shuffle_rng.UniformInt(static_cast<uint64_t>(i) + 1)]);
+        }
       }
       for (int m = 0; m < p.minibatches; ++m) {
         mb.Gather(rollout, order.data() + m * minibatch, minibatch, obs_dim, action_floats);
@@ -294,7 +321,8 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
         const UpdateResult update = learner.Update(
             b.states.data(), b.actions.data(), b.rewards.data(), b.next_states.data(), update_noise,
             b.dones.data(),
-            {b.log_probs.data(), b.values.data(), b.advantages.data(), b.returns.data()});
+            {b.log_probs.data(), b.values.data(), b.advantages.data(), b.returns.data(),
+             p.trajectory_minibatches ? b.segment_ends.data() : nullptr});
         if (update.diverged) {
           result.status = SeedStatus::kDiverged;
           result.reason =

@@ -206,5 +206,65 @@ TEST(RolloutTrainerTest, CleanRlsContinuousPpoLearnsPendulumMeasurablyAndRepeata
   EXPECT_EQ(trained.episodes.back().critic_loss, again.episodes.back().critic_loss);
 }
 
+// REINFORCE in the paper's ops, computing its own returns (§3.2's discounted cumulative sum):
+// G = discounted_cumsum(r, γ) over the minibatch, normalized per minibatch, and
+// L_π = −E[log π(a|s)·stop_gradient(Ĝ)]; L_Q fits v to G (unused by L_π). Meaningful only
+// when the minibatch is trajectories in time order.
+Graph ReinforceGraph() {
+  Graph g = Graph::WithInputs({.on_policy = true, .action_space = ActionSpace::kDiscrete});
+  const int s = static_cast<int>(Op::kState), a = static_cast<int>(Op::kAction);
+  const int r = static_cast<int>(Op::kReward), gamma = static_cast<int>(Op::kDiscount);
+  const int dist = g.Add(Op::kActionDist, {static_cast<int>(Op::kPolicy), s});
+  const int log_pi = g.Add(Op::kLogProb, {dist, a});
+  const int ret = g.Add(Op::kStopGradient, {g.Add(Op::kDiscountedCumsum, {r, gamma})});
+  const int centered = g.Add(Op::kSub, {ret, g.Add(Op::kMeanAll, {ret})});
+  const int normalized = g.Add(Op::kDiv, {centered, g.Add(Op::kStdAll, {ret})});
+  const int objective = g.Add(Op::kMeanAll, {g.Add(Op::kMul2, {log_pi, normalized})});
+  const int value = g.Add(Op::kStateValue, {g.input_index(Op::kValueNet), s});
+  const int value_loss = g.Add(Op::kMeanAll, {g.Add(Op::kSquaredDiff, {value, ret})});
+  g.AddOutputs(g.Add(Op::kNeg, {objective}), g.Add(Op::kScale0p5, {value_loss}));
+  return g;
+}
+
+// With rollout.trajectory_minibatches each of the 4 minibatches is one environment's 128
+// steps in time order, so the graph's discounted_cumsum is each step's return to its
+// episode's end (or the stream's): REINFORCE (Adam 1e-3) learns CartPole in 40 rollouts,
+// repeatably (greedy 24 -> 403 when written). The
+// same graph on CleanRL's shuffled rows sums rewards of unrelated steps and learns less.
+TEST(RolloutTrainerTest, AGraphComputingItsOwnReturnsLearnsOnTrajectoryMinibatches) {
+  TrainOptions o = TinyCartPole(40 * 512);
+  o.on_policy.trajectory_minibatches = true;
+  o.on_policy.learning_rate = 1e-3f;
+  const SeedResult trained = TrainSeed(ReinforceGraph(), o, 0);
+  const SeedResult again = TrainSeed(ReinforceGraph(), o, 0);
+  o.on_policy.trajectory_minibatches = false;
+  const SeedResult shuffled = TrainSeed(ReinforceGraph(), o, 0);
+  ASSERT_EQ(trained.status, SeedStatus::kOk) << trained.reason;
+  ASSERT_EQ(shuffled.status, SeedStatus::kOk) << shuffled.reason;
+  const double first = trained.episodes.front().episode_return;
+  const double after = Mean(trained.evaluation.train), rows = Mean(shuffled.evaluation.train);
+  std::printf(
+      "REINFORCE on cartpole_v1: first rollout %.1f; greedy after 20k steps %.1f on "
+      "trajectories, %.1f on shuffled rows\n",
+      first, after, rows);
+  EXPECT_GT(after, 3.0 * first);
+  EXPECT_GT(after, 200.0);
+  EXPECT_GT(after, rows + 100.0);
+  EXPECT_EQ(trained.evaluation.train, again.evaluation.train);
+}
+
+TEST(RolloutTrainerTest, TrajectoryMinibatchesMustSplitTheStreams) {
+  TrainOptions o = TinyCartPole(2048);
+  o.on_policy.trajectory_minibatches = true;
+  o.on_policy.minibatches = 8;  // 4 streams
+  try {
+    TrainSeed(ReinforceGraph(), o, 0);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rollout.trajectory_minibatches"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace metapg
