@@ -12,7 +12,10 @@
 // done_t, logp_old_t, v_old_t, adv_t, ret_t) of one environment: a graph sees a random sample
 // of the rollout's steps, not a trajectory, so ops along the batch axis (cumsum,
 // discounted_cumsum) run over rows in no particular time order. Returns a graph needs come in
-// as ret_t and adv_t, computed over whole trajectories.
+// as ret_t and adv_t, computed over whole trajectories. With rollout.trajectory_minibatches a
+// minibatch is instead envs/minibatches whole environment streams, each in time order, and
+// those scans restart after every episode end and at each stream's last row (the paper's
+// route to returns; LossBatch::segment_ends).
 //
 // Episode ends (GAE): at a termination the step's target is r_t alone; at a truncation (the
 // time limit) it bootstraps from V(s_t+1) of the episode's true last observation, and the
