@@ -42,15 +42,16 @@ int CriticBuffer(const Node& node) {
 }  // namespace
 
 LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims,
-                         const Mlp* value)
+                         const Mlp* value, PolicyHead head)
     : graph_(Canonicalize(graph)), policy_(policy), critic_(critic), dims_(dims), value_(value) {
   const ActionSpace space = graph_.action_space();
   METAPG_CHECK(policy.shape().input_dim == dims.obs &&
-               policy.shape().output_dim == PolicyOutputDim(space, dims.action))
+               policy.shape().output_dim == PolicyOutputDim(space, dims.action, head))
       << "policy network shape does not match obs " << dims.obs << ", action " << dims.action;
   METAPG_CHECK(critic.shape().input_dim == CriticInputDim(space, dims.obs, dims.action) &&
                critic.shape().output_dim == CriticOutputDim(space, dims.action))
       << "critic network shape does not match";
+  policy_params_ = policy.parameter_count() + PolicyExtraParams(space, dims.action, head);
   const std::vector<ValueType> types = Validate(graph_);
   const int n = graph_.size();
   num_inputs_ = graph_.num_inputs();
@@ -94,7 +95,7 @@ LossProgram::LossProgram(const Graph& graph, const Mlp& policy, const Mlp& criti
       sample_keys_[i] = structure[i];
     }
     for (int from : node.inputs) operands_[i].push_back(&values_[from]);
-    kernels_.push_back(&Kernel(node.op, space));
+    kernels_.push_back(&Kernel(node.op, space, head));
   }
 
   const int outputs[2] = {graph_.policy_loss_index(), graph_.critic_loss_index()};
@@ -178,6 +179,7 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
   binding_.policy_params = params.policy;
   binding_.critic_params = {params.q1, params.q2, params.qtarg1, params.qtarg2};
   binding_.value_params = params.value;
+  segment_ends_ = batch.segment_ends;
 
   const int n = graph_.size();
   for (int i = num_inputs_; i < n; ++i) {
@@ -187,6 +189,7 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
       noise.Fill(sample_keys_[i], std::span<float>(out.noise.data(), out.noise.size()));
     }
     OpContext context{out, operands_[i], node.inputs, binding_, {}, nullptr};
+    context.segment_ends = segment_ends_;
     kernels_[i]->forward(context);
   }
 
@@ -195,7 +198,7 @@ LossValues LossProgram::Run(const LossBatch& batch, const NetworkParams& params,
   bool written[4] = {false, false, false, false};
   Backward(kPolicyPass, grads, written);
   Backward(kCriticPass, grads, written);
-  if (!written[0]) std::memset(grads.policy, 0, policy_.parameter_count() * sizeof(float));
+  if (!written[0]) std::memset(grads.policy, 0, policy_params_ * sizeof(float));
   if (!written[1]) std::memset(grads.q1, 0, critic_.parameter_count() * sizeof(float));
   if (!written[2]) std::memset(grads.q2, 0, critic_.parameter_count() * sizeof(float));
   if (!written[3] && value_ != nullptr && grads.value != nullptr) {
@@ -226,6 +229,7 @@ void LossProgram::Backward(int pass, const ParamGrads& grads, bool written[4]) {
                       binding_,
                       std::span<const bool>(operand_needs_[pass][i].data(), node.inputs.size()),
                       buffer < 0 ? nullptr : buffers[buffer]};
+    context.segment_ends = segment_ends_;
     if (buffer >= 0) {
       context.param_grad_write =
           written[buffer] ? ParamGradWrite::kAccumulate : ParamGradWrite::kOverwrite;

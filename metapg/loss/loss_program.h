@@ -42,6 +42,11 @@ struct LossBatch {
   const float* advantages = nullptr;
   const float* returns = nullptr;
   float clip_epsilon = 0.2f;
+  // The batch is whole trajectories in time order (the rollout trainer's
+  // rollout.trajectory_minibatches): [batch], nonzero at the last row of each segment (an
+  // episode's end, or the end of a stream); cumsum and discounted_cumsum over [batch] values
+  // restart after it. nullptr (the default): rows in no order, the scans run over the batch.
+  const float* segment_ends = nullptr;
 };
 
 struct NetworkParams {
@@ -74,8 +79,11 @@ class LossProgram {
   // discrete, dims.action = n actions: obs -> n logits, obs -> n values). Both must outlive
   // the program. The graph must be valid. `value` is the state-value network (obs -> 1) a
   // graph holding v applies; it must be given (and outlive the program) for such a graph.
+  // `head` is the continuous policy's distribution (nn/policy_head.h): with kGaussian the
+  // policy maps obs -> action (the mean) and the policy parameters and gradients given to Run
+  // hold the log-std [action] after the network's.
   LossProgram(const Graph& graph, const Mlp& policy, const Mlp& critic, Dims dims,
-              const Mlp* value = nullptr);
+              const Mlp* value = nullptr, PolicyHead head = PolicyHead::kTanhGaussian);
 
   LossValues Run(const LossBatch& batch, const NetworkParams& params, NoiseSource& noise,
                  const ParamGrads& grads);
@@ -112,8 +120,10 @@ class LossProgram {
   bool reaches_[2] = {false, false};
   bool reaches_value_ = false;
   const Mlp* value_ = nullptr;
-  int num_inputs_ = kNumInputs;  // of graph_
-  int done_index_ = -1;          // the done_t node of graph_, or -1
+  int num_inputs_ = kNumInputs;          // of graph_
+  int done_index_ = -1;                  // the done_t node of graph_, or -1
+  size_t policy_params_ = 0;             // floats of the policy's parameter and gradient buffers
+  const float* segment_ends_ = nullptr;  // of the Run in progress
   NetworkBinding binding_;
 };
 

@@ -10,6 +10,7 @@
 #include "metapg/graph/op.h"
 #include "metapg/loss/value.h"
 #include "metapg/nn/mlp.h"
+#include "metapg/nn/policy_head.h"
 
 namespace metapg {
 
@@ -35,6 +36,10 @@ struct OpContext {
   std::span<const bool> operand_needs_grad;
   float* param_grad = nullptr;
   ParamGradWrite param_grad_write = ParamGradWrite::kAccumulate;
+  // [batch]: nonzero at the last row of each segment when the batch's rows are trajectories
+  // in time order (LossBatch::segment_ends); cumsum and discounted_cumsum of [batch] values
+  // restart there. nullptr: the rows are not in time order, the scans run over the batch.
+  const float* segment_ends = nullptr;
 };
 
 using KernelFn = void (*)(OpContext&);
@@ -51,6 +56,9 @@ const OpKernel& Kernel(Op op);
 // action_dist, q_value, sample and log_prob and the discrete-only ops (discrete_kernels.h),
 // the shared row for every other op.
 const OpKernel& Kernel(Op op, ActionSpace space);
+// The same for a continuous graph trained on `head`: the Gaussian head's action_dist, sample
+// and log_prob (gaussian_kernels.h) for PolicyHead::kGaussian.
+const OpKernel& Kernel(Op op, ActionSpace space, PolicyHead head);
 
 // Shapes a node's value takes for a batch, observation and action size.
 struct Dims {

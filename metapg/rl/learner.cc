@@ -79,7 +79,7 @@ Learner::Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerO
       agent_(obs_dim, action_dim, options.agent, rng, graph.action_space()),
       program_(RequireValueNetworkFor(graph, agent_), agent_.policy(), agent_.critic(),
                Dims{options.batch, obs_dim, action_dim},
-               agent_.has_value_network() ? &agent_.value() : nullptr),
+               agent_.has_value_network() ? &agent_.value() : nullptr, options.agent.policy_head),
       scaled_rewards_(options.batch, 1) {
   METAPG_CHECK(options.batch > 0) << "batch " << options.batch;
   if (options.precision != Precision::kF32) {
@@ -132,7 +132,8 @@ UpdateResult Learner::Update(const float* states, const float* actions, const fl
   const std::span<float> gv = agent_.gradients(Network::kValue);  // empty off-policy
   const LossValues losses = program_.Run(
       {states, next_states, actions, scaled, options_.discount, dones, rollout.log_probs_old,
-       rollout.values_old, rollout.advantages, rollout.returns, options_.clip_epsilon},
+       rollout.values_old, rollout.advantages, rollout.returns, options_.clip_epsilon,
+       rollout.segment_ends},
       Params(), noise, {gp.data(), g1.data(), g2.data(), gv.empty() ? nullptr : gv.data()});
 
   UpdateResult result;

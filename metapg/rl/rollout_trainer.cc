@@ -3,13 +3,16 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "metapg/core/rng.h"
 #include "metapg/graph/offered_inputs.h"
 #include "metapg/loss/noise_source.h"
 #include "metapg/nn/categorical.h"
+#include "metapg/nn/gaussian.h"
 #include "metapg/nn/tanh_gaussian.h"
 #include "metapg/rl/gae.h"
+#include "metapg/rl/normalizers.h"
 #include "metapg/rl/task_inputs.h"
 #include "metapg/tensor/gemm.h"
 
@@ -28,6 +31,11 @@ void CheckOptions(const TrainOptions& options) {
     throw InputError("rollout.minibatches: " + std::to_string(p.minibatches) +
                      " does not split a rollout of rollout.envs x rollout.steps = " +
                      std::to_string(rollout) + " steps evenly");
+  }
+  if (p.trajectory_minibatches && p.envs % p.minibatches != 0) {
+    throw InputError("rollout.minibatches: " + std::to_string(p.minibatches) +
+                     " does not split rollout.envs = " + std::to_string(p.envs) +
+                     " environment streams evenly (rollout.trajectory_minibatches=true)");
   }
   if (p.total_steps < rollout) {
     throw InputError("rollout.total_steps: " + std::to_string(p.total_steps) +
@@ -53,10 +61,11 @@ struct Rollout {
         next_values(rows),
         advantages(rows),
         returns(rows),
+        segment_ends(rows),
         terminated(rows),
         episode_end(rows) {}
   std::vector<float> states, next_states, actions, rewards, dones, log_probs, values, next_values,
-      advantages, returns;
+      advantages, returns, segment_ends;
   std::vector<uint8_t> terminated, episode_end;
 };
 
@@ -79,6 +88,7 @@ struct Minibatch {
     copy(from.values, rollout.values, 1);
     copy(from.advantages, rollout.advantages, 1);
     copy(from.returns, rollout.returns, 1);
+    copy(from.segment_ends, rollout.segment_ends, 1);
   }
   Rollout rollout;
 };
@@ -112,6 +122,15 @@ class Actor {
       CategoricalEntropy(head_.data(), batch, n, entropy_.data());
       for (int i = 0; i < batch; ++i) entropy += entropy_.data()[i];
       return entropy;
+    }
+    if (agent_.policy_head() == PolicyHead::kGaussian) {
+      // the sample as drawn (the env gets it clipped); entropy exact, the same for every row
+      const float* log_std =
+          agent_.parameters(Network::kPolicy).data() + agent_.policy().parameter_count();
+      GaussianHeadForward(policy_ws_.output(), log_std, batch, n, head_.data(), scale_.data());
+      GaussianSample(head_.data(), scale_.data(), noise, batch * n, actions);
+      GaussianLogProb(head_.data(), scale_.data(), actions, batch, n, log_probs);
+      return batch * GaussianEntropy(log_std, n);
     }
     PolicyHeadForward(policy_ws_.output(), batch, n, head_.data(), scale_.data());
     TanhGaussianSample(head_.data(), scale_.data(), noise, batch * n, actions);
@@ -147,6 +166,7 @@ LearnerOptions OnPolicyLearnerOptions(const TrainOptions& options, int minibatch
   l.agent.value_network = true;
   l.agent.activation = Activation::kTanh;
   l.agent.orthogonal_init = true;
+  l.agent.policy_head = p.policy_head;
   l.agent.policy_adam = {.learning_rate = p.learning_rate, .epsilon = p.adam_epsilon};
   l.agent.critic_adam = l.agent.policy_adam;
   return l;
@@ -191,8 +211,20 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
       step_rewards(envs);
   std::vector<uint8_t> faults(envs), truncated(envs), terminated(envs);
   std::vector<double> episode_returns(envs, 0.0);
-  std::vector<int> order(rows);
+  std::vector<int> order(rows), streams(envs);
+  // CleanRL's ClipAction: the environment gets the Gaussian's samples clipped to its bounds
+  const bool clip_actions = env->spec().action_space == ActionSpace::kContinuous &&
+                            agent.policy_head() == PolicyHead::kGaussian;
+  std::vector<float> env_actions(clip_actions ? envs * action_floats : 0);
+  std::optional<ObservationNormalizer> obs_norm;
+  std::optional<RewardNormalizer> reward_norm;
+  if (p.normalize_observations) obs_norm.emplace(obs_dim, p.normalization_clip);
+  if (p.normalize_rewards) reward_norm.emplace(envs, gamma, p.normalization_clip);
+  auto normalize_obs = [&](float* o) {
+    if (obs_norm) obs_norm->UpdateAndNormalize(o, o);
+  };
   env->ResetAll(obs.data());
+  for (int e = 0; e < envs; ++e) normalize_obs(obs.data() + e * obs_dim);
 
   for (int64_t it = 0; it < iterations && result.status == SeedStatus::kOk; ++it) {
     if (p.anneal_lr) {
@@ -211,8 +243,13 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
       float* actions = rollout.actions.data() + row * action_floats;
       entropy += actor.Act(obs.data(), envs, noise.data(), actions, rollout.log_probs.data() + row);
       actor.Values(obs.data(), envs, rollout.values.data() + row);
-      env->Step(actions, {next_obs.data(), step_rewards.data(), faults.data(), truncated.data(),
-                          terminated.data()});
+      const float* to_env = actions;
+      if (clip_actions) {
+        ClipToActionBounds(actions, envs * action_floats, env_actions.data());
+        to_env = env_actions.data();
+      }
+      env->Step(to_env, {next_obs.data(), step_rewards.data(), faults.data(), truncated.data(),
+                         terminated.data()});
       result.env_steps += envs;
       for (int e = 0; e < envs; ++e) {
         if (faults[e] != kFaultNone) {
@@ -222,9 +259,13 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
           break;
         }
         const size_t i = row + e;
+        normalize_obs(next_obs.data() + e * obs_dim);
         std::copy_n(next_obs.data() + e * obs_dim, obs_dim,
                     rollout.next_states.data() + i * obs_dim);
-        rollout.rewards[i] = step_rewards[e];
+        // the graph's r_t is the normalized reward (CleanRL's buffer holds it), the episode's
+        // return the environment's
+        rollout.rewards[i] = reward_norm ? reward_norm->Normalize(e, step_rewards[e], terminated[e])
+                                         : step_rewards[e];
         // GAE's terminal flag: a truncation too only when asked to behave as CleanRL
         rollout.terminated[i] = terminated[e] || (!p.bootstrap_truncations && truncated[e]);
         rollout.dones[i] = terminated[e] ? 1.0f : 0.0f;  // done_t: terminations only
@@ -235,6 +276,7 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
           ++finished;
           episode_returns[e] = 0.0;
           env->Reset(e, obs.data() + e * obs_dim);
+          normalize_obs(obs.data() + e * obs_dim);
         } else {
           std::copy_n(next_obs.data() + e * obs_dim, obs_dim, obs.data() + e * obs_dim);
         }
@@ -246,12 +288,32 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
     ComputeGae({p.steps, envs, rollout.rewards.data(), rollout.values.data(),
                 rollout.next_values.data(), rollout.terminated.data(), rollout.episode_end.data()},
                gamma, p.gae_lambda, rollout.advantages.data(), rollout.returns.data());
+    // a segment ends where an episode did and at the stream's last step
+    for (int t = 0; t < p.steps; ++t) {
+      for (int e = 0; e < envs; ++e) {
+        const size_t i = static_cast<size_t>(t) * envs + e;
+        rollout.segment_ends[i] = rollout.episode_end[i] || t == p.steps - 1 ? 1.0f : 0.0f;
+      }
+    }
     // learn
     int updates = 0;
     for (int epoch = 0; epoch < p.epochs && result.status == SeedStatus::kOk; ++epoch) {
-      std::iota(order.begin(), order.end(), 0);
-      for (int i = rows - 1; i > 0; --i) {
-        std::swap(order[i], order[shuffle_rng.UniformInt(static_cast<uint64_t>(i) + 1)]);
+      if (p.trajectory_minibatches) {
+        // a permutation of the streams; each minibatch takes the next envs/M of them, each
+        // stream's rows in time order
+        std::iota(streams.begin(), streams.end(), 0);
+        for (int i = envs - 1; i > 0; --i) {
+          std::swap(streams[i], streams[shuffle_rng.UniformInt(static_cast<uint64_t>(i) + 1)]);
+        }
+        int k = 0;
+        for (int e : streams) {
+          for (int t = 0; t < p.steps; ++t) order[k++] = t * envs + e;
+        }
+      } else {
+        std::iota(order.begin(), order.end(), 0);
+        for (int i = rows - 1; i > 0; --i) {
+          std::swap(order[i], order[shuffle_rng.UniformInt(static_cast<uint64_t>(i) + 1)]);
+        }
       }
       for (int m = 0; m < p.minibatches; ++m) {
         mb.Gather(rollout, order.data() + m * minibatch, minibatch, obs_dim, action_floats);
@@ -259,7 +321,8 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
         const UpdateResult update = learner.Update(
             b.states.data(), b.actions.data(), b.rewards.data(), b.next_states.data(), update_noise,
             b.dones.data(),
-            {b.log_probs.data(), b.values.data(), b.advantages.data(), b.returns.data()});
+            {b.log_probs.data(), b.values.data(), b.advantages.data(), b.returns.data(),
+             p.trajectory_minibatches ? b.segment_ends.data() : nullptr});
         if (update.diverged) {
           result.status = SeedStatus::kDiverged;
           result.reason =
@@ -288,6 +351,8 @@ SeedResult TrainOnPolicySeed(const Graph& graph, const TrainOptions& options, ui
     result.episodes.push_back(record);
     if (on_episode) on_episode(seed, record, static_cast<int>(iterations));
   }
+  // evaluation sees observations through the statistics training ended with, frozen
+  if (obs_norm) learner.agent().SetObservationNormalization(obs_norm->Frozen());
   FinishSeed(learner, options, family, seed, start, result);
   return result;
 }

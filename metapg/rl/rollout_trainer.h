@@ -12,7 +12,10 @@
 // done_t, logp_old_t, v_old_t, adv_t, ret_t) of one environment: a graph sees a random sample
 // of the rollout's steps, not a trajectory, so ops along the batch axis (cumsum,
 // discounted_cumsum) run over rows in no particular time order. Returns a graph needs come in
-// as ret_t and adv_t, computed over whole trajectories.
+// as ret_t and adv_t, computed over whole trajectories. With rollout.trajectory_minibatches a
+// minibatch is instead envs/minibatches whole environment streams, each in time order, and
+// those scans restart after every episode end and at each stream's last row (the paper's
+// route to returns; LossBatch::segment_ends).
 //
 // Episode ends (GAE): at a termination the step's target is r_t alone; at a truncation (the
 // time limit) it bootstraps from V(s_t+1) of the episode's true last observation, and the
@@ -20,6 +23,16 @@
 // as a termination (FACTS §10.D); this trainer does not, unless
 // rollout.bootstrap_truncations=false asks for CleanRL's behaviour (for comparisons). The
 // step after the rollout's last bootstraps from V of the observation it reached.
+//
+// Continuous tasks act with ppo_continuous_action.py's Gaussian head by default
+// (rollout.policy_head; nn/gaussian.h): the sample is stored as drawn, with its log-probability,
+// and the environment gets it clipped to [-1, 1] (ClipAction). With
+// rollout.normalize_observations every observation the environments return (after a step or
+// a reset) updates running statistics and is normalized by them before anything sees it (the
+// rollout's s_t and s_t+1); the statistics at the end, frozen, normalize the evaluation's
+// observations (Agent::SetObservationNormalization). rollout.normalize_rewards scales the
+// graph's r_t by the running std of each environment's discounted return (metapg/rl/
+// normalizers.h); episode returns are the environment's, unscaled.
 //
 // The networks are CleanRL's: policy and v with tanh hidden layers (rollout.hidden) and
 // orthogonal weights, Adam (rollout.learning_rate, rollout.adam_epsilon) on both, the update's
