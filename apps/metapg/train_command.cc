@@ -140,10 +140,10 @@ void Run(const TrainArgs& args) {
   if (const std::string reason = NeverLearnsReason(options); !reason.empty()) {
     std::fprintf(stderr, "warning: %s\n", reason.c_str());
   }
-  const std::string name = !args.graph.empty() ? args.graph
-                           : TaskGraphInputs(args.env).action_space == ActionSpace::kDiscrete
-                               ? "sac_discrete"
-                               : "sac";
+  const ActionSpace space = TaskGraphInputs(args.env).action_space;
+  const std::string name = args.graph.empty() ? DefaultWarmStart(space, options.train.trainer)
+                           : IsWarmStartName(args.graph) ? WarmStartForActions(args.graph, space)
+                                                         : args.graph;
   const bool warm_start = IsWarmStartName(name);
   const Graph graph = warm_start ? WarmStart(name) : LoadGraphFile(name);
   Validate(graph);

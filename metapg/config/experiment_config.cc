@@ -340,10 +340,13 @@ ExperimentConfig ParseExperimentConfig(std::string_view toml_text, std::string_v
     config.genome = ParseGenomeTable(source, *sections[3], config.training);
     given["genome"] = sections[3]->source();
   }
-  // the warm start a config leaves out follows the task's actions: SAC, or discrete SAC
-  if (GivenAt(given, "experiment.warm_start") == nullptr &&
-      TaskGraphInputs(config.env).action_space == ActionSpace::kDiscrete) {
-    config.evolution.warm_start = "sac_discrete";
+  // the warm start a config leaves out follows the task's actions and the trainer family
+  // (SAC, discrete SAC, PPO or continuous PPO); "ppo" names continuous PPO on continuous actions
+  const ActionSpace space = TaskGraphInputs(config.env).action_space;
+  if (GivenAt(given, "experiment.warm_start") == nullptr) {
+    config.evolution.warm_start = DefaultWarmStart(space, config.training.train.trainer);
+  } else {
+    config.evolution.warm_start = WarmStartForActions(config.evolution.warm_start, space);
   }
   CheckAcrossFields(source, config, given);
   return config;
@@ -411,7 +414,12 @@ std::vector<std::string> ConfigDifferences(const ExperimentConfig& stored,
   };
   const std::vector<Entry> genome_a = genome_part(a), genome_b = genome_part(b);
   std::vector<std::string> out;
+  // an off-policy run never reads rollout.*: a change there (such as the continuous tasks'
+  // on-policy defaults, new with issue 24) changes nothing it computes
+  const bool off_policy = stored.training.train.trainer == TrainerFamily::kOffPolicy &&
+                          given.training.train.trainer == TrainerFamily::kOffPolicy;
   for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    if (off_policy && a[i].name.starts_with("training.rollout.")) continue;
     if (a[i].literal != b[i].literal) {
       out.push_back(a[i].name + ": " + a[i].literal + " -> " + b[i].literal);
     }

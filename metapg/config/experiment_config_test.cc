@@ -386,6 +386,54 @@ TEST(ExperimentConfigTest, AFamilyChangeIsADifference) {
             TrainerFamily::kOnPolicy);
 }
 
+// issue 24: an on-policy config that names no warm start gets PPO in the task's form, and
+// "ppo" on continuous actions is ppo_continuous_action.py's PPO with its loop
+TEST(ExperimentConfigTest, OnPolicyWarmStartsAndLoopsFollowTheTasksActions) {
+  const std::string on = "[training]\n\"train.family\" = \"on_policy\"\n";
+  const ExperimentConfig discrete =
+      ParseExperimentConfig("[experiment]\nenv = \"cartpole_v1\"\n" + on, "d.toml");
+  EXPECT_EQ(discrete.evolution.warm_start, "ppo");
+  EXPECT_EQ(discrete.training.train.on_policy.envs, 4);  // ppo.py
+  EXPECT_EQ(discrete.training.train.on_policy.total_steps, 500000);
+  EXPECT_FALSE(discrete.training.train.on_policy.normalize_rewards);
+  const ExperimentConfig continuous =
+      ParseExperimentConfig("[experiment]\nenv = \"pendulum_v1\"\n" + on, "c.toml");
+  EXPECT_EQ(continuous.evolution.warm_start, "ppo_continuous");
+  const OnPolicyOptions& loop = continuous.training.train.on_policy;
+  EXPECT_EQ(loop.total_steps, 1000000);
+  EXPECT_EQ(loop.envs, 1);
+  EXPECT_EQ(loop.steps, 2048);
+  EXPECT_EQ(loop.epochs, 10);
+  EXPECT_EQ(loop.minibatches, 32);
+  EXPECT_FLOAT_EQ(loop.learning_rate, 3e-4f);
+  EXPECT_TRUE(loop.normalize_observations && loop.normalize_rewards);
+  EXPECT_EQ(loop.policy_head, PolicyHead::kGaussian);
+  EXPECT_EQ(ParseExperimentConfig(
+                "[experiment]\nenv = \"pendulum_v1\"\nwarm_start = \"ppo\"\n" + on, "p.toml")
+                .evolution.warm_start,
+            "ppo_continuous");
+  // a continuous run's loop is still a setting
+  EXPECT_EQ(ParseExperimentConfig("[experiment]\nenv = \"pendulum_v1\"\n" + on +
+                                      "\"rollout.envs\" = 2\n",
+                                  "s.toml")
+                .training.train.on_policy.envs,
+            2);
+}
+
+// An off-policy run never reads rollout.*: its config resumes across a change there (the
+// continuous tasks' new on-policy defaults), an on-policy one does not.
+TEST(ExperimentConfigTest, RolloutSettingsAreNoDifferenceToAnOffPolicyRun) {
+  const std::string base = "[experiment]\nenv = \"pendulum\"\n[training]\n";
+  const ExperimentConfig off = ParseExperimentConfig(base, "a.toml");
+  const ExperimentConfig off_other =
+      ParseExperimentConfig(base + "\"rollout.envs\" = 4\n", "b.toml");
+  EXPECT_EQ(ConfigDifferences(off, off_other), std::vector<std::string>{});
+  const std::string on = base + "\"train.family\" = \"on_policy\"\n";
+  EXPECT_EQ(ConfigDifferences(ParseExperimentConfig(on, "c.toml"),
+                              ParseExperimentConfig(on + "\"rollout.envs\" = 4\n", "d.toml")),
+            (std::vector<std::string>{"training.rollout.envs: 1 -> 4"}));
+}
+
 // issue 23: a discrete task's default warm start is discrete SAC; SAC named on it is refused
 TEST(ExperimentConfigTest, TheDefaultWarmStartFollowsTheTasksActions) {
   EXPECT_EQ(

@@ -301,27 +301,30 @@ std::vector<Setting> BuildSettings() {
       },
       [](auto& o) { return std::string(ToString(o.train.trainer)); });
   add(
-      "rollout.total_steps", "on-policy: environment steps per seed (CleanRL ppo.py: 500000)",
+      "rollout.total_steps",
+      "on-policy: environment steps per seed (ppo.py: 500000; continuous tasks: 1000000, "
+      "ppo_continuous_action.py's)",
       [](auto& o, auto v) {
         o.train.on_policy.total_steps =
             ParseInt("rollout.total_steps", v, 1, std::numeric_limits<int64_t>::max());
       },
       [](auto& o) { return std::to_string(o.train.on_policy.total_steps); });
   add(
-      "rollout.envs", "on-policy: environments stepped side by side (4)",
+      "rollout.envs", "on-policy: environments stepped side by side (4; continuous tasks: 1)",
       [](auto& o, auto v) { o.train.on_policy.envs = ParseInt("rollout.envs", v, 1, 4096); },
       [](auto& o) { return std::to_string(o.train.on_policy.envs); });
   add(
-      "rollout.steps", "on-policy: steps per environment and rollout (128)",
+      "rollout.steps", "on-policy: steps per environment and rollout (128; continuous tasks: 2048)",
       [](auto& o, auto v) { o.train.on_policy.steps = ParseInt("rollout.steps", v, 1, 1 << 20); },
       [](auto& o) { return std::to_string(o.train.on_policy.steps); });
   add(
-      "rollout.epochs", "on-policy: passes over each rollout (4)",
+      "rollout.epochs", "on-policy: passes over each rollout (4; continuous tasks: 10)",
       [](auto& o, auto v) { o.train.on_policy.epochs = ParseInt("rollout.epochs", v, 1); },
       [](auto& o) { return std::to_string(o.train.on_policy.epochs); });
   add(
       "rollout.minibatches",
-      "on-policy: minibatches per pass, random rows of the rollout splitting it evenly (4)",
+      "on-policy: minibatches per pass, random rows of the rollout splitting it evenly (4; "
+      "continuous tasks: 32)",
       [](auto& o, auto v) {
         o.train.on_policy.minibatches = ParseInt("rollout.minibatches", v, 1);
       },
@@ -351,7 +354,8 @@ std::vector<Setting> BuildSettings() {
       [](auto& o, auto v) { o.train.on_policy.anneal_lr = ParseBool("rollout.anneal_lr", v); },
       [](auto& o) { return std::string(o.train.on_policy.anneal_lr ? "true" : "false"); });
   add(
-      "rollout.learning_rate", "on-policy: Adam learning rate of policy and v (2.5e-4)",
+      "rollout.learning_rate",
+      "on-policy: Adam learning rate of policy and v (2.5e-4; continuous tasks: 3e-4)",
       [](auto& o, auto v) {
         o.train.on_policy.learning_rate =
             static_cast<float>(ParseDouble("rollout.learning_rate", v, 0, 1));
@@ -411,7 +415,7 @@ std::vector<Setting> BuildSettings() {
   add(
       "rollout.normalize_observations",
       "on-policy: normalize observations by running mean and variance, frozen for evaluation "
-      "(ppo_continuous_action.py: true) (false)",
+      "(false; continuous tasks: true, as ppo_continuous_action.py)",
       [](auto& o, auto v) {
         o.train.on_policy.normalize_observations = ParseBool("rollout.normalize_observations", v);
       },
@@ -421,7 +425,7 @@ std::vector<Setting> BuildSettings() {
   add(
       "rollout.normalize_rewards",
       "on-policy: scale rewards by the running std of the discounted return with "
-      "learner.discount (ppo_continuous_action.py: true) (false)",
+      "learner.discount (false; continuous tasks: true, as ppo_continuous_action.py)",
       [](auto& o, auto v) {
         o.train.on_policy.normalize_rewards = ParseBool("rollout.normalize_rewards", v);
       },
@@ -535,6 +539,7 @@ CandidateOptions PresetOptions(std::string_view preset, const std::string& env) 
   if (discrete) return DiscretePresetOptions(preset, env);
   CandidateOptions o;
   o.train.env = env;
+  o.train.on_policy = ContinuousOnPolicyOptions();  // read only with train.family = on_policy
   o.train.training_episodes = PaperEpisodes(env);
   o.train.learner.batch = env.starts_with("walker") ? 128 : 64;
   if (preset == "paper") {

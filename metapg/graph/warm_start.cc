@@ -101,6 +101,17 @@ bool IsWarmStartName(std::string_view name) {
   return false;
 }
 
+std::string DefaultWarmStart(ActionSpace space, TrainerFamily family) {
+  const bool discrete = space == ActionSpace::kDiscrete;
+  if (family == TrainerFamily::kOnPolicy) return discrete ? "ppo" : "ppo_continuous";
+  return discrete ? "sac_discrete" : "sac";
+}
+
+std::string WarmStartForActions(std::string_view name, ActionSpace space) {
+  if (name == "ppo" && space == ActionSpace::kContinuous) return "ppo_continuous";
+  return std::string(name);
+}
+
 Graph WarmStart(std::string_view name, int max_size, uint64_t seed) {
   if (name == "sac") return PadGraph(SacGraph(), max_size, seed);
   if (name == "sac_done") return PadGraph(SacDoneGraph(), max_size, seed);

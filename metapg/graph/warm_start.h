@@ -7,8 +7,11 @@
 // one output (their sum), since each critic's parameters only receive its own term.
 
 #include <cstdint>
+#include <string>
 #include <string_view>
 
+#include "metapg/core/action_space.h"
+#include "metapg/core/trainer_family.h"
 #include "metapg/graph/graph.h"
 
 namespace metapg {
@@ -35,5 +38,14 @@ Graph WarmStart(std::string_view name, int max_size = kDefaultMaxGraphSize, uint
 
 // Whether WarmStart knows `name` (the commands that take a warm start or a graph file).
 bool IsWarmStartName(std::string_view name);
+
+// The warm start of a task that names none: SAC (discrete SAC for discrete actions) for the
+// off-policy family, PPO (ppo_continuous, CleanRL's ppo_continuous_action.py, for continuous
+// actions) for the on-policy one.
+std::string DefaultWarmStart(ActionSpace space, TrainerFamily family);
+
+// `name` in the form a task with these actions trains: "ppo" on continuous actions is
+// "ppo_continuous" (as CleanRL's ppo.py becomes ppo_continuous_action.py); others unchanged.
+std::string WarmStartForActions(std::string_view name, ActionSpace space);
 
 }  // namespace metapg

@@ -45,4 +45,20 @@ struct OnPolicyOptions {
   bool trajectory_minibatches = false;
 };
 
+// CleanRL ppo_continuous_action.py's loop (FACTS §10.D), what a continuous task's presets
+// start from: 1M steps, 1 environment x 2048 steps, 10 epochs of 32 minibatches, Adam 3e-4,
+// observations and rewards normalized; the rest as ppo.py.
+inline OnPolicyOptions ContinuousOnPolicyOptions() {
+  OnPolicyOptions o;
+  o.total_steps = 1000000;
+  o.envs = 1;
+  o.steps = 2048;
+  o.epochs = 10;
+  o.minibatches = 32;
+  o.learning_rate = 3e-4f;
+  o.normalize_observations = true;
+  o.normalize_rewards = true;
+  return o;
+}
+
 }  // namespace metapg

@@ -61,11 +61,7 @@ const ParetoEntry& BestGeneralizer(const std::vector<ParetoEntry>& entries) {
 }
 
 std::string BaselineAlgorithm(const ExperimentConfig& config) {
-  const bool discrete = TaskGraphInputs(config.env).action_space == ActionSpace::kDiscrete;
-  if (config.training.train.trainer == TrainerFamily::kOnPolicy) {
-    return discrete ? "ppo" : "ppo_continuous";
-  }
-  return discrete ? "sac_discrete" : "sac";
+  return DefaultWarmStart(TaskGraphInputs(config.env).action_space, config.training.train.trainer);
 }
 
 Algorithm ResolveAlgorithm(const std::string& name) {
