@@ -413,9 +413,8 @@ TEST(ExperimentConfigTest, OnPolicyWarmStartsAndLoopsFollowTheTasksActions) {
                 .evolution.warm_start,
             "ppo_continuous");
   // a continuous run's loop is still a setting
-  EXPECT_EQ(ParseExperimentConfig("[experiment]\nenv = \"pendulum_v1\"\n" + on +
-                                      "\"rollout.envs\" = 2\n",
-                                  "s.toml")
+  EXPECT_EQ(ParseExperimentConfig(
+                "[experiment]\nenv = \"pendulum_v1\"\n" + on + "\"rollout.envs\" = 2\n", "s.toml")
                 .training.train.on_policy.envs,
             2);
 }
