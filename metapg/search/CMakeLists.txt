@@ -9,6 +9,7 @@ metapg_library(metapg_search
 metapg_test(metapg_search_test TIMEOUT 120 SOURCES mutation_test.cc evolution_test.cc results_output_test.cc
   evolution_eta_test.cc random_graph_check_test.cc memory_watchdog_test.cc evaluate_job_test.cc
   genome_test.cc genome_evolution_test.cc objective_set_test.cc evolution_sample_test.cc
+  stored_data_test.cc
   DEPS metapg_search)
 metapg_test(metapg_tune_test TIMEOUT 120 SOURCES tune_space_test.cc tune_ranking_test.cc tune_test.cc tune_eta_test.cc
   comparison_table_test.cc run_tables_test.cc algorithm_source_test.cc

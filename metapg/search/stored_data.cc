@@ -1,6 +1,7 @@
 #include "metapg/search/stored_data.h"
 
 #include <optional>
+#include <string>
 
 #include "metapg/core/error.h"
 #include "metapg/graph/graph_file.h"
@@ -11,12 +12,24 @@ namespace metapg {
 ExperimentConfig LoadStoredConfig(ExperimentStore& store) {
   const std::optional<std::string> text = store.GetMeta("config");
   if (!text) throw InputError(store.path() + ": the store holds no experiment config");
+  ExperimentConfig config;
   try {
-    return ParseExperimentConfig(*text, "stored config");
+    config = ParseExperimentConfig(*text, "stored config");
   } catch (const InputError& e) {
     throw DamagedStoreError(store.path(),
                             std::string("its stored config does not parse: ") + e.what());
   }
+  // A run stored before these settings existed trained the way they were then, not as
+  // today's defaults (ppo_continuous_action.py's head and normalization on continuous tasks):
+  // it resumes that way, and a resume with today's config file names the difference.
+  const auto absent = [&](const char* key) {
+    return text->find("\"" + std::string(key) + "\"") == std::string::npos;
+  };
+  OnPolicyOptions& on_policy = config.training.train.on_policy;
+  if (absent("rollout.policy_head")) on_policy.policy_head = PolicyHead::kTanhGaussian;
+  if (absent("rollout.normalize_observations")) on_policy.normalize_observations = false;
+  if (absent("rollout.normalize_rewards")) on_policy.normalize_rewards = false;
+  return config;
 }
 
 namespace {
