@@ -64,10 +64,7 @@ std::vector<ChartSpec> BuildBlendCharts(const ReportData& data) {
                       {"place", PlaceAgainstFront(p, data.pareto)}});
     }
   }
-  const json color = {{"field", "kind"},
-                      {"type", "nominal"},
-                      {"title", nullptr},
-                      {"scale", {{"domain", kinds}, {"range", colors}}}};
+  const json color = KindScale(kinds, colors);
   const json x = PerfAxis();
   const json y = GenAxis();
   json spec = ChartBase("Blended losses over the validated Pareto set", 580, 400);

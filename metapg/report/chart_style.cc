@@ -34,4 +34,11 @@ nlohmann::json GenAxis() {
   return FitnessAxis("f_gen", "f_gen (stability-adjusted generalizability)");
 }
 
+nlohmann::json KindScale(const nlohmann::json& domain, const nlohmann::json& range) {
+  return {{"field", "kind"},
+          {"type", "nominal"},
+          {"title", nullptr},
+          {"scale", {{"domain", domain}, {"range", range}}}};
+}
+
 }  // namespace metapg

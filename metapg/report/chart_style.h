@@ -19,4 +19,8 @@ nlohmann::json FitnessAxis(const std::string& field, const std::string& title);
 nlohmann::json PerfAxis();
 nlohmann::json GenAxis();
 
+// A colour or shape encoding of the rows' "kind" (front, warm start, ...): `domain` mapped to
+// `range` in order, no legend title.
+nlohmann::json KindScale(const nlohmann::json& domain, const nlohmann::json& range);
+
 }  // namespace metapg

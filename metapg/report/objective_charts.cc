@@ -51,14 +51,8 @@ std::optional<ChartSpec> ObjectiveProjectionsChart(const ReportData& data) {
     colors.insert(colors.end(), {"#f28e2b", "#59a14f"});
     shapes.insert(shapes.end(), {"diamond", "triangle-up"});
   }
-  const json color = {{"field", "kind"},
-                      {"type", "nominal"},
-                      {"title", nullptr},
-                      {"scale", {{"domain", kinds}, {"range", colors}}}};
-  const json shape = {{"field", "kind"},
-                      {"type", "nominal"},
-                      {"title", nullptr},
-                      {"scale", {{"domain", kinds}, {"range", shapes}}}};
+  const json color = KindScale(kinds, colors);
+  const json shape = KindScale(kinds, shapes);
   const std::array<std::array<const char*, 4>, 3> pairs = {{
       {"f_perf", "f_perf (performance)", "f_gen", "f_gen (generalizability)"},
       {"f_perf", "f_perf (performance)", "f_sample", "f_sample (sample efficiency)"},

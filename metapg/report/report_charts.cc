@@ -88,10 +88,7 @@ ChartSpec ParetoChart(const ReportData& data) {
     colors.insert(colors.end(), {"#f28e2b", "#59a14f"});
     shapes.insert(shapes.end(), {"diamond", "triangle-up"});
   }
-  const json kind_color = {{"field", "kind"},
-                           {"type", "nominal"},
-                           {"title", nullptr},
-                           {"scale", {{"domain", kinds}, {"range", colors}}}};
+  const json kind_color = KindScale(kinds, colors);
   const json x = PerfAxis();
   const json y = GenAxis();
   json spec = ChartBase("Meta-validated algorithms", 580, 400);
@@ -132,11 +129,7 @@ ChartSpec ParetoChart(const ReportData& data) {
            {{"condition", {{"test", "datum.kind != 'validated'"}, {"value", 150}}}, {"value", 60}}},
           {"order", {{"field", "on_top"}}},
           {"color", kind_color},
-          {"shape",
-           {{"field", "kind"},
-            {"type", "nominal"},
-            {"title", nullptr},
-            {"scale", {{"domain", kinds}, {"range", shapes}}}}},
+          {"shape", KindScale(kinds, shapes)},
           {"tooltip", json::array({{{"field", "hash"}},
                                    {{"field", "kind"}},
                                    {{"field", "f_perf"}, {"format", ".4f"}},
