@@ -58,6 +58,16 @@ rc=$?
 grep -q "it was run with objectives perf, gen, the config gives perf, gen, sample;" <<<"$err" ||
   fail "the refusal does not name both lists: '$err'"
 
+# metapg train prints f_sample, the result JSON's, whatever the objectives
+"$metapg" train --graph sac --env pendulum_v1 --preset quick --seeds 0,1 --threads 1 \
+  --set train.episodes=3 --set train.min_replay=200 --set agent.hidden=16,16 \
+  --set eval.sweeps=false --set eval.episodes=1 --json "$tmp/train.json" >"$tmp/train.log" 2>&1 ||
+  fail "train exited $?: $(tail -3 "$tmp/train.log")"
+printed=$(sed -n 's/^  sample efficiency: f_sample \([0-9.]*\) (raw .*$/\1/p' "$tmp/train.log")
+stored=$(python3 -c 'import json,sys; print("%.4f" % json.load(open(sys.argv[1]))["fitness"]["sample"])' "$tmp/train.json")
+[ -n "$printed" ] && [ "$printed" = "$stored" ] ||
+  fail "train printed f_sample '$printed', its JSON holds '$stored'"
+
 if [ $failures -gt 0 ]; then
   echo "$failures failure(s)"
   exit 1

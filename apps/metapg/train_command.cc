@@ -128,6 +128,9 @@ void PrintSummary(const CandidateResult& r, const CandidateOptions& o) {
   std::printf("  raw: perf %.4f ± %.4f  gen %.4f ± %.4f  status %s  diverged seeds %d  %.1fs\n",
               f.perf_mean, f.perf_std, f.gen_mean, f.gen_std, ToString(r.status).c_str(),
               r.diverged_seeds, r.seconds);
+  // the third objective a run may rank on (experiment.objectives); always measured
+  std::printf("  sample efficiency: f_sample %.4f (raw %.4f ± %.4f)\n", f.sample, f.sample_mean,
+              f.sample_std);
 }
 
 void Run(const TrainArgs& args) {
