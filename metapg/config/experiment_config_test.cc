@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "metapg/config/config_error_for_test.h"
 #include "metapg/config/config_fields.h"
 #include "metapg/config/warmup_check.h"
 #include "metapg/core/error.h"
@@ -22,26 +23,6 @@ const char* const kPresets[] = {"configs/quick/pendulum.toml", "configs/paper/pe
 
 ExperimentConfig LoadPreset(const std::string& relative) {
   return LoadExperimentConfig(kSourceDir + "/" + relative);
-}
-
-std::string ErrorOf(const std::string& text) {
-  try {
-    ParseExperimentConfig(text, "bad.toml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-// The one-line message names the file, the line and the key.
-void ExpectError(const std::string& text, int line, const std::string& key,
-                 const std::string& expected = "") {
-  const std::string message = ErrorOf(text);
-  SCOPED_TRACE(text);
-  EXPECT_NE(message.find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << message;
-  EXPECT_NE(message.find(key), std::string::npos) << message;
-  EXPECT_NE(message.find(expected), std::string::npos) << message;
-  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 }
 
 // Every experiment file under configs/quick and configs/paper, relative to the source tree,
@@ -274,76 +255,78 @@ TEST(ExperimentConfigTest, APrecisionChangeIsADifference) {
 }
 
 TEST(ExperimentConfigErrorTest, UnknownPrecision) {
-  ExpectError("[training]\n\"engine.precision\" = \"fp16\"\n", 2, "training.engine.precision",
-              "expected f32, bf16x3 or bf16");
+  ExpectConfigError("[training]\n\"engine.precision\" = \"fp16\"\n", 2, "training.engine.precision",
+                    "expected f32, bf16x3 or bf16");
 }
 
 // Malformed configs: one test per kind of mistake.
 
 TEST(ExperimentConfigErrorTest, UnknownKeyInExperiment) {
-  ExpectError("[experiment]\npopulation = 10\npopulaton = 10\n", 3, "experiment.populaton",
-              "unknown key");
+  ExpectConfigError("[experiment]\npopulation = 10\npopulaton = 10\n", 3, "experiment.populaton",
+                    "unknown key");
 }
 
 TEST(ExperimentConfigErrorTest, UnknownKeyInTraining) {
-  ExpectError("[training]\n\n\"learner.bach\" = 10\n", 3, "training.learner.bach", "unknown key");
-  ExpectError("[training.learner]\nbach = 10\n", 2, "training.learner.bach", "unknown key");
+  ExpectConfigError("[training]\n\n\"learner.bach\" = 10\n", 3, "training.learner.bach",
+                    "unknown key");
+  ExpectConfigError("[training.learner]\nbach = 10\n", 2, "training.learner.bach", "unknown key");
 }
 
 TEST(ExperimentConfigErrorTest, UnknownKeyInWorkers) {
-  ExpectError("[workers]\ncount = 1\ncores = 2\n", 3, "workers.cores", "unknown key");
+  ExpectConfigError("[workers]\ncount = 1\ncores = 2\n", 3, "workers.cores", "unknown key");
 }
 
 TEST(ExperimentConfigErrorTest, UnknownSection) {
-  ExpectError("[experiment]\nseed = 1\n[evolution]\npopulation = 10\n", 3, "evolution",
-              "unknown section");
-  ExpectError("population = 10\n", 1, "population", "unknown key");
-  ExpectError("training = 10\n", 1, "training", "expected a section");
+  ExpectConfigError("[experiment]\nseed = 1\n[evolution]\npopulation = 10\n", 3, "evolution",
+                    "unknown section");
+  ExpectConfigError("population = 10\n", 1, "population", "unknown key");
+  ExpectConfigError("training = 10\n", 1, "training", "expected a section");
 }
 
 TEST(ExperimentConfigErrorTest, WrongType) {
-  ExpectError("[experiment]\npopulation = \"ten\"\n", 2, "experiment.population",
-              "expected an integer, got a string");
-  ExpectError("[experiment]\npopulation = 10.0\n", 2, "experiment.population",
-              "expected an integer");
-  ExpectError("[experiment]\nvalidation_seeds = [1000, \"x\"]\n", 2, "experiment.validation_seeds",
-              "expected an array of integers");
-  ExpectError("[workers]\ncount = true\n", 2, "workers.count", "expected an integer");
-  ExpectError("[training]\n\"learner.batch\" = 1.5\n", 2, "training.learner.batch",
-              "expected an integer, got a float");
-  ExpectError("[training]\n\"eval.sweeps\" = \"yes\"\n", 2, "training.eval.sweeps",
-              "expected true or false");
-  ExpectError("[experiment]\nenv = 3\n", 2, "experiment.env", "expected a string");
+  ExpectConfigError("[experiment]\npopulation = \"ten\"\n", 2, "experiment.population",
+                    "expected an integer, got a string");
+  ExpectConfigError("[experiment]\npopulation = 10.0\n", 2, "experiment.population",
+                    "expected an integer");
+  ExpectConfigError("[experiment]\nvalidation_seeds = [1000, \"x\"]\n", 2,
+                    "experiment.validation_seeds", "expected an array of integers");
+  ExpectConfigError("[workers]\ncount = true\n", 2, "workers.count", "expected an integer");
+  ExpectConfigError("[training]\n\"learner.batch\" = 1.5\n", 2, "training.learner.batch",
+                    "expected an integer, got a float");
+  ExpectConfigError("[training]\n\"eval.sweeps\" = \"yes\"\n", 2, "training.eval.sweeps",
+                    "expected true or false");
+  ExpectConfigError("[experiment]\nenv = 3\n", 2, "experiment.env", "expected a string");
 }
 
 TEST(ExperimentConfigErrorTest, OutOfRange) {
-  ExpectError("[experiment]\npopulation = 1\n", 2, "experiment.population", ">= 2");
-  ExpectError("[experiment]\noffspring = 0\n", 2, "experiment.offspring", ">= 1");
-  ExpectError("[experiment]\ngenerations = -1\n", 2, "experiment.generations", ">= 0");
-  ExpectError("[experiment]\nrepeats = 0\n", 2, "experiment.repeats", ">= 1");
-  ExpectError("[experiment]\nseed = -1\n", 2, "experiment.seed", ">= 0");
-  ExpectError("[experiment]\nnode_mutation_probability = 1.5\n", 2,
-              "experiment.node_mutation_probability", "[0, 1]");
-  ExpectError("[experiment]\nvalidate = \"some\"\n", 2, "experiment.validate",
-              "expected 'final' or 'all'");
-  ExpectError("[experiment]\nvalidation_seeds = [1000, -1]\n", 2, "experiment.validation_seeds",
-              ">= 0");
-  ExpectError("[experiment]\nvalidation_seeds = []\n", 2, "experiment.validation_seeds",
-              "non-empty");
-  ExpectError("[workers]\ncount = -1\n", 2, "workers.count", ">= 0");
-  ExpectError("[workers]\nmemory_limit_mb = -5\n", 2, "workers.memory_limit_mb", ">= 0");
-  ExpectError("[workers]\nmax_attempts = 0\n", 2, "workers.max_attempts", ">= 1");
-  ExpectError("[workers]\nevaluation_timeout_seconds = 0\n", 2,
-              "workers.evaluation_timeout_seconds", "> 0");
-  ExpectError("[workers]\nlease_seconds = -1.0\n", 2, "workers.lease_seconds", "> 0");
-  ExpectError("[training]\n\"learner.batch\" = 0\n", 2, "training.learner.batch", ">= 1");
-  ExpectError("[training]\n\"learner.discount\" = 2\n", 2, "training.learner.discount", "[0, 1]");
+  ExpectConfigError("[experiment]\npopulation = 1\n", 2, "experiment.population", ">= 2");
+  ExpectConfigError("[experiment]\noffspring = 0\n", 2, "experiment.offspring", ">= 1");
+  ExpectConfigError("[experiment]\ngenerations = -1\n", 2, "experiment.generations", ">= 0");
+  ExpectConfigError("[experiment]\nrepeats = 0\n", 2, "experiment.repeats", ">= 1");
+  ExpectConfigError("[experiment]\nseed = -1\n", 2, "experiment.seed", ">= 0");
+  ExpectConfigError("[experiment]\nnode_mutation_probability = 1.5\n", 2,
+                    "experiment.node_mutation_probability", "[0, 1]");
+  ExpectConfigError("[experiment]\nvalidate = \"some\"\n", 2, "experiment.validate",
+                    "expected 'final' or 'all'");
+  ExpectConfigError("[experiment]\nvalidation_seeds = [1000, -1]\n", 2,
+                    "experiment.validation_seeds", ">= 0");
+  ExpectConfigError("[experiment]\nvalidation_seeds = []\n", 2, "experiment.validation_seeds",
+                    "non-empty");
+  ExpectConfigError("[workers]\ncount = -1\n", 2, "workers.count", ">= 0");
+  ExpectConfigError("[workers]\nmemory_limit_mb = -5\n", 2, "workers.memory_limit_mb", ">= 0");
+  ExpectConfigError("[workers]\nmax_attempts = 0\n", 2, "workers.max_attempts", ">= 1");
+  ExpectConfigError("[workers]\nevaluation_timeout_seconds = 0\n", 2,
+                    "workers.evaluation_timeout_seconds", "> 0");
+  ExpectConfigError("[workers]\nlease_seconds = -1.0\n", 2, "workers.lease_seconds", "> 0");
+  ExpectConfigError("[training]\n\"learner.batch\" = 0\n", 2, "training.learner.batch", ">= 1");
+  ExpectConfigError("[training]\n\"learner.discount\" = 2\n", 2, "training.learner.discount",
+                    "[0, 1]");
 }
 
 TEST(ExperimentConfigErrorTest, MaxGraphSizeBelowTheWarmStart) {
   const int sac = SacGraph().size();
-  ExpectError("[experiment]\nmax_graph_size = " + std::to_string(sac - 1) + "\n", 2,
-              "experiment.max_graph_size", "at least " + std::to_string(sac));
+  ExpectConfigError("[experiment]\nmax_graph_size = " + std::to_string(sac - 1) + "\n", 2,
+                    "experiment.max_graph_size", "at least " + std::to_string(sac));
   EXPECT_EQ(ParseExperimentConfig("[experiment]\nmax_graph_size = " + std::to_string(sac) + "\n",
                                   "ok.toml")
                 .evolution.max_graph_size,
@@ -351,10 +334,10 @@ TEST(ExperimentConfigErrorTest, MaxGraphSizeBelowTheWarmStart) {
 }
 
 TEST(ExperimentConfigErrorTest, AWarmStartReadingDoneOnATaskThatNeverTerminates) {
-  ExpectError("[experiment]\nenv = \"pendulum\"\nwarm_start = \"sac_done\"\n", 3,
-              "experiment.warm_start",
-              "warm start 'sac_done': node 10 (done_t): the task pendulum does not offer this "
-              "input");
+  ExpectConfigError(
+      "[experiment]\nenv = \"pendulum\"\nwarm_start = \"sac_done\"\n", 3, "experiment.warm_start",
+      "warm start 'sac_done': node 10 (done_t): the task pendulum does not offer this "
+      "input");
 }
 
 // issue 24: an on-policy warm start is checked against the inputs of the config's family
@@ -365,11 +348,11 @@ TEST(ExperimentConfigTest, AnOnPolicyWarmStartNeedsTheOnPolicyFamily) {
       "ppo.toml");
   EXPECT_EQ(c.evolution.warm_start, "ppo");
   EXPECT_EQ(c.training.train.trainer, TrainerFamily::kOnPolicy);
-  ExpectError("[experiment]\nenv = \"cartpole_v1\"\nwarm_start = \"ppo\"\n", 3,
-              "experiment.warm_start",
-              "warm start 'ppo': node 10 (v): the task cartpole_v1 does not offer this input; it "
-              "offers the paper's ten inputs and done_t (the on-policy inputs need "
-              "train.family=on_policy)");
+  ExpectConfigError(
+      "[experiment]\nenv = \"cartpole_v1\"\nwarm_start = \"ppo\"\n", 3, "experiment.warm_start",
+      "warm start 'ppo': node 10 (v): the task cartpole_v1 does not offer this input; it "
+      "offers the paper's ten inputs and done_t (the on-policy inputs need "
+      "train.family=on_policy)");
 }
 
 // A run's config records its family: a resume with the other one is refused, naming the key.
@@ -445,25 +428,26 @@ TEST(ExperimentConfigTest, TheDefaultWarmStartFollowsTheTasksActions) {
       ParseExperimentConfig("[experiment]\nenv = \"cartpole_v1\"\nwarm_start = \"dqn\"\n", "q.toml")
           .evolution.warm_start,
       "dqn");
-  ExpectError("[experiment]\nenv = \"cartpole_v1\"\nwarm_start = \"sac\"\n", 3,
-              "experiment.warm_start",
-              "warm start 'sac': the graph is typed for continuous actions; the task cartpole_v1 "
-              "has discrete actions");
+  ExpectConfigError(
+      "[experiment]\nenv = \"cartpole_v1\"\nwarm_start = \"sac\"\n", 3, "experiment.warm_start",
+      "warm start 'sac': the graph is typed for continuous actions; the task cartpole_v1 "
+      "has discrete actions");
 }
 
 TEST(ExperimentConfigErrorTest, ValidationSeedsOverlapTrainingSeeds) {
-  ExpectError("[experiment]\nvalidation_seeds = [2, 1000]\n", 2, "experiment.validation_seeds",
-              "validation seed 2 is also a training seed");
-  ExpectError("[training]\nseeds = [0, 1000]\n", 2, "training.seeds",
-              "validation seed 1000 is also a training seed");
-  ExpectError("[experiment]\nvalidation_seeds = [1000, 1000]\n", 2, "experiment.validation_seeds",
-              "twice");
+  ExpectConfigError("[experiment]\nvalidation_seeds = [2, 1000]\n", 2,
+                    "experiment.validation_seeds", "validation seed 2 is also a training seed");
+  ExpectConfigError("[training]\nseeds = [0, 1000]\n", 2, "training.seeds",
+                    "validation seed 1000 is also a training seed");
+  ExpectConfigError("[experiment]\nvalidation_seeds = [1000, 1000]\n", 2,
+                    "experiment.validation_seeds", "twice");
 }
 
 TEST(ExperimentConfigErrorTest, UnknownEnvPresetOrWarmStart) {
-  ExpectError("[experiment]\nseed = 1\nenv = \"pendulun\"\n", 3, "experiment.env", "pendulum");
-  ExpectError("[experiment]\npreset = \"fast\"\n", 2, "experiment.preset", "paper, quick");
-  ExpectError("[experiment]\nwarm_start = \"trpo\"\n", 2, "experiment.warm_start", "sac");
+  ExpectConfigError("[experiment]\nseed = 1\nenv = \"pendulun\"\n", 3, "experiment.env",
+                    "pendulum");
+  ExpectConfigError("[experiment]\npreset = \"fast\"\n", 2, "experiment.preset", "paper, quick");
+  ExpectConfigError("[experiment]\nwarm_start = \"trpo\"\n", 2, "experiment.warm_start", "sac");
 }
 
 TEST(ExperimentConfigErrorTest, MissingFile) {
@@ -477,8 +461,8 @@ TEST(ExperimentConfigErrorTest, MissingFile) {
 }
 
 TEST(ExperimentConfigErrorTest, SyntaxError) {
-  ExpectError("[experiment]\npopulation = 10\nseed = = 3\n", 3, "TOML syntax error");
-  ExpectError("[experiment]\npopulation = 10\npopulation = 12\n", 3, "TOML syntax error");
+  ExpectConfigError("[experiment]\npopulation = 10\nseed = = 3\n", 3, "TOML syntax error");
+  ExpectConfigError("[experiment]\npopulation = 10\npopulation = 12\n", 3, "TOML syntax error");
 }
 
 TEST(ExperimentConfigTest, TrainingOverridesApplyAreRecordedAndCheckedAcrossFields) {
@@ -545,16 +529,18 @@ TEST(ExperimentConfigTest, ObjectivesAreTwoByDefaultOrThreeWithSample) {
 }
 
 TEST(ExperimentConfigTest, BadObjectivesAreOneLineNamingTheField) {
-  ExpectError("[experiment]\nobjectives = [\"perf\", \"speed\"]\n", 2, "experiment.objectives",
-              "expected [\"perf\", \"gen\"] or [\"perf\", \"gen\", \"sample\"], got [\"perf\", "
-              "\"speed\"]");
-  ExpectError("[experiment]\nobjectives = [\"gen\", \"perf\", \"sample\"]\n", 2,
-              "experiment.objectives", "expected [\"perf\", \"gen\"] or");
-  ExpectError("[experiment]\nobjectives = [\"perf\"]\n", 2, "experiment.objectives", "expected");
-  ExpectError("[experiment]\nobjectives = \"perf,gen\"\n", 2, "experiment.objectives",
-              "expected an array of strings, got");
-  ExpectError("[experiment]\nobjectives = [\"perf\", 2]\n", 2, "experiment.objectives",
-              "expected an array of strings");
+  ExpectConfigError(
+      "[experiment]\nobjectives = [\"perf\", \"speed\"]\n", 2, "experiment.objectives",
+      "expected [\"perf\", \"gen\"] or [\"perf\", \"gen\", \"sample\"], got [\"perf\", "
+      "\"speed\"]");
+  ExpectConfigError("[experiment]\nobjectives = [\"gen\", \"perf\", \"sample\"]\n", 2,
+                    "experiment.objectives", "expected [\"perf\", \"gen\"] or");
+  ExpectConfigError("[experiment]\nobjectives = [\"perf\"]\n", 2, "experiment.objectives",
+                    "expected");
+  ExpectConfigError("[experiment]\nobjectives = \"perf,gen\"\n", 2, "experiment.objectives",
+                    "expected an array of strings, got");
+  ExpectConfigError("[experiment]\nobjectives = [\"perf\", 2]\n", 2, "experiment.objectives",
+                    "expected an array of strings");
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "metapg/config/config_error_for_test.h"
 #include "metapg/config/experiment_config.h"
 #include "metapg/core/error.h"
 #include "metapg/fitness/training_settings.h"
@@ -13,24 +14,10 @@ const std::string kSourceDir = METAPG_SOURCE_DIR;
 
 constexpr const char* kBase = "[experiment]\npopulation = 8\n";
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    ParseExperimentConfig(text, "bad.toml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-// One line naming the file, the line and the key.
+// One line naming the file, the line and the key, for a [genome] table under kBase.
 void ExpectError(const std::string& genome, int line, const std::string& key,
                  const std::string& expected) {
-  const std::string message = ErrorOf(std::string(kBase) + "[genome]\n" + genome);
-  SCOPED_TRACE(genome);
-  EXPECT_NE(message.find("bad.toml:" + std::to_string(line) + ":"), std::string::npos) << message;
-  EXPECT_NE(message.find(key), std::string::npos) << message;
-  EXPECT_NE(message.find(expected), std::string::npos) << message;
-  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  ExpectConfigError(std::string(kBase) + "[genome]\n" + genome, line, key, expected);
 }
 
 TEST(GenomeConfigTest, ParsesTheSettingsInFileOrderWithTheProbability) {
