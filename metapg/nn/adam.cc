@@ -1,5 +1,6 @@
 #include "metapg/nn/adam.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -58,6 +59,11 @@ Adam::Adam(size_t n, AdamOptions options)
 bool Adam::Step(float* params, const float* grads) { return Step(params, grads, nullptr, 0.0f); }
 
 bool Adam::Step(float* params, const float* grads, float* polyak_target, float tau) {
+  return Step(params, grads, polyak_target, tau, nullptr, nullptr);
+}
+
+bool Adam::Step(float* params, const float* grads, float* polyak_target, float tau,
+                Bf16* params_bf16, Bf16* target_bf16) {
   ++step_;
   // The scalars as torch forms them: bias corrections and step size in double, each then
   // rounded to float where it meets a float tensor (LibTorch's scalar arguments).
@@ -70,8 +76,26 @@ bool Adam::Step(float* params, const float* grads, float* polyak_target, float t
   const float inv_sqrt_bc2 = static_cast<float>(1.0 / std::sqrt(bias_correction2));
   const float eps = options_.epsilon;
   const float neg_step = static_cast<float>(-(options_.learning_rate / bias_correction1));
-  return AdamLoop(n_, b1, b2, one_minus_b1, one_minus_b2, inv_sqrt_bc2, eps, neg_step, m_.data(),
-                  v_.data(), params, grads, polyak_target, tau) == 0;
+  if (params_bf16 == nullptr && (polyak_target == nullptr || target_bf16 == nullptr)) {
+    return AdamLoop(n_, b1, b2, one_minus_b1, one_minus_b2, inv_sqrt_bc2, eps, neg_step, m_.data(),
+                    v_.data(), params, grads, polyak_target, tau) == 0;
+  }
+  // Each element's arithmetic does not depend on the chunking, so the float results are the
+  // single pass's; a chunk's five arrays (20 KB) stay in L1 for the conversions.
+  constexpr size_t kChunk = 1024;
+  uint32_t non_finite = 0;
+  for (size_t begin = 0; begin < n_; begin += kChunk) {
+    const size_t count = std::min(kChunk, n_ - begin);
+    float* target = polyak_target == nullptr ? nullptr : polyak_target + begin;
+    non_finite |=
+        AdamLoop(count, b1, b2, one_minus_b1, one_minus_b2, inv_sqrt_bc2, eps, neg_step,
+                 m_.data() + begin, v_.data() + begin, params + begin, grads + begin, target, tau);
+    if (params_bf16 != nullptr) ToBf16(params + begin, count, params_bf16 + begin);
+    if (target != nullptr && target_bf16 != nullptr) {
+      ToBf16(target, count, target_bf16 + begin);
+    }
+  }
+  return non_finite == 0;
 }
 
 }  // namespace metapg

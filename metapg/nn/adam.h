@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "metapg/tensor/bf16.h"
 #include "metapg/tensor/matrix.h"
 
 namespace metapg {
@@ -36,6 +37,13 @@ class Adam {
   // (PolyakUpdate's arithmetic, bit for bit) in the same pass: one read of the parameters
   // fewer. A null polyak_target skips it.
   bool Step(float* params, const float* grads, float* polyak_target, float tau);
+  // The same step, also writing the bf16 rounding (ToBf16Parts') of the stepped params into
+  // params_bf16 [n] and, where polyak_target is given, of the target into target_bf16 [n]
+  // (either may be null), chunk by chunk while the values are in cache: a bf16 product engine
+  // then reads the weights from there instead of converting them every update. The float
+  // results are the other overloads' bit for bit.
+  bool Step(float* params, const float* grads, float* polyak_target, float tau, Bf16* params_bf16,
+            Bf16* target_bf16);
 
   size_t size() const { return n_; }
   int64_t step_count() const { return step_; }

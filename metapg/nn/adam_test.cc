@@ -6,6 +6,8 @@
 #include <limits>
 #include <vector>
 
+#include "metapg/nn/polyak.h"
+
 namespace metapg {
 namespace {
 
@@ -48,4 +50,37 @@ TEST(AdamTest, ReportsANonFiniteParameterAfterTheStep) {
 }
 
 }  // namespace
+// The step that also writes bf16 copies gives the plain step's floats bit for bit, chunked over
+// a buffer that is not a multiple of the chunk, and its copies are the parameters' and target's
+// bf16 rounding; a NaN among the parameters is still reported.
+TEST(AdamTest, TheStepWritingBf16CopiesIsThePlainStepAndRoundsWhatItWrote) {
+  const size_t n = 2 * 1024 + 77;
+  std::vector<float> p(n), g(n), t(n);
+  for (size_t i = 0; i < n; ++i) {
+    p[i] = std::sin(0.37f * i);
+    t[i] = std::cos(0.11f * i);
+  }
+  std::vector<float> p_plain = p, t_plain = t;
+  Adam adam(n, {.learning_rate = 0.01f}), plain(n, {.learning_rate = 0.01f});
+  std::vector<Bf16> p_bf16(n), t_bf16(n);
+  for (int step = 0; step < 4; ++step) {
+    for (size_t i = 0; i < n; ++i) g[i] = std::sin(0.05f * i + step) * (i % 7 == 0 ? 1e-30f : 1.0f);
+    const bool with_target = step % 2 == 1;
+    ASSERT_TRUE(adam.Step(p.data(), g.data(), with_target ? t.data() : nullptr, 0.3f, p_bf16.data(),
+                          t_bf16.data()));
+    ASSERT_TRUE(plain.Step(p_plain.data(), g.data(), with_target ? t_plain.data() : nullptr, 0.3f));
+    ASSERT_EQ(p, p_plain) << "step " << step;
+    ASSERT_EQ(t, t_plain) << "step " << step;
+    for (size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(p_bf16[i], RoundToBf16(p[i])) << "step " << step << " entry " << i;
+      if (with_target) ASSERT_EQ(t_bf16[i], RoundToBf16(t[i])) << "step " << step << " " << i;
+    }
+  }
+  ASSERT_EQ(std::vector<float>(adam.first_moment(), adam.first_moment() + n),
+            std::vector<float>(plain.first_moment(), plain.first_moment() + n));
+  p[n - 1] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(adam.Step(p.data(), g.data(), nullptr, 0.0f, p_bf16.data(), nullptr));
+  EXPECT_TRUE(std::isnan(Bf16ToFloat(p_bf16[n - 1])));
+}
+
 }  // namespace metapg

@@ -85,8 +85,27 @@ std::span<const float> Agent::parameters(Network network) const {
 }
 
 std::span<float> Agent::mutable_parameters(Network network) {
+  bf16_stale_ = bf16_enabled_;
   Matrix& m = params_[static_cast<int>(network)];
   return {m.data(), m.size()};
+}
+
+void Agent::EnableBf16Copies() {
+  for (int i = 0; i < 6; ++i) bf16_params_[i].resize(params_[i].size());
+  bf16_enabled_ = true;
+  bf16_stale_ = true;
+  SyncBf16Copies();
+}
+
+std::span<const Bf16> Agent::bf16_parameters(Network network) const {
+  const std::vector<Bf16>& copy = bf16_params_[static_cast<int>(network)];
+  return {copy.data(), copy.size()};
+}
+
+void Agent::SyncBf16Copies() {
+  if (!bf16_stale_) return;
+  for (int i = 0; i < 6; ++i) ToBf16(params_[i].data(), params_[i].size(), bf16_params_[i].data());
+  bf16_stale_ = false;
 }
 
 std::span<float> Agent::gradients(Network network) {
@@ -97,19 +116,29 @@ std::span<float> Agent::gradients(Network network) {
 }
 
 bool Agent::ApplyGradients() {
-  bool finite = policy_adam_.Step(params_[0].data(), grads_[0].data());
+  // the bf16 copies (null when not kept) are written in the same passes as the parameters.
+  auto copy = [&](int i) { return bf16_enabled_ ? bf16_params_[i].data() : nullptr; };
+  bool finite =
+      policy_adam_.Step(params_[0].data(), grads_[0].data(), nullptr, 0.0f, copy(0), nullptr);
   if (++updates_ % options_.target_period == 0) {
     // each critic's target follows it in the same pass as its Adam step.
-    finite = q1_adam_.Step(params_[1].data(), grads_[1].data(), params_[3].data(), options_.tau) &&
+    finite = q1_adam_.Step(params_[1].data(), grads_[1].data(), params_[3].data(), options_.tau,
+                           copy(1), copy(3)) &&
              finite;
-    finite = q2_adam_.Step(params_[2].data(), grads_[2].data(), params_[4].data(), options_.tau) &&
+    finite = q2_adam_.Step(params_[2].data(), grads_[2].data(), params_[4].data(), options_.tau,
+                           copy(2), copy(4)) &&
              finite;
   } else {
-    finite = q1_adam_.Step(params_[1].data(), grads_[1].data()) && finite;
-    finite = q2_adam_.Step(params_[2].data(), grads_[2].data()) && finite;
+    finite = q1_adam_.Step(params_[1].data(), grads_[1].data(), nullptr, 0.0f, copy(1), nullptr) &&
+             finite;
+    finite = q2_adam_.Step(params_[2].data(), grads_[2].data(), nullptr, 0.0f, copy(2), nullptr) &&
+             finite;
   }
-  if (options_.value_network)
-    finite = value_adam_.Step(params_[5].data(), grads_[3].data()) && finite;
+  if (options_.value_network) {
+    finite =
+        value_adam_.Step(params_[5].data(), grads_[3].data(), nullptr, 0.0f, copy(5), nullptr) &&
+        finite;
+  }
   return finite;
 }
 

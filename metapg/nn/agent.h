@@ -113,9 +113,22 @@ class Agent {
   // ParamGrads are built from these in metapg/rl: nn sits below loss and cannot name them.)
   std::span<const float> parameters(Network network) const;
   // For tests, checkpoints and tools; training changes them only through ApplyGradients.
+  // The bf16 copies count as stale from here until the next SyncBf16Copies.
   std::span<float> mutable_parameters(Network network);
   // Gradient buffers of the policy, Q1, Q2 and v; the targets have none (throws for them).
   std::span<float> gradients(Network network);
+
+  // From now on the agent keeps a bf16 copy of every network's parameters (ToBf16Parts'
+  // rounding): ApplyGradients writes it in the pass that updates the parameters, so that a
+  // bf16 product engine reads the weights from there instead of converting them every update.
+  void EnableBf16Copies();
+  bool has_bf16_copies() const { return bf16_enabled_; }
+  // The bf16 copy of a network's parameters (empty until EnableBf16Copies), stable for the
+  // agent's lifetime. Current after every ApplyGradients and SyncBf16Copies.
+  std::span<const Bf16> bf16_parameters(Network network) const;
+  // Re-rounds the copies if mutable_parameters has given out write access since they were
+  // last current (a learner calls it before each update).
+  void SyncBf16Copies();
 
   // Adam on the policy, Q1 and Q2 (and v) from the gradient buffers, then the Polyak update
   // of both targets with the new online parameters. Returns whether every trained parameter
@@ -149,8 +162,11 @@ class Agent {
   Mlp policy_;
   Mlp critic_;
   Mlp value_;
-  Matrix params_[6];  // indexed by Network, each 1 x parameter_count
-  Matrix grads_[4];   // policy, Q1, Q2, v
+  Matrix params_[6];                  // indexed by Network, each 1 x parameter_count
+  Matrix grads_[4];                   // policy, Q1, Q2, v
+  std::vector<Bf16> bf16_params_[6];  // indexed by Network; empty unless bf16_enabled_
+  bool bf16_enabled_ = false;
+  bool bf16_stale_ = false;
   Adam policy_adam_;
   int64_t updates_ = 0;  // ApplyGradients calls, for target_period
   Adam q1_adam_;

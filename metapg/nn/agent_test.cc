@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "metapg/nn/adam.h"
@@ -243,4 +244,49 @@ TEST(AgentTest, ObservationNormalizationIsAppliedBeforeThePolicy) {
 }
 
 }  // namespace
+// With bf16 copies kept, every ApplyGradients leaves each network's copy equal to its
+// parameters rounded to bf16 (targets included, on and off the target period), the float
+// parameters are those of an agent without copies bit for bit, and a write through
+// mutable_parameters is picked up by SyncBf16Copies.
+TEST(AgentTest, Bf16CopiesFollowEveryParameterWrite) {
+  AgentOptions options = Small();
+  options.tau = 0.25f;
+  options.target_period = 2;
+  options.critic_adam.learning_rate = 0.01f;
+  Rng rng(5), rng_plain(5);
+  Agent agent(3, 2, options, rng), plain(3, 2, options, rng_plain);
+  EXPECT_FALSE(agent.has_bf16_copies());
+  EXPECT_TRUE(agent.bf16_parameters(Network::kPolicy).empty());
+  agent.EnableBf16Copies();
+  const Network all[] = {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kQTarget1,
+                         Network::kQTarget2};
+  auto expect_copies_current = [&](const std::string& when) {
+    for (Network n : all) {
+      const std::span<const float> p = agent.parameters(n);
+      const std::span<const Bf16> c = agent.bf16_parameters(n);
+      ASSERT_EQ(c.size(), p.size()) << when;
+      for (size_t i = 0; i < p.size(); ++i) {
+        ASSERT_EQ(c[i], RoundToBf16(p[i])) << when << ", network " << static_cast<int>(n);
+      }
+    }
+  };
+  expect_copies_current("after enabling");
+  for (int update = 1; update <= 4; ++update) {
+    for (Agent* a : {&agent, &plain}) {
+      for (Network n : {Network::kPolicy, Network::kQ1, Network::kQ2}) {
+        std::span<float> g = a->gradients(n);
+        for (size_t i = 0; i < g.size(); ++i) g[i] = std::cos(0.3f * i + update);
+      }
+      ASSERT_TRUE(a->ApplyGradients());
+    }
+    expect_copies_current("after update " + std::to_string(update));
+    for (Network n : all) {
+      EXPECT_EQ(Copy(agent.parameters(n)), Copy(plain.parameters(n))) << "update " << update;
+    }
+  }
+  agent.mutable_parameters(Network::kQ2)[0] = 123.0f;
+  agent.SyncBf16Copies();
+  expect_copies_current("after a write through mutable_parameters");
+}
+
 }  // namespace metapg

@@ -84,11 +84,15 @@ Learner::Learner(const Graph& graph, int obs_dim, int action_dim, const LearnerO
   METAPG_CHECK(options.batch > 0) << "batch " << options.batch;
   if (options.precision != Precision::kF32) {
     engine_ = std::make_unique<ProductEngine>(options.precision);
+    if (options.precision == Precision::kBf16 && options.bf16_parameter_copies) {
+      agent_.EnableBf16Copies();
+    }
     // the networks' parameters change only in ApplyGradients, after the step's products.
     for (Network n : {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kQTarget1,
                       Network::kQTarget2, Network::kValue}) {
       const std::span<const float> p = agent_.parameters(n);
-      if (!p.empty()) engine_->AddConstantRange(p.data(), p.size());
+      const Bf16* copy = agent_.has_bf16_copies() ? agent_.bf16_parameters(n).data() : nullptr;
+      if (!p.empty()) engine_->AddConstantRange(p.data(), p.size(), copy);
     }
     PrimeProductEngine(obs_dim, action_dim);
   }
@@ -123,6 +127,7 @@ UpdateResult Learner::Update(const float* states, const float* actions, const fl
                              const float* next_states, NoiseSource& noise, const float* dones,
                              const RolloutColumns& rollout) {
   const FlushDenormals flush_denormals;
+  agent_.SyncBf16Copies();  // a no-op unless the parameters were written outside training
   const ScopedProductEngine matrix_engine(engine_.get());
   float* scaled = scaled_rewards_.data();
   for (int i = 0; i < options_.batch; ++i) scaled[i] = options_.reward_scale * rewards[i];

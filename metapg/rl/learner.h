@@ -28,6 +28,10 @@ struct LearnerOptions {
   // How the update's wide matrix products run (metapg/tensor/precision.h); acting,
   // evaluation and the functional hash are float32 whatever this says.
   Precision precision = Precision::kF32;
+  // bf16 only: the agent keeps its parameters' bf16 copies, written by the optimizer, and the
+  // engine reads the weights from there instead of converting them each update (the same bits;
+  // false is the converting path, for tests and benchmarks).
+  bool bf16_parameter_copies = true;
   // Clips the gradients of every trained network together to this global L2 norm before the
   // step (torch.nn.utils.clip_grad_norm_, as CleanRL's PPO); 0 does not clip (the paper).
   float max_grad_norm = 0.0f;

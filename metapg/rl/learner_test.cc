@@ -192,6 +192,40 @@ TEST(LearnerTest, ReducedPrecisionsAreDeterministicAndDifferFromF32) {
   }
 }
 
+// The bf16 learner reads its weights from the agent's bf16 copies, written by Adam, and
+// converts none: its updates are the converting learner's bit for bit.
+TEST(LearnerTest, Bf16UpdatesFromTheAgentsCopiesEqualTheConvertingOnes) {
+  const testing_util::ReducedPrecisionForTest available(Precision::kBf16);
+  if (!available.runs()) GTEST_SKIP() << "oneDNN has no bf16 matmul here";
+  const Batches batches(5, 16, 3);
+  std::vector<float> params[2][5];
+  for (const bool copies : {true, false}) {
+    Rng rng(11);
+    LearnerOptions o = SmallOptions();
+    o.precision = Precision::kBf16;
+    o.bf16_parameter_copies = copies;
+    Learner learner(WarmStart("sac", 60, 4), kObs, kAction, o, rng);
+    EXPECT_EQ(learner.agent().has_bf16_copies(), copies);
+    StreamNoise noise(12);
+    const int64_t conversions = learner.product_engine()->constant_conversions();
+    for (int i = 0; i < 20; ++i) ASSERT_FALSE(batches.Update(learner, i, noise).diverged);
+    const ProductEngine& engine = *learner.product_engine();
+    if (copies) {
+      EXPECT_EQ(engine.constant_conversions(), conversions);
+      EXPECT_GT(engine.copy_reads(), 20);
+    } else {
+      EXPECT_GT(engine.constant_conversions(), conversions + 20);
+      EXPECT_EQ(engine.copy_reads(), 0);
+    }
+    int k = 0;
+    for (Network n :
+         {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kQTarget1, Network::kQTarget2}) {
+      params[copies][k++] = Copy(learner.agent().parameters(n));
+    }
+  }
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(params[true][k], params[false][k]) << "network " << k;
+}
+
 #if defined(__SSE__)
 TEST(LearnerTest, RestoresTheCallersFloatingPointModeAfterAnUpdate) {
   const Batches batches(1, 16, 7);

@@ -77,8 +77,37 @@ METAPG_AVX512_BF16 inline void Convert16Full(__m512 x, size_t at, const Bf16Part
   }
 }
 
+// The high part alone (bf16 operands): 32 floats a conversion and one 64-byte store, about
+// twice the rate of Convert16Full's per-16 path.
+METAPG_AVX512_BF16 void ToBf16HighAvx512(const float* src, int rows, int cols, int ld, Bf16* dst,
+                                         int dst_ld) {
+  const int body32 = cols - cols % 32;
+  for (int r = 0; r < rows; ++r) {
+    const float* row = src + static_cast<size_t>(r) * ld;
+    Bf16* out = dst + static_cast<size_t>(r) * dst_ld;
+    for (int j = 0; j < body32; j += 32) {
+      // the second argument fills the low 16 lanes.
+      const __m512bh pair =
+          _mm512_cvtne2ps_pbh(_mm512_loadu_ps(row + j + 16), _mm512_loadu_ps(row + j));
+      _mm512_storeu_si512(out + j, reinterpret_cast<__m512i>(pair));
+    }
+    for (int j = body32; j < cols; j += 16) {
+      const int left = cols - j;
+      const __mmask16 mask =
+          left >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << left) - 1u);
+      const __m256i hi =
+          reinterpret_cast<__m256i>(_mm512_cvtneps_pbh(_mm512_maskz_loadu_ps(mask, row + j)));
+      _mm256_mask_storeu_epi16(out + j, mask, hi);
+    }
+  }
+}
+
 METAPG_AVX512_BF16 void ToBf16PartsAvx512(const float* src, int rows, int cols, int ld,
                                           const Bf16Parts& parts) {
+  if (parts.hi_copy == nullptr && parts.lo == nullptr) {
+    ToBf16HighAvx512(src, rows, cols, ld, parts.hi, parts.dst_ld);
+    return;
+  }
   const int body = cols - cols % 16;
   const __mmask16 tail = static_cast<__mmask16>((1u << (cols % 16)) - 1u);
   for (int r = 0; r < rows; ++r) {
@@ -108,6 +137,10 @@ void ToBf16Parts(const float* src, int rows, int cols, int ld, const Bf16Parts& 
   } else {
     ToBf16PartsScalar(src, rows, cols, ld, parts);
   }
+}
+
+void ToBf16(const float* src, size_t n, Bf16* dst) {
+  ToBf16Parts(src, 1, static_cast<int>(n), static_cast<int>(n), {dst, nullptr, nullptr, 0});
 }
 
 }  // namespace metapg

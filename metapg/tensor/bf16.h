@@ -4,6 +4,7 @@
 // as the CPU's vcvtneps2bf16 does: denormal inputs count as zero, NaN stays NaN) and the
 // split of a float into a high and a low bf16 part for the three-pass product (bf16x3).
 
+#include <cstddef>
 #include <cstdint>
 
 namespace metapg {
@@ -25,5 +26,8 @@ struct Bf16Parts {
 // Rounds the rows×cols block src (row stride ld) into parts. Vectorized with AVX-512 BF16
 // where the CPU has it; the scalar path gives the same bits.
 void ToBf16Parts(const float* src, int rows, int cols, int ld, const Bf16Parts& parts);
+
+// Rounds n contiguous floats into dst [n] (ToBf16Parts' rounding; n < 2^31).
+void ToBf16(const float* src, size_t n, Bf16* dst);
 
 }  // namespace metapg

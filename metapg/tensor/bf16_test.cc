@@ -68,6 +68,28 @@ TEST(Bf16Test, VectorPathGivesTheScalarBits) {
   }
 }
 
+// The high part alone takes its own vector path (32 lanes a conversion): the same bits, over
+// rows whose widths leave every kind of tail.
+TEST(Bf16Test, TheHighPartAloneGivesTheScalarBits) {
+  Rng rng(8);
+  for (const int cols : {1, 15, 16, 17, 31, 32, 33, 48, 77, 256}) {
+    const int rows = 3, ld = cols + 5;
+    std::vector<float> src(rows * ld);
+    for (float& x : src) x = FromBits(static_cast<uint32_t>(rng.NextU64()));
+    std::vector<Bf16> hi(rows * cols + 1, 0x1234);  // one guard entry past the block
+    ToBf16Parts(src.data(), rows, cols, ld, {hi.data(), nullptr, nullptr, cols});
+    for (int r = 0; r < rows; ++r) {
+      for (int j = 0; j < cols; ++j) {
+        ASSERT_EQ(hi[r * cols + j], RoundToBf16(src[r * ld + j])) << "cols " << cols << " " << j;
+      }
+    }
+    EXPECT_EQ(hi.back(), 0x1234) << "cols " << cols;
+    std::vector<Bf16> flat(cols);
+    ToBf16(src.data(), cols, flat.data());
+    EXPECT_EQ(std::vector<Bf16>(hi.begin(), hi.begin() + cols), flat);
+  }
+}
+
 TEST(Bf16Test, HighAndLowPartsKeepSixteenBits) {
   // x = hi + lo + r with |r| <= 2^-8 |x - hi| <= 2^-16 |x| (two roundings at unit roundoff
   // 2^-8), for normal floats whose low part stays normal.

@@ -79,15 +79,17 @@ bool ProductEngine::UsesMatrixEngine(int m, int n, int k, float alpha) const {
 
 bool ProductEngine::fixed_shapes() const { return precision_ != Precision::kF32; }
 
-void ProductEngine::AddConstantRange(const float* begin, size_t count) {
-  constant_ranges_.emplace_back(begin, begin + count);
+void ProductEngine::AddConstantRange(const float* begin, size_t count, const Bf16* copy) {
+  METAPG_CHECK(copy == nullptr || passes_ == 1)
+      << "bf16 copies of constant ranges serve one-pass bf16 products only";
+  constant_ranges_.push_back({begin, begin + count, copy});
 }
 
-bool ProductEngine::IsConstant(const float* p) const {
-  for (const auto& [begin, end] : constant_ranges_) {
-    if (p >= begin && p < end) return true;
+const ProductEngine::ConstantRange* ProductEngine::FindConstantRange(const float* p) const {
+  for (const ConstantRange& range : constant_ranges_) {
+    if (p >= range.begin && p < range.end) return &range;
   }
-  return false;
+  return nullptr;
 }
 
 ProductEngine::Entry& ProductEngine::FindOrCreate(bool transpose_a, bool transpose_b, int m, int n,
@@ -207,7 +209,7 @@ void ProductEngine::Multiply(bool transpose_a, bool transpose_b, int m, int n, i
                              int ldc) {
   METAPG_CHECK(beta == 0.0f || beta == 1.0f)
       << "matrix-engine products take beta 0 or 1, got " << beta;
-  const bool constant_b = IsConstant(b);
+  const ConstantRange* constant_b = FindConstantRange(b);
   Entry& e = FindOrCreate(transpose_a, transpose_b, m, n, k, beta == 1.0f, ldc);
   // A is stored [k, m] when transposed, so its K runs along the stored rows; B is stored
   // [k, n] unless transposed.
@@ -216,7 +218,7 @@ void ProductEngine::Multiply(bool transpose_a, bool transpose_b, int m, int n, i
   const int b_rows = transpose_b ? n : k, b_cols = transpose_b ? k : n;
   Bf16* weights = nullptr;
   if (constant_b) {
-    weights = ConstantWeights(b, b_rows, b_cols, ldb, /*k_along_rows=*/!transpose_b);
+    weights = ConstantWeights(*constant_b, b, b_rows, b_cols, ldb, /*k_along_rows=*/!transpose_b);
   } else {
     StackOperand(b, b_rows, b_cols, ldb, /*k_along_rows=*/!transpose_b, passes_,
                  /*lo_in_middle=*/true, b_bf16_.data());
@@ -230,8 +232,14 @@ void ProductEngine::Multiply(bool transpose_a, bool transpose_b, int m, int n, i
   METAPG_DNNL(dnnl_stream_wait(handles_->stream));
 }
 
-Bf16* ProductEngine::ConstantWeights(const float* b, int rows, int cols, int ld,
-                                     bool k_along_rows) {
+Bf16* ProductEngine::ConstantWeights(const ConstantRange& range, const float* b, int rows, int cols,
+                                     int ld, bool k_along_rows) {
+  if (range.copy != nullptr && ld == cols && b + static_cast<size_t>(rows) * cols <= range.end) {
+    // the owner's copy holds exactly what StackOperand would write: the rows×cols block
+    // is dense in both. oneDNN only reads weights, hence the cast.
+    ++copy_reads_;
+    return const_cast<Bf16*>(range.copy + (b - range.begin));
+  }
   WeightCopy* copy = nullptr;
   for (const std::unique_ptr<WeightCopy>& c : weight_copies_) {
     // bf16 copies do not depend on the orientation; bf16x3's K-stacking does.

@@ -58,12 +58,19 @@ class ProductEngine {
   // Declares [begin, begin + count) as memory that no product of a step writes and that
   // changes only between steps (a network's parameters). Second operands (B) read from there
   // are converted once per step. Ranges stay declared for the engine's life.
-  void AddConstantRange(const float* begin, size_t count);
+  //
+  // With `copy` (bf16 precision only), the range's owner keeps copy [count] equal to the
+  // range rounded to bf16 (ToBf16Parts) at every step's start, as the agent's optimizer does
+  // in the pass that writes the parameters: operands stored densely there (ld equal to their
+  // width) are then read from the copy and not converted at all.
+  void AddConstantRange(const float* begin, size_t count, const Bf16* copy = nullptr);
   // Starts a step: memory in the constant ranges may have changed since the last one.
   // ScopedProductEngine calls it.
   void BeginStep() { ++step_; }
   // Conversions of constant operands made so far (tests: one per operand and step).
   int64_t constant_conversions() const { return constant_conversions_; }
+  // Products that read their second operand from a range's bf16 copy (tests).
+  int64_t copy_reads() const { return copy_reads_; }
   // Products run so far.
   int64_t products() const { return products_; }
 
@@ -82,9 +89,16 @@ class ProductEngine {
   struct WeightCopy;
   Entry& FindOrCreate(bool transpose_a, bool transpose_b, int m, int n, int k, bool accumulate,
                       int ldc);
-  bool IsConstant(const float* p) const;
+  struct ConstantRange {
+    const float* begin;
+    const float* end;
+    const Bf16* copy;  // null: converted once per step
+  };
+  // The declared range holding p, or null.
+  const ConstantRange* FindConstantRange(const float* p) const;
   // The bf16 copy of the stored rows×cols operand b, converted at most once per step.
-  Bf16* ConstantWeights(const float* b, int rows, int cols, int ld, bool k_along_rows);
+  Bf16* ConstantWeights(const ConstantRange& range, const float* b, int rows, int cols, int ld,
+                        bool k_along_rows);
 
   Precision precision_;
   int passes_;  // 1 (bf16) or 3 (bf16x3)
@@ -92,9 +106,10 @@ class ProductEngine {
   std::unique_ptr<Handles> handles_;
   std::vector<std::unique_ptr<Entry>> entries_;
   std::vector<std::unique_ptr<WeightCopy>> weight_copies_;
-  std::vector<std::pair<const float*, const float*>> constant_ranges_;
+  std::vector<ConstantRange> constant_ranges_;
   int64_t step_ = 0;
   int64_t constant_conversions_ = 0;
+  int64_t copy_reads_ = 0;
   int64_t products_ = 0;
   std::vector<Bf16> a_bf16_, b_bf16_;
 };

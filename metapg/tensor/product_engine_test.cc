@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "metapg/core/error.h"
@@ -203,6 +204,51 @@ TEST(ProductEngineScopeTest, ConstantOperandsConvertOncePerStepAndFollowChanges)
         for (float& x : o.b) x = -0.5f * x + 0.25f;  // the "optimizer step" between steps
       }
       EXPECT_EQ(plain.constant_conversions(), 0);
+    }
+  }
+}
+
+// A constant range whose owner keeps its bf16 copy is read from the copy, unconverted, with
+// the converting engine's products bit for bit; an operand stored with ld above its width is
+// not dense as the copy's layout needs and is converted as before.
+TEST(ProductEngineScopeTest, ConstantOperandsWithAnOwnersCopyAreReadFromIt) {
+  const ReducedPrecisionForTest available(Precision::kBf16);
+  if (!available.runs()) GTEST_SKIP() << "oneDNN has no bf16 matmul here";
+  for (const bool tb : {false, true}) {
+    Rng rng(23);
+    const Operands o = MakeOperands(false, tb, 64, 96, 80, rng);  // o.b: ld above its width
+    const int width = tb ? o.k : o.n;
+    std::vector<float> dense;
+    for (int r = 0; r < (tb ? o.n : o.k); ++r) {
+      dense.insert(dense.end(), o.b.begin() + r * o.ldb, o.b.begin() + r * o.ldb + width);
+    }
+    for (const bool is_dense : {true, false}) {
+      const std::vector<float>& b = is_dense ? dense : o.b;
+      const int ldb = is_dense ? width : o.ldb;
+      std::vector<Bf16> copy(b.size());
+      ToBf16(b.data(), b.size(), copy.data());
+      ProductEngine converting(Precision::kBf16), copying(Precision::kBf16);
+      converting.AddConstantRange(b.data(), b.size());
+      copying.AddConstantRange(b.data(), b.size(), copy.data());
+      auto product = [&](ProductEngine& engine) {
+        const ScopedProductEngine use(&engine);
+        std::vector<float> c = o.c;
+        Gemm(false, tb, o.m, o.n, o.k, 1.0f, o.a.data(), o.lda, b.data(), ldb, 0.0f, c.data(),
+             o.ldc);
+        return c;
+      };
+      const std::string where = "tb=" + std::to_string(tb) + " dense=" + std::to_string(is_dense);
+      EXPECT_EQ(product(copying), product(converting)) << where;
+      EXPECT_EQ(copying.copy_reads(), is_dense ? 1 : 0) << where;
+      EXPECT_EQ(copying.constant_conversions(), is_dense ? 0 : 1) << where;
+      if (is_dense) {
+        // the copy is what the engine reads: zeroed, the product is zero.
+        for (Bf16& x : copy) x = RoundToBf16(0.0f);
+        const std::vector<float> c = product(copying);
+        for (int i = 0; i < o.m; ++i) {
+          for (int j = 0; j < o.n; ++j) ASSERT_EQ(c[i * o.ldc + j], 0.0f) << where;
+        }
+      }
     }
   }
 }
