@@ -176,15 +176,18 @@ void MlpForward(const Mlp& mlp, const float* params, const float* input, int bat
     const int in = mlp.layer_input_dim(l);
     const int out = mlp.layer_output_dim(l);
     float* y = ws.activations_[l].data();
-    Gemm(false, false, batch, out, in, 1.0f, x, in, params + mlp.weight_offset(l), out, 0.0f, y,
-         out);
+    const float* w = params + mlp.weight_offset(l);
     const float* b = params + mlp.bias_offset(l);
     if (l < last && mlp.shape().activation == Activation::kTanh) {
+      Gemm(false, false, batch, out, in, 1.0f, x, in, w, out, 0.0f, y, out);
       AddBiasTanh(y, b, batch, out);
-    } else if (l < last) {
-      AddBiasRelu(y, b, batch, out);
-    } else {
-      AddBias(y, b, batch, out);
+    } else if (!GemmWithBias(batch, out, in, x, in, w, out, b, /*relu=*/l < last, y, out)) {
+      // off the matrix engine (f32, thin layers) the bias and the ReLU are a pass of their own.
+      if (l < last) {
+        AddBiasRelu(y, b, batch, out);
+      } else {
+        AddBias(y, b, batch, out);
+      }
     }
     x = y;
   }

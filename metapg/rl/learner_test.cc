@@ -119,14 +119,22 @@ TEST(LearnerTest, UpdateAllocatesNothingAfterConstruction) {
 }
 
 // Heap allocations one oneDNN primitive execution makes by itself (its argument map): a
-// warm matrix-engine product of a shape already seen.
-long AllocationsOfOneExecution(Precision precision) {
+// warm matrix-engine product of a shape already seen, plain or with the bias epilogue (one
+// argument more).
+long AllocationsOfOneExecution(Precision precision, bool bias) {
   ProductEngine engine(precision);
-  std::vector<float> a(32 * 32, 0.5f), b(32 * 32, 0.25f), c(32 * 32);
+  std::vector<float> a(32 * 32, 0.5f), b(32 * 32, 0.25f), c(32 * 32), bias_row(32, 1.0f);
   const ScopedProductEngine use(&engine);
-  Gemm(false, false, 32, 32, 32, 1.0f, a.data(), 32, b.data(), 32, 0.0f, c.data(), 32);
+  auto product = [&] {
+    if (bias) {
+      GemmWithBias(32, 32, 32, a.data(), 32, b.data(), 32, bias_row.data(), true, c.data(), 32);
+    } else {
+      Gemm(false, false, 32, 32, 32, 1.0f, a.data(), 32, b.data(), 32, 0.0f, c.data(), 32);
+    }
+  };
+  product();
   const long before = testing_util::AllocationCount();
-  Gemm(false, false, 32, 32, 32, 1.0f, a.data(), 32, b.data(), 32, 0.0f, c.data(), 32);
+  product();
   return testing_util::AllocationCount() - before;
 }
 
@@ -153,13 +161,17 @@ TEST(LearnerTest, ReducedPrecisionUpdatesMakeNoPrimitiveAndAllocateOnlyInsideOne
     UseOneThreadInThisThread();
     const int primitives = learner.product_engine()->primitive_count();
     EXPECT_GT(primitives, 0) << ToString(precision);
-    const long per_execution = AllocationsOfOneExecution(precision);
+    const long per_product = AllocationsOfOneExecution(precision, false);
+    const long per_bias_product = AllocationsOfOneExecution(precision, true);
+    const ProductEngine& engine = *learner.product_engine();
     for (int i = 0; i < 10; ++i) {
       const long before = testing_util::AllocationCount();
-      const int64_t products = learner.product_engine()->products();
+      const int64_t products = engine.products(), bias_products = engine.bias_products();
       batches.Update(learner, i, noise);
+      const int64_t biased = engine.bias_products() - bias_products;
+      EXPECT_GT(biased, 0);
       EXPECT_EQ(testing_util::AllocationCount() - before,
-                per_execution * (learner.product_engine()->products() - products))
+                per_product * (engine.products() - products - biased) + per_bias_product * biased)
           << ToString(precision) << " update " << i;
     }
     EXPECT_EQ(learner.product_engine()->primitive_count(), primitives);

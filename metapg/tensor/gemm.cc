@@ -47,6 +47,20 @@ void Gemm(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha, 
       << " lda=" << lda << " ldb=" << ldb << " ldc=" << ldc << ")";
 }
 
+bool GemmWithBias(int m, int n, int k, const float* a, int lda, const float* b, int ldb,
+                  const float* bias, bool relu, float* c, int ldc) {
+  ProductEngine* engine = CurrentProductEngine();
+  if (engine == nullptr || !engine->UsesMatrixEngine(m, n, k, 1.0f)) {
+    Gemm(false, false, m, n, k, 1.0f, a, lda, b, ldb, 0.0f, c, ldc);
+    return false;
+  }
+  if (recording != nullptr) recording->push_back({false, false, m, n, k, lda, ldb, ldc, 0.0f});
+  engine->Multiply(false, false, m, n, k, a, lda, b, ldb, 0.0f, c, ldc,
+                   relu ? ProductEngine::Epilogue::kBiasRelu : ProductEngine::Epilogue::kBias,
+                   bias);
+  return true;
+}
+
 void UseOneThreadInThisThread() { omp_set_num_threads(1); }
 
 }  // namespace metapg

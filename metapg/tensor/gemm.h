@@ -13,6 +13,14 @@ namespace metapg {
 void Gemm(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha, const float* a,
           int lda, const float* b, int ldb, float beta, float* c, int ldc);
 
+// Gemm with beta 0 and alpha 1, then c[i][j] += bias[j], then (with relu) c = c > 0 ? c : 0
+// (NaN gives 0). Where the product runs on the thread's matrix engine, the bias and the ReLU are
+// the kernel's epilogue, with the same bits as the separate pass (a float add, then max with 0);
+// elsewhere GemmWithBias does the product only and returns false: the caller applies the
+// bias (and ReLU) in its own pass, so that f32 stays as it was.
+bool GemmWithBias(int m, int n, int k, const float* a, int lda, const float* b, int ldb,
+                  const float* bias, bool relu, float* c, int ldc);
+
 // One call of Gemm, as recorded by GemmRecorder.
 struct GemmCall {
   bool transpose_a = false, transpose_b = false;

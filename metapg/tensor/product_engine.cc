@@ -29,14 +29,16 @@ struct ProductEngine::Handles {
 struct ProductEngine::Entry {
   bool transpose_a = false, transpose_b = false, accumulate = false;
   int m = 0, n = 0, k = 0, ldc = 0;
+  Epilogue epilogue = Epilogue::kNone;
   dnnl_primitive_t primitive = nullptr;
-  dnnl_memory_t src = nullptr, weights = nullptr, dst = nullptr, scratchpad = nullptr;
+  dnnl_memory_t src = nullptr, weights = nullptr, dst = nullptr, bias = nullptr,
+                scratchpad = nullptr;
   std::vector<unsigned char> scratchpad_buffer;
-  dnnl_exec_arg_t args[4] = {};
+  dnnl_exec_arg_t args[5] = {};
   int arg_count = 0;
 
   ~Entry() {
-    for (dnnl_memory_t mem : {src, weights, dst, scratchpad}) {
+    for (dnnl_memory_t mem : {src, weights, dst, bias, scratchpad}) {
       if (mem != nullptr) dnnl_memory_destroy(mem);
     }
     if (primitive != nullptr) dnnl_primitive_destroy(primitive);
@@ -93,10 +95,11 @@ const ProductEngine::ConstantRange* ProductEngine::FindConstantRange(const float
 }
 
 ProductEngine::Entry& ProductEngine::FindOrCreate(bool transpose_a, bool transpose_b, int m, int n,
-                                                  int k, bool accumulate, int ldc) {
+                                                  int k, bool accumulate, int ldc,
+                                                  Epilogue epilogue) {
   for (const std::unique_ptr<Entry>& e : entries_) {
     if (e->m == m && e->n == n && e->k == k && e->ldc == ldc && e->accumulate == accumulate &&
-        e->transpose_a == transpose_a && e->transpose_b == transpose_b) {
+        e->transpose_a == transpose_a && e->transpose_b == transpose_b && e->epilogue == epilogue) {
       return *e;
     }
   }
@@ -116,6 +119,7 @@ ProductEngine::Entry& ProductEngine::FindOrCreate(bool transpose_a, bool transpo
   e->n = n;
   e->k = k;
   e->ldc = ldc;
+  e->epilogue = epilogue;
   const dnnl_dim_t depth = static_cast<dnnl_dim_t>(passes_) * k;  // K, stacked for bf16x3
 
   // The bf16 copies are contiguous in the orientation the operands are stored in; a
@@ -126,21 +130,31 @@ ProductEngine::Entry& ProductEngine::FindOrCreate(bool transpose_a, bool transpo
   const dnnl_dims_t weights_strides = {transpose_b ? 1 : n, transpose_b ? depth : 1};
   const dnnl_dims_t dst_dims = {m, n};
   const dnnl_dims_t dst_strides = {ldc, 1};
-  dnnl_memory_desc_t src_md, weights_md, dst_md;
+  const dnnl_dims_t bias_dims = {1, n};
+  const dnnl_dims_t bias_strides = {n, 1};
+  dnnl_memory_desc_t src_md, weights_md, dst_md, bias_md;
   METAPG_DNNL(dnnl_memory_desc_init_by_strides(&src_md, 2, src_dims, dnnl_bf16, src_strides));
   METAPG_DNNL(
       dnnl_memory_desc_init_by_strides(&weights_md, 2, weights_dims, dnnl_bf16, weights_strides));
   METAPG_DNNL(dnnl_memory_desc_init_by_strides(&dst_md, 2, dst_dims, dnnl_f32, dst_strides));
+  METAPG_DNNL(dnnl_memory_desc_init_by_strides(&bias_md, 2, bias_dims, dnnl_f32, bias_strides));
+  const bool has_bias = epilogue != Epilogue::kNone;
   dnnl_matmul_desc_t desc;
-  METAPG_DNNL(dnnl_matmul_desc_init(&desc, &src_md, &weights_md, nullptr, &dst_md));
+  METAPG_DNNL(
+      dnnl_matmul_desc_init(&desc, &src_md, &weights_md, has_bias ? &bias_md : nullptr, &dst_md));
 
   dnnl_primitive_attr_t attr = nullptr;
   METAPG_DNNL(dnnl_primitive_attr_create(&attr));
   METAPG_DNNL(dnnl_primitive_attr_set_scratchpad_mode(attr, dnnl_scratchpad_mode_user));
   dnnl_post_ops_t post_ops = nullptr;
-  if (accumulate) {
+  if (accumulate || epilogue == Epilogue::kBiasRelu) {
     METAPG_DNNL(dnnl_post_ops_create(&post_ops));
-    METAPG_DNNL(dnnl_post_ops_append_sum(post_ops, 1.0f));
+    if (accumulate) METAPG_DNNL(dnnl_post_ops_append_sum(post_ops, 1.0f));
+    // ReLU with a zero slope: oneDNN takes max(x, 0) with 0 winning over NaN and -0, as
+    // MlpForward's pass does (ProductEngineScopeTest.TheBiasAndReluEpilogueIsTheSeparatePass).
+    if (epilogue == Epilogue::kBiasRelu) {
+      METAPG_DNNL(dnnl_post_ops_append_eltwise(post_ops, 1.0f, dnnl_eltwise_relu, 0.0f, 0.0f));
+    }
     METAPG_DNNL(dnnl_primitive_attr_set_post_ops(attr, post_ops));
   }
   dnnl_primitive_desc_t pd = nullptr;
@@ -162,6 +176,10 @@ ProductEngine::Entry& ProductEngine::FindOrCreate(bool transpose_a, bool transpo
     e->args[1] = {DNNL_ARG_WEIGHTS, e->weights};
     e->args[2] = {DNNL_ARG_DST, e->dst};
     e->arg_count = 3;
+    if (has_bias) {
+      METAPG_DNNL(dnnl_memory_create(&e->bias, &bias_md, handles_->engine, DNNL_MEMORY_NONE));
+      e->args[e->arg_count++] = {DNNL_ARG_BIAS, e->bias};
+    }
     if (scratch_bytes > 0) {
       e->scratchpad_buffer.resize(scratch_bytes);
       METAPG_DNNL(dnnl_memory_create(&e->scratchpad, scratch_md, handles_->engine,
@@ -206,11 +224,13 @@ void StackOperand(const float* src, int rows, int cols, int ld, bool k_along_row
 
 void ProductEngine::Multiply(bool transpose_a, bool transpose_b, int m, int n, int k,
                              const float* a, int lda, const float* b, int ldb, float beta, float* c,
-                             int ldc) {
+                             int ldc, Epilogue epilogue, const float* bias) {
   METAPG_CHECK(beta == 0.0f || beta == 1.0f)
       << "matrix-engine products take beta 0 or 1, got " << beta;
+  METAPG_CHECK(epilogue == Epilogue::kNone || (beta == 0.0f && bias != nullptr))
+      << "a bias epilogue needs beta 0 and a bias";
   const ConstantRange* constant_b = FindConstantRange(b);
-  Entry& e = FindOrCreate(transpose_a, transpose_b, m, n, k, beta == 1.0f, ldc);
+  Entry& e = FindOrCreate(transpose_a, transpose_b, m, n, k, beta == 1.0f, ldc, epilogue);
   // A is stored [k, m] when transposed, so its K runs along the stored rows; B is stored
   // [k, n] unless transposed.
   StackOperand(a, transpose_a ? k : m, transpose_a ? m : k, lda, /*k_along_rows=*/transpose_a,
@@ -227,8 +247,10 @@ void ProductEngine::Multiply(bool transpose_a, bool transpose_b, int m, int n, i
   METAPG_DNNL(dnnl_memory_set_data_handle(e.src, a_bf16_.data()));
   METAPG_DNNL(dnnl_memory_set_data_handle(e.weights, weights));
   METAPG_DNNL(dnnl_memory_set_data_handle(e.dst, c));
+  if (e.bias != nullptr) METAPG_DNNL(dnnl_memory_set_data_handle(e.bias, const_cast<float*>(bias)));
   METAPG_DNNL(dnnl_primitive_execute(e.primitive, handles_->stream, e.arg_count, e.args));
   ++products_;
+  if (epilogue != Epilogue::kNone) ++bias_products_;
   METAPG_DNNL(dnnl_stream_wait(handles_->stream));
 }
 

@@ -71,12 +71,19 @@ class ProductEngine {
   int64_t constant_conversions() const { return constant_conversions_; }
   // Products that read their second operand from a range's bf16 copy (tests).
   int64_t copy_reads() const { return copy_reads_; }
-  // Products run so far.
+  // Products run so far, and how many of them had a bias epilogue.
   int64_t products() const { return products_; }
+  int64_t bias_products() const { return bias_products_; }
 
-  // Gemm's contract (row-major, beta 0 or 1); only for shapes UsesMatrixEngine accepts.
+  // What a product adds to its result in the kernel's epilogue (GemmWithBias): nothing, a
+  // bias per column, or the bias and then a ReLU (max with 0, NaN giving 0).
+  enum class Epilogue { kNone, kBias, kBiasRelu };
+
+  // Gemm's contract (row-major, beta 0 or 1); only for shapes UsesMatrixEngine accepts. With
+  // an epilogue other than kNone, beta is 0 and bias holds n floats.
   void Multiply(bool transpose_a, bool transpose_b, int m, int n, int k, const float* a, int lda,
-                const float* b, int ldb, float beta, float* c, int ldc);
+                const float* b, int ldb, float beta, float* c, int ldc,
+                Epilogue epilogue = Epilogue::kNone, const float* bias = nullptr);
 
   // Products with m, n and k all at least this go to the matrix engine. Below it (a layer of
   // 1 to 6 inputs or outputs, 5 or 6 rows of a weight gradient) dnnl_sgemm is as fast or
@@ -88,7 +95,7 @@ class ProductEngine {
   struct Entry;
   struct WeightCopy;
   Entry& FindOrCreate(bool transpose_a, bool transpose_b, int m, int n, int k, bool accumulate,
-                      int ldc);
+                      int ldc, Epilogue epilogue);
   struct ConstantRange {
     const float* begin;
     const float* end;
@@ -111,6 +118,7 @@ class ProductEngine {
   int64_t constant_conversions_ = 0;
   int64_t copy_reads_ = 0;
   int64_t products_ = 0;
+  int64_t bias_products_ = 0;
   std::vector<Bf16> a_bf16_, b_bf16_;
 };
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -251,6 +253,49 @@ TEST(ProductEngineScopeTest, ConstantOperandsWithAnOwnersCopyAreReadFromIt) {
       }
     }
   }
+}
+
+// The bias and ReLU epilogue gives the bits of the product followed by MlpForward's own pass
+// (c + b, then c > 0 ? c : 0): negative sums and NaN become +0, infinities stay; without the ReLU
+// only the bias is added. Off the engine, GemmWithBias leaves the bias to the caller.
+TEST(ProductEngineScopeTest, TheBiasAndReluEpilogueIsTheSeparatePass) {
+  for (Precision precision : {Precision::kBf16, Precision::kBf16x3}) {
+    const ReducedPrecisionForTest available(precision);
+    if (!available.runs()) continue;
+    Rng rng(31);
+    const int m = 24, n = 40, k = 16, ldc = n + 3;
+    std::vector<float> a(m * k), b(k * n), bias(n);
+    for (float& x : a) x = static_cast<float>(rng.Normal());
+    for (float& x : b) x = static_cast<float>(rng.Normal());
+    for (float& x : bias) x = static_cast<float>(rng.Normal());
+    a[3 * k + 2] = std::numeric_limits<float>::quiet_NaN();  // row 3 is NaN throughout
+    a[5 * k + 1] = std::numeric_limits<float>::infinity();   // row 5: +-inf or NaN
+    for (int j = 0; j < k; ++j) a[7 * k + j] = 0.0f;         // row 7 is the bias alone
+    bias[4] = -0.0f;
+    bias[6] = std::numeric_limits<float>::infinity();
+    ProductEngine engine(precision);
+    for (const bool relu : {true, false}) {
+      std::vector<float> want(m * ldc, 7.0f), got(m * ldc, 7.0f);
+      {
+        const ScopedProductEngine use(&engine);
+        Gemm(false, false, m, n, k, 1.0f, a.data(), k, b.data(), n, 0.0f, want.data(), ldc);
+        EXPECT_TRUE(
+            GemmWithBias(m, n, k, a.data(), k, b.data(), n, bias.data(), relu, got.data(), ldc));
+      }
+      for (int i = 0; i < m; ++i) {
+        for (int j = 0; j < n; ++j) {
+          float& v = want[i * ldc + j];
+          v = v + bias[j];
+          if (relu) v = v > 0.0f ? v : 0.0f;
+        }
+      }
+      ASSERT_EQ(std::memcmp(got.data(), want.data(), got.size() * sizeof(float)), 0)
+          << ToString(precision) << " relu=" << relu;
+    }
+  }
+  std::vector<float> a(8 * 8, 1.0f), b(8 * 8, 1.0f), bias(8, 5.0f), c(8 * 8);
+  EXPECT_FALSE(GemmWithBias(8, 8, 8, a.data(), 8, b.data(), 8, bias.data(), true, c.data(), 8));
+  EXPECT_EQ(c[0], 8.0f);  // the product alone: f32 adds its bias in its own pass
 }
 
 TEST(PrecisionTest, ParsesItsNamesAndRejectsOthers) {
