@@ -7,7 +7,9 @@
 // updates/s, the ratio to f32 in the same run, achieved GFLOP/s of the update's matrix products
 // (nominal: counted without the row packing of MlpBackward), and that against the single-thread
 // dnnl_sgemm peak measured first. UPDATE_BENCH_SHAPES=1 adds a table of every product shape of an
-// update at the paper's sizes, timed on dnnl_sgemm and on the matrix engine.
+// update at the paper's sizes, timed on dnnl_sgemm and on the matrix engine. In each reduced
+// precision, interleaved_vs_f32 and vector_head_vs_scalar interleave two learners update by
+// update: against f32, and the tanh-Gaussian head's double vector forms against its scalar path.
 //
 //   OMP_NUM_THREADS=1 UPDATE_BENCH_SHAPES=1 build/bench/update_bench --benchmark_min_time=1
 //       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true    (one command)
@@ -28,6 +30,7 @@
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
 #include "metapg/loss/torch_sac_reference.h"
+#include "metapg/nn/tanh_gaussian_vector.h"
 #include "metapg/rl/learner.h"
 #include "metapg/tensor/gemm.h"
 #include "metapg/tensor/precision.h"
@@ -133,8 +136,43 @@ void BenchOurs(benchmark::State& state, const Preset& p, Precision precision, do
   }
 }
 
-// A reduced precision against f32, interleaved update by update in one loop, so that load from
-// other processes hits both alike and the ratio holds on a loaded machine too.
+// A change to the update measured against its baseline in the same loop, interleaved update by
+// update so that load from other processes hits both alike: two identical learners, one
+// updating with the change and one without (`Baseline` installs the "without" for its scope).
+// Reports the change's updates/s, the baseline's, and their ratio.
+template <typename Baseline>
+void BenchAgainstBaseline(benchmark::State& state, const Preset& p, Precision precision) {
+  UseOneThreadInThisThread();
+  Rng rng_a(1), rng_b(1);
+  Learner with(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_a);
+  Learner without(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_b);
+  const Batches b(p, 2);
+  StreamNoise noise_a(3), noise_b(3);
+  using Clock = std::chrono::steady_clock;
+  double with_s = 0.0, without_s = 0.0;
+  int i = 0;
+  for (auto _ : state) {
+    const int k = i++ % Batches::kCount;
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(
+        with.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_a));
+    const auto t1 = Clock::now();
+    {
+      const Baseline baseline;
+      benchmark::DoNotOptimize(
+          without.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_b));
+    }
+    const auto t2 = Clock::now();
+    with_s += std::chrono::duration<double>(t1 - t0).count();
+    without_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  state.counters["with_up/s"] = i / with_s;
+  state.counters["without_up/s"] = i / without_s;
+  state.counters["speedup"] = without_s / with_s;
+}
+
+// A reduced precision against f32, interleaved update by update in one loop (as
+// BenchAgainstBaseline), so that the ratio holds on a loaded machine too.
 void BenchPrecisionAgainstF32(benchmark::State& state, const Preset& p, Precision precision) {
   UseOneThreadInThisThread();
   Rng rng_a(1), rng_b(1);
@@ -438,6 +476,13 @@ int Main(int argc, char** argv) {
         benchmark::RegisterBenchmark(
             Name(p, "interleaved_vs_f32", precision).c_str(),
             [p, precision](benchmark::State& s) { BenchPrecisionAgainstF32(s, p, precision); })
+            ->UseRealTime();
+        // the head's double vector forms (taken in reduced precisions) against its scalar path
+        benchmark::RegisterBenchmark(Name(p, "vector_head_vs_scalar", precision).c_str(),
+                                     [p, precision](benchmark::State& s) {
+                                       BenchAgainstBaseline<vector_head::ScopedScalarHead>(
+                                           s, p, precision);
+                                     })
             ->UseRealTime();
       }
       benchmark::RegisterBenchmark(

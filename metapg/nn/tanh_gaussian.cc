@@ -1,7 +1,12 @@
 #include "metapg/nn/tanh_gaussian.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+
+#include "metapg/nn/tanh_gaussian_vector.h"
+#include "metapg/tensor/product_engine.h"
 
 namespace metapg {
 namespace {
@@ -59,9 +64,136 @@ double InsideLogProb(double a, double loc, double scale) {
   return -0.5 * z * z - std::log(scale) - kHalfLog2Pi - log_det;
 }
 
+// One element's term of log_prob, inside the clip or in a tail (NaN goes inside, giving NaN).
+double ElementLogProb(float a, double m, double s) {
+  if (a <= -kLogProbClip || a >= kLogProbClip) {
+    return LogNdtr(TailArg(/*left=*/a <= -kLogProbClip, m, s)) - kLogTailWidth;
+  }
+  return InsideLogProb(a, m, s);
+}
+
+struct ElementGradients {
+  double loc, scale, action;
+};
+
+ElementGradients ElementLogProbGradients(float a, double m, double s) {
+  if (a <= -kLogProbClip || a >= kLogProbClip) {
+    const bool left = a <= -kLogProbClip;
+    const double w = TailArg(left, m, s);
+    const double dw = DLogNdtr(w);
+    return {left ? -dw / s : dw / s, -dw * w / s, 0.0};
+  }
+  const double ad = a;
+  const double z = (std::atanh(ad) - m) / s;
+  // d/du of the log-density is -z/s + 2 tanh(u), and du/da = 1 / (1 - a^2).
+  return {z / s, (z * z - 1.0) / s, (-z / s + 2.0 * ad) / (1.0 - ad * ad)};
+}
+
+// Inside a reduced-precision update the head's libm calls run 8 doubles at a time
+// (tanh_gaussian_vector.h), in chunks of this many elements held on the stack; the rest of each
+// expression, the tails and the sums stay here, in the scalar path's order.
+constexpr int kChunk = 256;
+
+bool UseVectorHead() {
+  if (!ReducedPrecisionInstalled() || !vector_head::Available() ||
+      !vector_head::EnabledOnThisThread()) {
+    return false;
+  }
+  vector_head::CountVectorCall();
+  return true;
+}
+
+void VectorPolicyHeadForward(const float* net_out, int batch, int action_dim, float* loc,
+                             float* scale) {
+  float raw[kChunk];
+  const int n = batch * action_dim;
+  for (int k0 = 0; k0 < n; k0 += kChunk) {
+    const int count = std::min(kChunk, n - k0);
+    for (int j = 0; j < count; ++j) {
+      const int b = (k0 + j) / action_dim, i = (k0 + j) % action_dim;
+      const float* row = net_out + static_cast<size_t>(b) * 2 * action_dim;
+      loc[k0 + j] = row[i];
+      raw[j] = row[action_dim + i];
+    }
+    vector_head::SoftplusPlus(raw, count, kMinScale, scale + k0);
+  }
+}
+
+void VectorPolicyHeadBackward(const float* net_out, const float* d_loc, const float* d_scale,
+                              int batch, int action_dim, float* d_net_out) {
+  float raw[kChunk];
+  double sigmoid[kChunk];
+  const int n = batch * action_dim;
+  for (int k0 = 0; k0 < n; k0 += kChunk) {
+    const int count = std::min(kChunk, n - k0);
+    if (d_scale != nullptr) {
+      for (int j = 0; j < count; ++j) {
+        const int b = (k0 + j) / action_dim, i = (k0 + j) % action_dim;
+        raw[j] = net_out[static_cast<size_t>(b) * 2 * action_dim + action_dim + i];
+      }
+      vector_head::Sigmoid(raw, count, sigmoid);
+    }
+    for (int j = 0; j < count; ++j) {
+      const int k = k0 + j, b = k / action_dim, i = k % action_dim;
+      const size_t row = static_cast<size_t>(b) * 2 * action_dim;
+      if (d_loc != nullptr) d_net_out[row + i] += d_loc[k];
+      if (d_scale != nullptr) {
+        d_net_out[row + action_dim + i] += static_cast<float>(d_scale[k] * sigmoid[j]);
+      }
+    }
+  }
+}
+
+void VectorLogProb(const float* loc, const float* scale, const float* action, int batch,
+                   int action_dim, float* log_prob) {
+  double term[kChunk];
+  uint8_t in_tail[kChunk];
+  const int n = batch * action_dim;
+  double sum = 0.0;
+  for (int k0 = 0; k0 < n; k0 += kChunk) {
+    const int count = std::min(kChunk, n - k0);
+    vector_head::InsideLogProb(loc + k0, scale + k0, action + k0, count, term, in_tail);
+    for (int j = 0; j < count; ++j) {
+      const int k = k0 + j;
+      sum += in_tail[j] ? ElementLogProb(action[k], loc[k], scale[k]) : term[j];
+      if (k % action_dim == action_dim - 1) {
+        log_prob[k / action_dim] = static_cast<float>(sum);
+        sum = 0.0;
+      }
+    }
+  }
+}
+
+void VectorLogProbBackward(const float* loc, const float* scale, const float* action,
+                           const float* d_log_prob, int batch, int action_dim, float* d_loc,
+                           float* d_scale, float* d_action) {
+  double g_loc[kChunk], g_scale[kChunk], g_action[kChunk];
+  uint8_t in_tail[kChunk];
+  const int n = batch * action_dim;
+  for (int k0 = 0; k0 < n; k0 += kChunk) {
+    const int count = std::min(kChunk, n - k0);
+    vector_head::InsideLogProbGradients(loc + k0, scale + k0, action + k0, count, g_loc, g_scale,
+                                        g_action, in_tail);
+    for (int j = 0; j < count; ++j) {
+      const int k = k0 + j;
+      const double g = d_log_prob[k / action_dim];
+      if (in_tail[j]) {
+        const ElementGradients e = ElementLogProbGradients(action[k], loc[k], scale[k]);
+        g_loc[j] = e.loc;
+        g_scale[j] = e.scale;
+        g_action[j] = e.action;
+      }
+      if (d_loc != nullptr) d_loc[k] += static_cast<float>(g * g_loc[j]);
+      if (d_scale != nullptr) d_scale[k] += static_cast<float>(g * g_scale[j]);
+      if (d_action != nullptr) d_action[k] += static_cast<float>(g * g_action[j]);
+    }
+  }
+}
+
 }  // namespace
 
 void PolicyHeadForward(const float* net_out, int batch, int action_dim, float* loc, float* scale) {
+  if (UseVectorHead()) return VectorPolicyHeadForward(net_out, batch, action_dim, loc, scale);
   for (int b = 0; b < batch; ++b) {
     const float* row = net_out + static_cast<size_t>(b) * 2 * action_dim;
     float* loc_row = loc + static_cast<size_t>(b) * action_dim;
@@ -75,6 +207,9 @@ void PolicyHeadForward(const float* net_out, int batch, int action_dim, float* l
 
 void PolicyHeadBackward(const float* net_out, const float* d_loc, const float* d_scale, int batch,
                         int action_dim, float* d_net_out) {
+  if (UseVectorHead()) {
+    return VectorPolicyHeadBackward(net_out, d_loc, d_scale, batch, action_dim, d_net_out);
+  }
   for (int b = 0; b < batch; ++b) {
     const size_t row = static_cast<size_t>(b) * 2 * action_dim;
     const size_t half = static_cast<size_t>(b) * action_dim;
@@ -90,6 +225,7 @@ void PolicyHeadBackward(const float* net_out, const float* d_loc, const float* d
 
 void TanhGaussianSample(const float* loc, const float* scale, const float* noise, int n,
                         float* action) {
+  if (UseVectorHead()) return vector_head::Sample(loc, scale, noise, n, action);
   for (int i = 0; i < n; ++i) {
     action[i] = static_cast<float>(
         std::tanh(static_cast<double>(loc[i]) + static_cast<double>(scale[i]) * noise[i]));
@@ -108,17 +244,12 @@ void TanhGaussianSampleBackward(const float* action, const float* noise, const f
 
 void TanhGaussianLogProb(const float* loc, const float* scale, const float* action, int batch,
                          int action_dim, float* log_prob) {
+  if (UseVectorHead()) return VectorLogProb(loc, scale, action, batch, action_dim, log_prob);
   for (int b = 0; b < batch; ++b) {
     double sum = 0.0;
     for (int i = 0; i < action_dim; ++i) {
       const size_t k = static_cast<size_t>(b) * action_dim + i;
-      const float a = action[k];
-      const double m = loc[k], s = scale[k];
-      if (a <= -kLogProbClip || a >= kLogProbClip) {
-        sum += LogNdtr(TailArg(/*left=*/a <= -kLogProbClip, m, s)) - kLogTailWidth;
-      } else {
-        sum += InsideLogProb(a, m, s);
-      }
+      sum += ElementLogProb(action[k], loc[k], scale[k]);
     }
     log_prob[b] = static_cast<float>(sum);
   }
@@ -127,31 +258,18 @@ void TanhGaussianLogProb(const float* loc, const float* scale, const float* acti
 void TanhGaussianLogProbBackward(const float* loc, const float* scale, const float* action,
                                  const float* d_log_prob, int batch, int action_dim, float* d_loc,
                                  float* d_scale, float* d_action) {
+  if (UseVectorHead()) {
+    return VectorLogProbBackward(loc, scale, action, d_log_prob, batch, action_dim, d_loc, d_scale,
+                                 d_action);
+  }
   for (int b = 0; b < batch; ++b) {
     const double g = d_log_prob[b];
     for (int i = 0; i < action_dim; ++i) {
       const size_t k = static_cast<size_t>(b) * action_dim + i;
-      const float a = action[k];
-      const double m = loc[k], s = scale[k];
-      double g_loc, g_scale, g_action;
-      if (a <= -kLogProbClip || a >= kLogProbClip) {
-        const bool left = a <= -kLogProbClip;
-        const double w = TailArg(left, m, s);
-        const double dw = DLogNdtr(w);
-        g_loc = left ? -dw / s : dw / s;
-        g_scale = -dw * w / s;
-        g_action = 0.0;
-      } else {
-        const double ad = a;
-        const double z = (std::atanh(ad) - m) / s;
-        g_loc = z / s;
-        g_scale = (z * z - 1.0) / s;
-        // d/du of the log-density is -z/s + 2 tanh(u), and du/da = 1 / (1 - a^2).
-        g_action = (-z / s + 2.0 * ad) / (1.0 - ad * ad);
-      }
-      if (d_loc != nullptr) d_loc[k] += static_cast<float>(g * g_loc);
-      if (d_scale != nullptr) d_scale[k] += static_cast<float>(g * g_scale);
-      if (d_action != nullptr) d_action[k] += static_cast<float>(g * g_action);
+      const ElementGradients e = ElementLogProbGradients(action[k], loc[k], scale[k]);
+      if (d_loc != nullptr) d_loc[k] += static_cast<float>(g * e.loc);
+      if (d_scale != nullptr) d_scale[k] += static_cast<float>(g * e.scale);
+      if (d_action != nullptr) d_action[k] += static_cast<float>(g * e.action);
     }
   }
 }

@@ -268,4 +268,8 @@ ProductEngine* CurrentProductEngine() { return current_engine; }
 
 bool ProductShapesFixed() { return current_engine != nullptr && current_engine->fixed_shapes(); }
 
+bool ReducedPrecisionInstalled() {
+  return current_engine != nullptr && current_engine->precision() != Precision::kF32;
+}
+
 }  // namespace metapg

@@ -118,4 +118,8 @@ ProductEngine* CurrentProductEngine();
 // fixed_shapes() of the calling thread's engine; false with none installed.
 bool ProductShapesFixed();
 
+// Whether the calling thread's products run in a reduced precision (an engine other than f32
+// is installed): the tanh-Gaussian head then takes its vector forms (nn/tanh_gaussian_vector.h).
+bool ReducedPrecisionInstalled();
+
 }  // namespace metapg
