@@ -126,10 +126,10 @@ void Sigmoid(const float* x, int n, double* out) {
   for (int i = 0; i < n; i += 8) {
     const __mmask8 m = TailMask(n - i);
     const __m512d v = Load(x + i, m, 0.0f);
-    // exp(-|x|) is the scalar path's exp(-x) for x >= 0 and its exp(x) below
-    const __m512d e = _ZGVeN8v_exp(MinusAbs(v));
-    const __m512d denominator = _mm512_add_pd(one, e);
+    // the scalar path's exp(-x) for x >= 0, exp(x) otherwise (a NaN too, its bits kept)
     const __mmask8 non_negative = _mm512_cmp_pd_mask(v, _mm512_setzero_pd(), _CMP_GE_OQ);
+    const __m512d e = _ZGVeN8v_exp(_mm512_mask_mov_pd(v, non_negative, Negate(v)));
+    const __m512d denominator = _mm512_add_pd(one, e);
     const __m512d numerator = _mm512_mask_mov_pd(e, non_negative, one);
     _mm512_mask_storeu_pd(out + i, m, _mm512_div_pd(numerator, denominator));
   }
@@ -173,8 +173,9 @@ void InsideLogProbGradients(const float* loc, const float* scale, const float* a
     _mm512_mask_storeu_pd(g_loc + i, m, z_over_s);
     _mm512_mask_storeu_pd(g_scale + i, m,
                           _mm512_div_pd(_mm512_sub_pd(_mm512_mul_pd(v.z, v.z), one), v.s));
-    // d/du of the log-density is -z/s + 2 tanh(u), and du/da = 1 / (1 - a^2); (-z)/s is -(z/s)
-    const __m512d d_u = _mm512_add_pd(Negate(z_over_s), _mm512_mul_pd(Set(2.0), v.a));
+    // d/du of the log-density is -z/s + 2 tanh(u), and du/da = 1 / (1 - a^2). The scalar
+    // -z / s + 2a compiles to 2a - z/s (the same number; a NaN keeps the same sign too).
+    const __m512d d_u = _mm512_sub_pd(_mm512_mul_pd(Set(2.0), v.a), z_over_s);
     const __m512d one_minus_a2 = _mm512_sub_pd(one, _mm512_mul_pd(v.a, v.a));
     _mm512_mask_storeu_pd(g_action + i, m, _mm512_div_pd(d_u, one_minus_a2));
     StoreTail(v.tail, n - i < 8 ? n - i : 8, in_tail + i);

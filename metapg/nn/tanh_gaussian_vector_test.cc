@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -171,16 +172,18 @@ bool BitEqual(const std::vector<float>& a, const std::vector<float>& b) {
 // remainder of the 8-lane vectors and of the 256-element chunks.
 constexpr std::pair<int, int> kShapes[] = {{4096, 1}, {2048, 6}, {331, 7}, {97, 3}, {5, 1}};
 
-// Inside a reduced-precision update the vector forms give the scalar path's floats: on ~40k
-// elements per output, across every regime above, the largest difference is reported and held
-// to at most one float ulp, and to equality where both are NaN / inf.
-TEST(TanhGaussianVectorTest, MatchesTheScalarHeadOnRandomAndEdgeInputs) {
+// Inside a reduced-precision update the vector forms give the scalar path's floats bit for
+// bit, NaNs' bits included, on ~160k outputs across every regime above. (libmvec's doubles
+// differ from libm's in a third of the cases, by up to 3 ulps; rounding to float hides that
+// except with odds of ~1e-8 a value, so a difference here means a change in what is computed.)
+// The largest difference in float ulps is reported.
+TEST(TanhGaussianVectorTest, MatchesTheScalarHeadBitForBitOnRandomAndEdgeInputs) {
   if (!vector_head::Available()) GTEST_SKIP() << "no AVX-512F here: the head is scalar";
   testing_util::ReducedPrecisionForTest allow(Precision::kBf16);
   if (!allow.runs()) GTEST_SKIP() << "no bf16 matmul in oneDNN here";
   int64_t worst[std::size(kFields)] = {};
-  int64_t differing[std::size(kFields)] = {};
-  int64_t compared = 0;
+  int64_t differing_bits[std::size(kFields)] = {};
+  int64_t compared = 0, non_finite = 0;
   for (const auto& [batch, action_dim] : kShapes) {
     SCOPED_TRACE(std::to_string(batch) + "x" + std::to_string(action_dim));
     const HeadInputs h = MakeInputs(batch, action_dim, 101 + batch * action_dim);
@@ -197,23 +200,25 @@ TEST(TanhGaussianVectorTest, MatchesTheScalarHeadOnRandomAndEdgeInputs) {
       ASSERT_EQ(w.size(), g.size());
       compared += static_cast<int64_t>(w.size());
       for (size_t k = 0; k < w.size(); ++k) {
-        const int64_t d = UlpDistance(w[k], g[k]);
-        if (d > 0) ++differing[f];
-        if (d > worst[f]) worst[f] = d;
-        if (std::isinf(w[k])) {
-          EXPECT_EQ(g[k], w[k]) << kFields[f].name << " " << k;
-        }
-        EXPECT_LE(d, 1) << kFields[f].name << " element " << k << ": scalar " << w[k] << ", vector "
+        non_finite += !std::isfinite(w[k]);
+        worst[f] = std::max(worst[f], UlpDistance(w[k], g[k]));
+        if (std::memcmp(&w[k], &g[k], sizeof(float)) != 0) {
+          ++differing_bits[f];
+          ADD_FAILURE() << kFields[f].name << " element " << k << ": scalar " << w[k] << ", vector "
                         << g[k];
+        }
       }
     }
   }
   for (size_t f = 0; f < std::size(kFields); ++f) {
-    std::printf("%-9s largest difference %lld float ulp, %lld elements differ\n", kFields[f].name,
-                static_cast<long long>(worst[f]), static_cast<long long>(differing[f]));
+    std::printf("%-9s largest difference %lld float ulp, %lld elements' bits differ\n",
+                kFields[f].name, static_cast<long long>(worst[f]),
+                static_cast<long long>(differing_bits[f]));
     RecordProperty(std::string(kFields[f].name) + "_max_ulp", std::to_string(worst[f]));
   }
-  std::printf("%lld outputs compared\n", static_cast<long long>(compared));
+  std::printf("%lld outputs compared, %lld of them NaN or inf\n", static_cast<long long>(compared),
+              static_cast<long long>(non_finite));
+  EXPECT_GT(non_finite, 0);  // the NaN / inf regimes reached the outputs
 }
 
 // f32 updates, and reduced-precision ones under a ScopedScalarHead, take the scalar path:
