@@ -7,7 +7,8 @@
 // (equivalent to ACME's two Linear layers on the torso).
 //
 // All arrays are row-major [batch, action_dim] unless noted; every d_* output is ACCUMULATED
-// (+=). Per-element work is done in double and allocates nothing.
+// (+=). Per-element work is done in double and allocates nothing; inside a reduced-precision
+// update its libm calls run 8 at a time (tanh_gaussian_vector.h), to the same floats.
 
 namespace metapg {
 
