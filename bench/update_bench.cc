@@ -32,6 +32,7 @@
 #include "metapg/tensor/gemm.h"
 #include "metapg/tensor/precision.h"
 #include "metapg/tensor/product_engine.h"
+#include "metapg/tensor/thin_product.h"
 
 namespace metapg {
 namespace {
@@ -311,9 +312,11 @@ std::string Name(const Preset& p, const char* who, Precision precision) {
 }
 
 // Per distinct product shape of one update at the paper's sizes: microseconds on dnnl_sgemm
-// and on the matrix engine in each reduced precision (forced there, whatever
-// UsesMatrixEngine says), interleaved round by round, median of the rounds. This is the
-// measurement behind UsesMatrixEngine's rule.
+// ("f32"), as an update in each reduced precision runs it (Gemm under that engine: the matrix
+// engine, or for the thin products the f32 kernels of ThinProduct, "thin" in the engine
+// column), and on the bf16 matrix engine forced, whatever UsesMatrixEngine says ("bf16 mm",
+// the measurement behind UsesMatrixEngine's rule); interleaved round by round, median of the
+// rounds.
 void PrintShapeTable(const Preset& p) {
   const bool native = PrecisionUnsupportedReason(Precision::kBf16).empty();
   const bool x3_runs = PrecisionUnsupportedReason(Precision::kBf16x3).empty();
@@ -348,8 +351,8 @@ void PrintShapeTable(const Preset& p) {
     }
   }
   std::printf("\n%s: the update's products by shape (µs each, median of 15 rounds)\n", p.name);
-  std::printf("%5s %5s %5s %3s %3s %4s %5s %9s %9s %9s %8s\n", "m", "n", "k", "tA", "tB", "beta",
-              "calls", "f32", "bf16x3", "bf16", "engine");
+  std::printf("%5s %5s %5s %3s %3s %4s %5s %9s %9s %9s %8s %9s\n", "m", "n", "k", "tA", "tB",
+              "beta", "calls", "f32", "bf16x3", "bf16", "engine", "bf16 mm");
   ProductEngine bf16x3(x3_runs ? Precision::kBf16x3 : Precision::kF32);
   ProductEngine bf16(native ? Precision::kBf16 : Precision::kF32);
   for (const Shape& s : shapes) {
@@ -357,27 +360,30 @@ void PrintShapeTable(const Preset& p) {
     const size_t a_size = static_cast<size_t>(c.transpose_a ? c.k : c.m) * c.lda;
     const size_t b_size = static_cast<size_t>(c.transpose_b ? c.n : c.k) * c.ldb;
     std::vector<float> a(a_size, 0.01f), bm(b_size, 0.02f), out(static_cast<size_t>(c.m) * c.ldc);
-    auto time_one = [&](ProductEngine* engine) {
+    // engine == nullptr: dnnl_sgemm; forced: engine->Multiply; else Gemm under the engine.
+    auto time_one = [&](ProductEngine* engine, bool forced) {
       constexpr int kReps = 200;
+      const ScopedProductEngine use(forced ? nullptr : engine);
       const auto t0 = std::chrono::steady_clock::now();
       for (int r = 0; r < kReps; ++r) {
-        if (engine == nullptr) {
-          Gemm(c.transpose_a, c.transpose_b, c.m, c.n, c.k, 1.0f, a.data(), c.lda, bm.data(), c.ldb,
-               c.beta, out.data(), c.ldc);
-        } else {
+        if (forced) {
           engine->Multiply(c.transpose_a, c.transpose_b, c.m, c.n, c.k, a.data(), c.lda, bm.data(),
                            c.ldb, c.beta, out.data(), c.ldc);
+        } else {
+          Gemm(c.transpose_a, c.transpose_b, c.m, c.n, c.k, 1.0f, a.data(), c.lda, bm.data(), c.ldb,
+               c.beta, out.data(), c.ldc);
         }
       }
       return 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
              kReps;
     };
-    std::vector<double> f32, x3, b16;
+    std::vector<double> f32, x3, b16, forced;
     for (int round = 0; round < 15; ++round) {
-      f32.push_back(time_one(nullptr));
+      f32.push_back(time_one(nullptr, false));
       if (native && c.k > 0) {
-        if (x3_runs) x3.push_back(time_one(&bf16x3));
-        b16.push_back(time_one(&bf16));
+        if (x3_runs) x3.push_back(time_one(&bf16x3, false));
+        b16.push_back(time_one(&bf16, false));
+        forced.push_back(time_one(&bf16, true));
       }
     }
     auto median = [](std::vector<double> v) {
@@ -385,9 +391,13 @@ void PrintShapeTable(const Preset& p) {
       std::sort(v.begin(), v.end());
       return v[v.size() / 2];
     };
-    std::printf("%5d %5d %5d %3d %3d %4.0f %5d %9.2f %9.2f %9.2f %8s\n", c.m, c.n, c.k,
+    const char* engine = bf16.UsesMatrixEngine(c.m, c.n, c.k, 1.0f) ? "bf16"
+                         : ThinProductCovers(c.transpose_a, c.transpose_b, c.m, c.n, c.k, c.beta)
+                             ? "thin"
+                             : "sgemm";
+    std::printf("%5d %5d %5d %3d %3d %4.0f %5d %9.2f %9.2f %9.2f %8s %9.2f\n", c.m, c.n, c.k,
                 c.transpose_a, c.transpose_b, c.beta, s.count, median(f32), median(x3), median(b16),
-                bf16.UsesMatrixEngine(c.m, c.n, c.k, 1.0f) ? "bf16" : "sgemm");
+                native ? engine : "sgemm", median(forced));
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include "metapg/core/check.h"
 #include "metapg/tensor/product_engine.h"
+#include "metapg/tensor/thin_product.h"
 
 namespace metapg {
 namespace {
@@ -36,9 +37,14 @@ void Gemm(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha, 
     return;
   }
   if (ProductEngine* engine = CurrentProductEngine();
-      engine != nullptr && engine->UsesMatrixEngine(m, n, k, alpha)) {
-    engine->Multiply(transpose_a, transpose_b, m, n, k, a, lda, b, ldb, beta, c, ldc);
-    return;
+      engine != nullptr && engine->precision() != Precision::kF32) {
+    if (engine->UsesMatrixEngine(m, n, k, alpha)) {
+      engine->Multiply(transpose_a, transpose_b, m, n, k, a, lda, b, ldb, beta, c, ldc);
+      return;
+    }
+    // the thin products a reduced-precision update leaves in float32. Only there: the kernels
+    // sum in another order than dnnl_sgemm, and f32 updates stay dnnl_sgemm bit for bit.
+    if (ThinProduct(transpose_a, transpose_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc)) return;
   }
   const dnnl_status_t status = dnnl_sgemm(transpose_a ? 'T' : 'N', transpose_b ? 'T' : 'N', m, n, k,
                                           alpha, a, lda, b, ldb, beta, c, ldc);

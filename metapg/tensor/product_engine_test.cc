@@ -9,6 +9,7 @@
 #include "metapg/core/rng.h"
 #include "metapg/tensor/gemm.h"
 #include "metapg/tensor/matrix_engine_for_test.h"
+#include "metapg/tensor/thin_product.h"
 
 namespace metapg {
 namespace {
@@ -108,7 +109,7 @@ INSTANTIATE_TEST_SUITE_P(TransposesAndBeta, ProductEngineTest,
                          ::testing::Combine(::testing::Bool(), ::testing::Bool(),
                                             ::testing::Values(0.0f, 1.0f)));
 
-TEST(ProductEngineScopeTest, ThinProductsAndF32StayBitIdenticalToSgemm) {
+TEST(ProductEngineScopeTest, ThinProductsStayInF32AndF32StaysBitIdenticalToSgemm) {
   Rng rng(5);
   // thin (k = 6, the first layer) and wide shapes, with and without an engine installed.
   for (const auto& [m, n, k] : {std::tuple{64, 256, 6}, std::tuple{64, 256, 256}}) {
@@ -133,7 +134,13 @@ TEST(ProductEngineScopeTest, ThinProductsAndF32StayBitIdenticalToSgemm) {
       Gemm(false, false, m, n, k, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, 0.0f,
            with_bf16.data(), o.ldc);
     }
-    EXPECT_EQ(plain, with_bf16);
+    // the thin product stays in float32, on the thin kernels where they run (ThinProduct).
+    std::vector<float> thin = o.c;
+    if (!ThinProduct(false, false, m, n, k, 1.0f, o.a.data(), o.lda, o.b.data(), o.ldb, 0.0f,
+                     thin.data(), o.ldc)) {
+      thin = plain;
+    }
+    EXPECT_EQ(thin, with_bf16);
     EXPECT_EQ(bf16.primitive_count(), 0);
   }
 }
