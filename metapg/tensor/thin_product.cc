@@ -8,13 +8,15 @@
 namespace metapg {
 namespace {
 
-// Three kernels, by which dimension is thin. All hold a tile of C in vector registers and
-// stream the long dimension through it:
-// - RowTile: C's rows are vectors over n (k thin, or m thin): each step p broadcasts one
-//   element of op(A) per row against 16·J columns of op(B)'s row p.
-// - ColumnTile: C's columns are vectors over m (n thin, A transposed, so op(A)'s columns are
-//   contiguous): each step broadcasts one element of op(B) per column.
-// - DotTile: dot products along k (n thin, A not transposed: op(A)'s rows are contiguous),
+// Four kernels, by which dimension is thin. Each holds the thin dimension in vector
+// registers and streams the long ones through it:
+// - KThinRows (k thin): C's rows are vectors over n; a block of rows keeps its k broadcasts
+//   of op(A) while it sweeps n, writing each vector of C once.
+// - RowTile (m thin): a tile of C's m rows by 16·J columns in registers; each step p
+//   broadcasts one element of op(A) per row against op(B)'s row p.
+// - ColumnTile (n thin, A transposed, so op(A)'s columns are contiguous): C's columns are
+//   vectors over m; each step broadcasts one element of op(B) per column.
+// - DotTile (n thin, A not transposed: op(A)'s rows are contiguous): dot products along k
 //   against op(B)ᵀ's rows, summed across the lanes at the end.
 // Every tile's accumulators, operand vectors and a broadcast fit the 32 zmm registers.
 
@@ -127,22 +129,112 @@ METAPG_AVX512 void RowStripeOf(int rows, int n, int k, const float* a, ptrdiff_t
   }
 }
 
-// C = alpha * op(A) B (+ C) with B [k, n] dense along n, op(A)[i, p] = a[i * a_row + p * a_col]:
-// m thin (one stripe of m rows) or k thin (stripes of 6 rows).
+// m thin: C = alpha * op(A) B (+ C) with B [k, n] dense along n, op(A)[i, p] =
+// a[i * a_row + p * a_col], all m rows in one stripe.
 METAPG_AVX512 void RowKernel(int m, int n, int k, const float* a, ptrdiff_t a_row, ptrdiff_t a_col,
                              const float* b, ptrdiff_t ldb, float alpha, bool accumulate, float* c,
                              ptrdiff_t ldc) {
-  if (m < kThinMaxDim) {
-    RowStripeOf(m, n, k, a, a_row, a_col, b, ldb, alpha, accumulate, c, ldc);
-    return;
+  RowStripeOf(m, n, k, a, a_row, a_col, b, ldb, alpha, accumulate, c, ldc);
+}
+
+// k thin: C = alpha * op(A) B (+ C) with B [K, n] dense along n. Blocks of R rows hold their
+// R·K broadcasts of op(A) while they sweep n, one vector of C at a time, each written once
+// (the stores, not the K FMAs, bound these products).
+template <int K, int R, bool kAccumulate, bool kScale>
+METAPG_AVX512 void KThinRows(int n, const float* a, ptrdiff_t a_row, ptrdiff_t a_col,
+                             const float* b, ptrdiff_t ldb, float alpha, float* c, ptrdiff_t ldc) {
+  __m512 av[R][K];
+#pragma GCC unroll 8
+  for (int r = 0; r < R; ++r) {
+#pragma GCC unroll 8
+    for (int p = 0; p < K; ++p) av[r][p] = _mm512_set1_ps(a[r * a_row + p * a_col]);
   }
+  const __m512 scale = _mm512_set1_ps(alpha);
+  int j = 0;
+  const int body = n - n % 16;
+  for (; j < body; j += 16) {
+    __m512 bv[K];
+#pragma GCC unroll 8
+    for (int p = 0; p < K; ++p) bv[p] = _mm512_loadu_ps(b + p * ldb + j);
+#pragma GCC unroll 8
+    for (int r = 0; r < R; ++r) {
+      __m512 x = _mm512_mul_ps(av[r][0], bv[0]);
+#pragma GCC unroll 8
+      for (int p = 1; p < K; ++p) x = _mm512_fmadd_ps(av[r][p], bv[p], x);
+      float* cr = c + r * ldc + j;
+      if (kScale) x = _mm512_mul_ps(x, scale);
+      if (kAccumulate) x = _mm512_add_ps(_mm512_loadu_ps(cr), x);
+      _mm512_storeu_ps(cr, x);
+    }
+  }
+  if (j < n) {
+    const __mmask16 mask = FirstLanes(n - j);
+    __m512 bv[K];
+#pragma GCC unroll 8
+    for (int p = 0; p < K; ++p) bv[p] = _mm512_maskz_loadu_ps(mask, b + p * ldb + j);
+#pragma GCC unroll 8
+    for (int r = 0; r < R; ++r) {
+      __m512 x = _mm512_mul_ps(av[r][0], bv[0]);
+#pragma GCC unroll 8
+      for (int p = 1; p < K; ++p) x = _mm512_fmadd_ps(av[r][p], bv[p], x);
+      float* cr = c + r * ldc + j;
+      if (kScale) x = _mm512_mul_ps(x, scale);
+      if (kAccumulate) x = _mm512_add_ps(_mm512_maskz_loadu_ps(mask, cr), x);
+      _mm512_mask_storeu_ps(cr, mask, x);
+    }
+  }
+}
+
+template <int K, bool kAccumulate, bool kScale>
+METAPG_AVX512 void KThinKernelK(int m, int n, const float* a, ptrdiff_t a_row, ptrdiff_t a_col,
+                                const float* b, ptrdiff_t ldb, float alpha, float* c,
+                                ptrdiff_t ldc) {
+  constexpr int R = K <= 3 ? 4 : 2;
   int i = 0;
-  for (; i + 6 <= m; i += 6) {
-    RowStripe<6>(n, k, a + i * a_row, a_row, a_col, b, ldb, alpha, accumulate, c + i * ldc, ldc);
+  for (; i + R <= m; i += R) {
+    KThinRows<K, R, kAccumulate, kScale>(n, a + i * a_row, a_row, a_col, b, ldb, alpha, c + i * ldc,
+                                         ldc);
   }
-  if (i < m) {
-    RowStripeOf(m - i, n, k, a + i * a_row, a_row, a_col, b, ldb, alpha, accumulate, c + i * ldc,
-                ldc);
+  for (; i < m; ++i) {
+    KThinRows<K, 1, kAccumulate, kScale>(n, a + i * a_row, a_row, a_col, b, ldb, alpha, c + i * ldc,
+                                         ldc);
+  }
+}
+
+template <bool kAccumulate, bool kScale>
+METAPG_AVX512 void KThinKernelOf(int m, int n, int k, const float* a, ptrdiff_t a_row,
+                                 ptrdiff_t a_col, const float* b, ptrdiff_t ldb, float alpha,
+                                 float* c, ptrdiff_t ldc) {
+  switch (k) {
+#define METAPG_DEPTH(K)                                                                 \
+  case K:                                                                               \
+    KThinKernelK<K, kAccumulate, kScale>(m, n, a, a_row, a_col, b, ldb, alpha, c, ldc); \
+    break;
+    METAPG_DEPTH(1)
+    METAPG_DEPTH(2)
+    METAPG_DEPTH(3)
+    METAPG_DEPTH(4)
+    METAPG_DEPTH(5)
+    METAPG_DEPTH(6)
+    METAPG_DEPTH(7)
+#undef METAPG_DEPTH
+  }
+}
+
+METAPG_AVX512 void KThinKernel(int m, int n, int k, const float* a, ptrdiff_t a_row,
+                               ptrdiff_t a_col, const float* b, ptrdiff_t ldb, float alpha,
+                               bool accumulate, float* c, ptrdiff_t ldc) {
+  const bool scale = alpha != 1.0f;
+  if (accumulate) {
+    if (scale) {
+      KThinKernelOf<true, true>(m, n, k, a, a_row, a_col, b, ldb, alpha, c, ldc);
+    } else {
+      KThinKernelOf<true, false>(m, n, k, a, a_row, a_col, b, ldb, alpha, c, ldc);
+    }
+  } else if (scale) {
+    KThinKernelOf<false, true>(m, n, k, a, a_row, a_col, b, ldb, alpha, c, ldc);
+  } else {
+    KThinKernelOf<false, false>(m, n, k, a, a_row, a_col, b, ldb, alpha, c, ldc);
   }
 }
 
@@ -347,16 +439,17 @@ bool ThinProduct(bool transpose_a, bool transpose_b, int m, int n, int k, float 
   // op(A)[i, p] = a[i * a_row + p * a_col].
   const ptrdiff_t a_row = transpose_a ? 1 : lda, a_col = transpose_a ? lda : 1;
   if (k < kThinMaxDim) {
-    // vectors along n; a transposed B (stored [n, k]) is repacked to [k, n], k·n floats.
+    // vectors along n; a transposed B (stored [n, k]) is repacked to [k, n], k·n floats,
+    // unless it is one dense column.
     const float* rows_b = b;
     ptrdiff_t ld_rows_b = ldb;
-    if (transpose_b) {
+    if (transpose_b && !(k == 1 && ldb == 1)) {
       float* packed = Scratch(static_cast<size_t>(k) * n);
       Transpose(b, n, k, ldb, packed);
       rows_b = packed;
       ld_rows_b = n;
     }
-    RowKernel(m, n, k, a, a_row, a_col, rows_b, ld_rows_b, alpha, accumulate, c, ldc);
+    KThinKernel(m, n, k, a, a_row, a_col, rows_b, ld_rows_b, alpha, accumulate, c, ldc);
   } else if (n < kThinMaxDim) {
     if (transpose_a) {
       // op(B)[p, j] = b[p * b_row + j * b_col].
@@ -367,7 +460,7 @@ bool ThinProduct(bool transpose_a, bool transpose_b, int m, int n, int k, float 
       // repacked to [n, k], n·k floats.
       const float* bt = b;
       ptrdiff_t ldbt = ldb;
-      if (!transpose_b) {
+      if (!transpose_b && !(n == 1 && ldb == 1)) {
         float* packed = Scratch(static_cast<size_t>(n) * k);
         Transpose(b, k, n, ldb, packed);
         bt = packed;
