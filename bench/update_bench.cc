@@ -2,7 +2,8 @@
 // targets), graph-driven through metapg/rl's Learner in each engine.precision (f32, bf16x3,
 // bf16; the reduced ones where the precision rule grants them: AMX, or bf16 on AVX512_BF16),
 // against the same update written in LibTorch (float, autograd, torch::optim::Adam, in-place
-// Polyak) in the same process. Also two learners side by side on two threads, and the update
+// Polyak) in the same process. Also two learners side by side on two threads, reduced-precision
+// updates with the thin products on ThinProduct's kernels against dnnl_sgemm, and the update
 // against its own matrix products replayed alone (on an engine of the same precision). Figures are
 // updates/s, the ratio to f32 in the same run, achieved GFLOP/s of the update's matrix products
 // (nominal: counted without the row packing of MlpBackward), and that against the single-thread
@@ -161,6 +162,39 @@ void BenchPrecisionAgainstF32(benchmark::State& state, const Preset& p, Precisio
   state.counters["reduced_up/s"] = i / reduced_s;
   state.counters["f32_up/s"] = i / f32_s;
   state.counters["vs_f32"] = f32_s / reduced_s;
+}
+
+// bf16 updates with the thin products on ThinProduct's kernels against the same updates with
+// them on dnnl_sgemm (ScopedThinProductsOff, as before those kernels), interleaved update by
+// update in one loop, so that load from other processes hits both alike.
+void BenchThinAgainstSgemm(benchmark::State& state, const Preset& p, Precision precision) {
+  UseOneThreadInThisThread();
+  Rng rng_a(1), rng_b(1);
+  Learner thin(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_a);
+  Learner sgemm(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_b);
+  const Batches b(p, 2);
+  StreamNoise noise_a(3), noise_b(3);
+  using Clock = std::chrono::steady_clock;
+  double thin_s = 0.0, sgemm_s = 0.0;
+  int i = 0;
+  for (auto _ : state) {
+    const int k = i++ % Batches::kCount;
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(
+        thin.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_a));
+    const auto t1 = Clock::now();
+    {
+      const ScopedThinProductsOff off;
+      benchmark::DoNotOptimize(
+          sgemm.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_b));
+    }
+    const auto t2 = Clock::now();
+    thin_s += std::chrono::duration<double>(t1 - t0).count();
+    sgemm_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  state.counters["thin_up/s"] = i / thin_s;
+  state.counters["sgemm_up/s"] = i / sgemm_s;
+  state.counters["thin_vs_sgemm"] = sgemm_s / thin_s;
 }
 
 // The graph-driven update against its own matrix products alone, interleaved in one loop so
@@ -448,6 +482,10 @@ int Main(int argc, char** argv) {
         benchmark::RegisterBenchmark(
             Name(p, "interleaved_vs_f32", precision).c_str(),
             [p, precision](benchmark::State& s) { BenchPrecisionAgainstF32(s, p, precision); })
+            ->UseRealTime();
+        benchmark::RegisterBenchmark(
+            Name(p, "thin_vs_sgemm", precision).c_str(),
+            [p, precision](benchmark::State& s) { BenchThinAgainstSgemm(s, p, precision); })
             ->UseRealTime();
       }
       benchmark::RegisterBenchmark(

@@ -31,6 +31,8 @@ float* Scratch(size_t count) {
   return buffer.data();
 }
 
+thread_local bool thin_products_off = false;
+
 bool HasAvx512() {
   static const bool has = __builtin_cpu_supports("avx512f");
   return has;
@@ -434,7 +436,9 @@ bool ThinProductCovers(bool transpose_a, bool transpose_b, int m, int n, int k, 
 
 bool ThinProduct(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha,
                  const float* a, int lda, const float* b, int ldb, float beta, float* c, int ldc) {
-  if (!ThinProductCovers(transpose_a, transpose_b, m, n, k, beta)) return false;
+  if (thin_products_off || !ThinProductCovers(transpose_a, transpose_b, m, n, k, beta)) {
+    return false;
+  }
   const bool accumulate = beta == 1.0f;
   // op(A)[i, p] = a[i * a_row + p * a_col].
   const ptrdiff_t a_row = transpose_a ? 1 : lda, a_col = transpose_a ? lda : 1;
@@ -473,5 +477,11 @@ bool ThinProduct(bool transpose_a, bool transpose_b, int m, int n, int k, float 
   }
   return true;
 }
+
+ScopedThinProductsOff::ScopedThinProductsOff() : saved_(thin_products_off) {
+  thin_products_off = true;
+}
+
+ScopedThinProductsOff::~ScopedThinProductsOff() { thin_products_off = saved_; }
 
 }  // namespace metapg

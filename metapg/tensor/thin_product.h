@@ -22,6 +22,20 @@ bool ThinProductCovers(bool transpose_a, bool transpose_b, int m, int n, int k, 
 bool ThinProduct(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha,
                  const float* a, int lda, const float* b, int ldb, float beta, float* c, int ldc);
 
+// Benchmarks: while one lives, ThinProduct declines every product on the calling thread, so
+// that Gemm runs the thin products on dnnl_sgemm as it did before these kernels (update_bench
+// interleaves updates with and without them). Scopes nest.
+class ScopedThinProductsOff {
+ public:
+  ScopedThinProductsOff();
+  ~ScopedThinProductsOff();
+  ScopedThinProductsOff(const ScopedThinProductsOff&) = delete;
+  ScopedThinProductsOff& operator=(const ScopedThinProductsOff&) = delete;
+
+ private:
+  bool saved_;
+};
+
 // A product is thin when one of m, n, k is below this: the kernels hold up to 7 rows, columns
 // or depth steps in registers. (ProductEngine::kMinDim's value today; Gemm asks the engine
 // first, so shapes it takes never come here.)

@@ -205,6 +205,21 @@ TEST(ThinProductTest, NanAndInfinityPropagateAsInSgemm) {
   }
 }
 
+TEST(ThinProductTest, DeclinesEverythingWhileSwitchedOffOnThisThread) {
+  if (!HasAvx512()) GTEST_SKIP() << "no AVX-512F";
+  Rng rng(4);
+  const Operands o = MakeOperands(false, false, 64, 2, 256, rng);
+  bool ran = false;
+  {
+    const ScopedThinProductsOff off;
+    { const ScopedThinProductsOff nested; }
+    Thin(o, 1.0f, 0.0f, &ran);  // C untouched when it declines (checked inside)
+    EXPECT_FALSE(ran) << "after a nested scope ended";
+  }
+  Thin(o, 1.0f, 0.0f, &ran);
+  EXPECT_TRUE(ran);
+}
+
 bool BitEqual(const std::vector<float>& x, const std::vector<float>& y) {
   return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(float)) == 0;
 }
