@@ -3,6 +3,8 @@
 #include <immintrin.h>
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace metapg {
@@ -24,12 +26,15 @@ namespace {
 // accumulators (narrow per row) plus one operand vector per row plus a broadcast within 30.
 constexpr int TileFor(int narrow) { return 29 / (narrow + 1) < 8 ? 29 / (narrow + 1) : 8; }
 
-// A thread's buffer for a transposed operand repacked; grown, never shrunk.
+// A thread's buffer for an operand repacked, 64-byte aligned; grown, never shrunk.
 float* Scratch(size_t count) {
   thread_local std::vector<float> buffer;
-  if (buffer.size() < count) buffer.resize(count);
-  return buffer.data();
+  if (buffer.size() < count + 16) buffer.resize(count + 16);
+  const uintptr_t at = reinterpret_cast<uintptr_t>(buffer.data());
+  return reinterpret_cast<float*>((at + 63) & ~uintptr_t{63});
 }
+
+bool Aligned64(const float* p) { return reinterpret_cast<uintptr_t>(p) % 64 == 0; }
 
 thread_local bool thin_products_off = false;
 
@@ -414,11 +419,18 @@ METAPG_AVX512 void DotKernel(int m, int n, int k, const float* a, ptrdiff_t lda,
 #endif
 #undef METAPG_AVX512
 
-// dst[j * rows + i] = src[i * ld + j]: a rows×cols block transposed into a dense one.
-void Transpose(const float* src, int rows, int cols, ptrdiff_t ld, float* dst) {
+// dst[j * dst_ld + i] = src[i * ld + j]: a rows×cols block transposed.
+void Transpose(const float* src, int rows, int cols, ptrdiff_t ld, float* dst, ptrdiff_t dst_ld) {
   for (int i = 0; i < rows; ++i) {
     const float* row = src + i * ld;
-    for (int j = 0; j < cols; ++j) dst[static_cast<ptrdiff_t>(j) * rows + i] = row[j];
+    for (int j = 0; j < cols; ++j) dst[j * dst_ld + i] = row[j];
+  }
+}
+
+// dst[i * dst_ld + j] = src[i * ld + j].
+void Copy(const float* src, int rows, int cols, ptrdiff_t ld, float* dst, ptrdiff_t dst_ld) {
+  for (int i = 0; i < rows; ++i) {
+    std::memcpy(dst + i * dst_ld, src + i * ld, static_cast<size_t>(cols) * sizeof(float));
   }
 }
 
@@ -443,15 +455,22 @@ bool ThinProduct(bool transpose_a, bool transpose_b, int m, int n, int k, float 
   // op(A)[i, p] = a[i * a_row + p * a_col].
   const ptrdiff_t a_row = transpose_a ? 1 : lda, a_col = transpose_a ? lda : 1;
   if (k < kThinMaxDim) {
-    // vectors along n; a transposed B (stored [n, k]) is repacked to [k, n], k·n floats,
-    // unless it is one dense column.
+    // vectors along n, reading op(B)'s k rows once per row block: B is copied to [k, n] rows
+    // on 64-byte boundaries (k·n floats) unless already so, since loads that straddle cache
+    // lines made the kernel ~1.6x slower (a transposed B, stored [n, k], is repacked anyway).
     const float* rows_b = b;
     ptrdiff_t ld_rows_b = ldb;
-    if (transpose_b && !(k == 1 && ldb == 1)) {
-      float* packed = Scratch(static_cast<size_t>(k) * n);
-      Transpose(b, n, k, ldb, packed);
+    const bool dense_b = transpose_b ? k == 1 && ldb == 1 : true;
+    if (!dense_b || !Aligned64(b) || (k > 1 && ld_rows_b % 16 != 0)) {
+      const ptrdiff_t ld = (n + 15) / 16 * 16;
+      float* packed = Scratch(static_cast<size_t>(k) * ld);
+      if (transpose_b && !dense_b) {
+        Transpose(b, n, k, ldb, packed, ld);
+      } else {
+        Copy(b, k, n, ldb, packed, ld);
+      }
       rows_b = packed;
-      ld_rows_b = n;
+      ld_rows_b = ld;
     }
     KThinKernel(m, n, k, a, a_row, a_col, rows_b, ld_rows_b, alpha, accumulate, c, ldc);
   } else if (n < kThinMaxDim) {
@@ -466,7 +485,7 @@ bool ThinProduct(bool transpose_a, bool transpose_b, int m, int n, int k, float 
       ptrdiff_t ldbt = ldb;
       if (!transpose_b && !(n == 1 && ldb == 1)) {
         float* packed = Scratch(static_cast<size_t>(n) * k);
-        Transpose(b, k, n, ldb, packed);
+        Transpose(b, k, n, ldb, packed, k);
         bt = packed;
         ldbt = k;
       }
