@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -163,6 +164,38 @@ TEST_P(ThinProductMatchesSgemm, OnTheUpdatesShapesAndOddOnes) {
 INSTANTIATE_TEST_SUITE_P(TransposesAndBeta, ThinProductMatchesSgemm,
                          ::testing::Combine(::testing::Bool(), ::testing::Bool(),
                                             ::testing::Values(0.0f, 1.0f)));
+
+// Dense rows (ld = cols, as the networks call them): the kernels use B in place where its rows
+// are dense and 64-byte aligned, and copy it otherwise; both, with B at an aligned address and
+// one float past it.
+TEST(ThinProductTest, MatchesSgemmWithDenseOperandsInPlaceOrCopied) {
+  if (!HasAvx512()) GTEST_SKIP() << "no AVX-512F";
+  Rng rng(6);
+  for (const UpdateShape& s : kUpdateShapes) {
+    for (int shift : {0, 1}) {
+      Operands o = MakeOperands(s.ta, s.tb, s.m, s.n, s.k, rng);
+      o.lda = s.ta ? s.m : s.k;
+      o.ldb = s.tb ? s.k : s.n;
+      o.ldc = s.n;
+      o.c.resize(static_cast<size_t>(s.m) * o.ldc);
+      // B at a 64-byte boundary, or one float past it.
+      std::vector<float> storage(o.b.size() + 32);
+      float* base = storage.data();
+      while (reinterpret_cast<uintptr_t>(base) % 64 != 0) ++base;
+      float* b = base + shift;
+      std::copy(o.b.begin(), o.b.begin() + static_cast<ptrdiff_t>((s.tb ? s.n : s.k) * o.ldb), b);
+      o.b.assign(b, b + (s.tb ? s.n : s.k) * o.ldb);
+      std::vector<float> got = o.c, want = o.c;
+      ASSERT_TRUE(ThinProduct(o.ta, o.tb, o.m, o.n, o.k, 1.0f, o.a.data(), o.lda, b, o.ldb, s.beta,
+                              got.data(), o.ldc));
+      ASSERT_EQ(dnnl_sgemm(o.ta ? 'T' : 'N', o.tb ? 'T' : 'N', o.m, o.n, o.k, 1.0f, o.a.data(),
+                           o.lda, b, o.ldb, s.beta, want.data(), o.ldc),
+                dnnl_success);
+      ExpectCloseToSgemm(o, 1.0f, s.beta, got, want,
+                         Describe(o, 1.0f, s.beta) + " shift " + std::to_string(shift));
+    }
+  }
+}
 
 // A NaN in A fills its row of C, an infinity in B its column (rows with a NaN stay NaN), and a
 // NaN in C is dropped when beta is 0: as dnnl_sgemm does, in each kernel.
