@@ -8,7 +8,8 @@
 // updates/s, the ratio to f32 in the same run, achieved GFLOP/s of the update's matrix products
 // (nominal: counted without the row packing of MlpBackward), and that against the single-thread
 // dnnl_sgemm peak measured first. UPDATE_BENCH_SHAPES=1 adds a table of every product shape of an
-// update at the paper's sizes, timed on dnnl_sgemm and on the matrix engine.
+// update at the paper's sizes, timed on dnnl_sgemm, as each reduced precision runs it (the
+// matrix engine, or ThinProduct's kernels: "thin") and on the bf16 matrix engine forced.
 //
 //   OMP_NUM_THREADS=1 UPDATE_BENCH_SHAPES=1 build/bench/update_bench --benchmark_min_time=1
 //       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true    (one command)
@@ -177,20 +178,24 @@ void BenchThinAgainstSgemm(benchmark::State& state, const Preset& p, Precision p
   using Clock = std::chrono::steady_clock;
   double thin_s = 0.0, sgemm_s = 0.0;
   int i = 0;
-  for (auto _ : state) {
-    const int k = i++ % Batches::kCount;
+  auto time_update = [&](Learner& learner, StreamNoise& noise, int k, bool off) {
+    std::optional<ScopedThinProductsOff> scope;
+    if (off) scope.emplace();
     const auto t0 = Clock::now();
     benchmark::DoNotOptimize(
-        thin.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_a));
-    const auto t1 = Clock::now();
-    {
-      const ScopedThinProductsOff off;
-      benchmark::DoNotOptimize(
-          sgemm.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_b));
+        learner.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise));
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  for (auto _ : state) {
+    const int k = i % Batches::kCount;
+    // which runs first alternates, so that neither always meets the caches the other left.
+    if (i++ % 2 == 0) {
+      thin_s += time_update(thin, noise_a, k, false);
+      sgemm_s += time_update(sgemm, noise_b, k, true);
+    } else {
+      sgemm_s += time_update(sgemm, noise_b, k, true);
+      thin_s += time_update(thin, noise_a, k, false);
     }
-    const auto t2 = Clock::now();
-    thin_s += std::chrono::duration<double>(t1 - t0).count();
-    sgemm_s += std::chrono::duration<double>(t2 - t1).count();
   }
   state.counters["thin_up/s"] = i / thin_s;
   state.counters["sgemm_up/s"] = i / sgemm_s;
