@@ -2,14 +2,17 @@
 // targets), graph-driven through metapg/rl's Learner in each engine.precision (f32, bf16x3,
 // bf16; the reduced ones where the precision rule grants them: AMX, or bf16 on AVX512_BF16),
 // against the same update written in LibTorch (float, autograd, torch::optim::Adam, in-place
-// Polyak) in the same process. Also two learners side by side on two threads, and the update
+// Polyak) in the same process. Also two learners side by side on two threads, reduced-precision
+// updates with the thin products on ThinProduct's kernels against dnnl_sgemm, and the update
 // against its own matrix products replayed alone (on an engine of the same precision). Figures are
 // updates/s, the ratio to f32 in the same run, achieved GFLOP/s of the update's matrix products
 // (nominal: counted without the row packing of MlpBackward), and that against the single-thread
 // dnnl_sgemm peak measured first. UPDATE_BENCH_SHAPES=1 adds a table of every product shape of an
-// update at the paper's sizes, timed on dnnl_sgemm and on the matrix engine. In each reduced
-// precision, interleaved_vs_f32 and vector_head_vs_scalar interleave two learners update by
-// update: against f32, and the tanh-Gaussian head's double vector forms against its scalar path.
+// update at the paper's sizes, timed on dnnl_sgemm, as each reduced precision runs it (the
+// matrix engine, or ThinProduct's kernels: "thin") and on the bf16 matrix engine forced. In each
+// reduced precision, interleaved_vs_f32, vector_head_vs_scalar and thin_vs_sgemm interleave two
+// learners update by update: against f32, the tanh-Gaussian head's double vector forms against
+// its scalar path, and the thin products' kernels against dnnl_sgemm.
 //
 //   OMP_NUM_THREADS=1 UPDATE_BENCH_SHAPES=1 build/bench/update_bench --benchmark_min_time=1
 //       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true    (one command)
@@ -35,6 +38,7 @@
 #include "metapg/tensor/gemm.h"
 #include "metapg/tensor/precision.h"
 #include "metapg/tensor/product_engine.h"
+#include "metapg/tensor/thin_product.h"
 
 namespace metapg {
 namespace {
@@ -151,20 +155,24 @@ void BenchAgainstBaseline(benchmark::State& state, const Preset& p, Precision pr
   using Clock = std::chrono::steady_clock;
   double with_s = 0.0, without_s = 0.0;
   int i = 0;
-  for (auto _ : state) {
-    const int k = i++ % Batches::kCount;
+  auto time_update = [&](Learner& learner, StreamNoise& noise, int k, bool baseline) {
+    std::optional<Baseline> scope;
+    if (baseline) scope.emplace();
     const auto t0 = Clock::now();
     benchmark::DoNotOptimize(
-        with.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_a));
-    const auto t1 = Clock::now();
-    {
-      const Baseline baseline;
-      benchmark::DoNotOptimize(
-          without.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise_b));
+        learner.Update(b.s[k].data(), b.a[k].data(), b.r[k].data(), b.s1[k].data(), noise));
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  for (auto _ : state) {
+    const int k = i % Batches::kCount;
+    // which runs first alternates, so that neither always meets the caches the other left.
+    if (i++ % 2 == 0) {
+      with_s += time_update(with, noise_a, k, false);
+      without_s += time_update(without, noise_b, k, true);
+    } else {
+      without_s += time_update(without, noise_b, k, true);
+      with_s += time_update(with, noise_a, k, false);
     }
-    const auto t2 = Clock::now();
-    with_s += std::chrono::duration<double>(t1 - t0).count();
-    without_s += std::chrono::duration<double>(t2 - t1).count();
   }
   state.counters["with_up/s"] = i / with_s;
   state.counters["without_up/s"] = i / without_s;
@@ -349,9 +357,11 @@ std::string Name(const Preset& p, const char* who, Precision precision) {
 }
 
 // Per distinct product shape of one update at the paper's sizes: microseconds on dnnl_sgemm
-// and on the matrix engine in each reduced precision (forced there, whatever
-// UsesMatrixEngine says), interleaved round by round, median of the rounds. This is the
-// measurement behind UsesMatrixEngine's rule.
+// ("f32"), as an update in each reduced precision runs it (Gemm under that engine: the matrix
+// engine, or for the thin products the f32 kernels of ThinProduct, "thin" in the engine
+// column), and on the bf16 matrix engine forced, whatever UsesMatrixEngine says ("bf16 mm",
+// the measurement behind UsesMatrixEngine's rule); interleaved round by round, median of the
+// rounds.
 void PrintShapeTable(const Preset& p) {
   const bool native = PrecisionUnsupportedReason(Precision::kBf16).empty();
   const bool x3_runs = PrecisionUnsupportedReason(Precision::kBf16x3).empty();
@@ -386,8 +396,8 @@ void PrintShapeTable(const Preset& p) {
     }
   }
   std::printf("\n%s: the update's products by shape (µs each, median of 15 rounds)\n", p.name);
-  std::printf("%5s %5s %5s %3s %3s %4s %5s %9s %9s %9s %8s\n", "m", "n", "k", "tA", "tB", "beta",
-              "calls", "f32", "bf16x3", "bf16", "engine");
+  std::printf("%5s %5s %5s %3s %3s %4s %5s %9s %9s %9s %8s %9s\n", "m", "n", "k", "tA", "tB",
+              "beta", "calls", "f32", "bf16x3", "bf16", "engine", "bf16 mm");
   ProductEngine bf16x3(x3_runs ? Precision::kBf16x3 : Precision::kF32);
   ProductEngine bf16(native ? Precision::kBf16 : Precision::kF32);
   for (const Shape& s : shapes) {
@@ -395,27 +405,30 @@ void PrintShapeTable(const Preset& p) {
     const size_t a_size = static_cast<size_t>(c.transpose_a ? c.k : c.m) * c.lda;
     const size_t b_size = static_cast<size_t>(c.transpose_b ? c.n : c.k) * c.ldb;
     std::vector<float> a(a_size, 0.01f), bm(b_size, 0.02f), out(static_cast<size_t>(c.m) * c.ldc);
-    auto time_one = [&](ProductEngine* engine) {
+    // engine == nullptr: dnnl_sgemm; forced: engine->Multiply; else Gemm under the engine.
+    auto time_one = [&](ProductEngine* engine, bool forced) {
       constexpr int kReps = 200;
+      const ScopedProductEngine use(forced ? nullptr : engine);
       const auto t0 = std::chrono::steady_clock::now();
       for (int r = 0; r < kReps; ++r) {
-        if (engine == nullptr) {
-          Gemm(c.transpose_a, c.transpose_b, c.m, c.n, c.k, 1.0f, a.data(), c.lda, bm.data(), c.ldb,
-               c.beta, out.data(), c.ldc);
-        } else {
+        if (forced) {
           engine->Multiply(c.transpose_a, c.transpose_b, c.m, c.n, c.k, a.data(), c.lda, bm.data(),
                            c.ldb, c.beta, out.data(), c.ldc);
+        } else {
+          Gemm(c.transpose_a, c.transpose_b, c.m, c.n, c.k, 1.0f, a.data(), c.lda, bm.data(), c.ldb,
+               c.beta, out.data(), c.ldc);
         }
       }
       return 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
              kReps;
     };
-    std::vector<double> f32, x3, b16;
+    std::vector<double> f32, x3, b16, forced;
     for (int round = 0; round < 15; ++round) {
-      f32.push_back(time_one(nullptr));
+      f32.push_back(time_one(nullptr, false));
       if (native && c.k > 0) {
-        if (x3_runs) x3.push_back(time_one(&bf16x3));
-        b16.push_back(time_one(&bf16));
+        if (x3_runs) x3.push_back(time_one(&bf16x3, false));
+        b16.push_back(time_one(&bf16, false));
+        forced.push_back(time_one(&bf16, true));
       }
     }
     auto median = [](std::vector<double> v) {
@@ -423,9 +436,13 @@ void PrintShapeTable(const Preset& p) {
       std::sort(v.begin(), v.end());
       return v[v.size() / 2];
     };
-    std::printf("%5d %5d %5d %3d %3d %4.0f %5d %9.2f %9.2f %9.2f %8s\n", c.m, c.n, c.k,
+    const char* engine = bf16.UsesMatrixEngine(c.m, c.n, c.k, 1.0f) ? "bf16"
+                         : ThinProductCovers(c.transpose_a, c.transpose_b, c.m, c.n, c.k, c.beta)
+                             ? "thin"
+                             : "sgemm";
+    std::printf("%5d %5d %5d %3d %3d %4.0f %5d %9.2f %9.2f %9.2f %8s %9.2f\n", c.m, c.n, c.k,
                 c.transpose_a, c.transpose_b, c.beta, s.count, median(f32), median(x3), median(b16),
-                bf16.UsesMatrixEngine(c.m, c.n, c.k, 1.0f) ? "bf16" : "sgemm");
+                native ? engine : "sgemm", median(forced));
   }
 }
 
@@ -482,6 +499,12 @@ int Main(int argc, char** argv) {
                                      [p, precision](benchmark::State& s) {
                                        BenchAgainstBaseline<vector_head::ScopedScalarHead>(
                                            s, p, precision);
+                                     })
+            ->UseRealTime();
+        // the thin products' kernels against dnnl_sgemm
+        benchmark::RegisterBenchmark(Name(p, "thin_vs_sgemm", precision).c_str(),
+                                     [p, precision](benchmark::State& s) {
+                                       BenchAgainstBaseline<ScopedThinProductsOff>(s, p, precision);
                                      })
             ->UseRealTime();
       }

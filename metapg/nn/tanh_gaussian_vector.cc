@@ -26,8 +26,12 @@ void CountVectorCall() { ++vector_calls; }
 
 // Everything below runs only where Available(): AVX-512F code, and the libmvec declarations
 // whose zmm arguments need it.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx512f"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx512f")
+#endif
 // GCC 12 warns inside its own intrinsics (the undefined upper lanes of a cast or a convert).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -183,6 +187,10 @@ void InsideLogProbGradients(const float* loc, const float* scale, const float* a
 }
 
 #pragma GCC diagnostic pop
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 
 }  // namespace metapg::vector_head

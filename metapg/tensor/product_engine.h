@@ -5,7 +5,8 @@
 // engine installed (or an f32 one) every product is dnnl_sgemm, bit for bit as before.
 //
 // Which products move (UsesMatrixEngine): all but the thinnest. Products with a dimension
-// below kMinDim stay on dnnl_sgemm, where they are as fast or faster. A moved product rounds its
+// below kMinDim stay in float32, on ThinProduct's kernels (thin_product.h), which are faster
+// there than the bf16 matmul or dnnl_sgemm. A moved product rounds its
 // two operands to bf16 (or splits them into bf16 high and low parts for bf16x3, stacked along K so
 // that the three passes are one product of depth 3K), multiplies on oneDNN's matmul primitive,
 // accumulates and writes f32.
@@ -86,9 +87,10 @@ class ProductEngine {
                 Epilogue epilogue = Epilogue::kNone, const float* bias = nullptr);
 
   // Products with m, n and k all at least this go to the matrix engine. Below it (a layer of
-  // 1 to 6 inputs or outputs, 5 or 6 rows of a weight gradient) dnnl_sgemm is as fast or
-  // faster; Walker's 24- and 30-wide layers run ~2x faster on AMX, its 12-wide policy outputs
-  // about the same either way (update_bench's shape table, docs/PERFORMANCE.md).
+  // 1 to 6 inputs or outputs, 5 or 6 rows of a weight gradient) the bf16 matmul is no faster
+  // than dnnl_sgemm, and ThinProduct's float kernels beat both; Walker's 24- and 30-wide layers run
+  // ~2x faster on AMX, its 12-wide policy outputs about the same either way (update_bench's shape
+  // table, docs/PERFORMANCE.md).
   static constexpr int kMinDim = 8;
 
  private:
