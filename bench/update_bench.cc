@@ -10,9 +10,11 @@
 // dnnl_sgemm peak measured first. UPDATE_BENCH_SHAPES=1 adds a table of every product shape of an
 // update at the paper's sizes, timed on dnnl_sgemm, as each reduced precision runs it (the
 // matrix engine, or ThinProduct's kernels: "thin") and on the bf16 matrix engine forced. In each
-// reduced precision, interleaved_vs_f32, vector_head_vs_scalar and thin_vs_sgemm interleave two
-// learners update by update: against f32, the tanh-Gaussian head's double vector forms against
-// its scalar path, and the thin products' kernels against dnnl_sgemm.
+// reduced precision, interleaved_vs_f32, vector_head_vs_scalar, epilogue_vs_pass, thin_vs_sgemm
+// and (bf16) copies_vs_converting interleave two learners update by update: against f32, the
+// tanh-Gaussian head's double vector forms against its scalar path, the bias and ReLU in the
+// matmul's epilogue against their own pass, the thin products' kernels against dnnl_sgemm, and
+// the weights read from Adam's bf16 copies against converting them each update.
 //
 //   OMP_NUM_THREADS=1 UPDATE_BENCH_SHAPES=1 build/bench/update_bench --benchmark_min_time=1
 //       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true    (one command)
@@ -144,12 +146,18 @@ void BenchOurs(benchmark::State& state, const Preset& p, Precision precision, do
 // update so that load from other processes hits both alike: two identical learners, one
 // updating with the change and one without (`Baseline` installs the "without" for its scope).
 // Reports the change's updates/s, the baseline's, and their ratio.
+// A baseline that installs nothing (the change is in the learner's options).
+struct NoScope {};
+
+// `without_options` builds the baseline learner when the change is a learner option.
 template <typename Baseline>
-void BenchAgainstBaseline(benchmark::State& state, const Preset& p, Precision precision) {
+void BenchAgainstBaseline(benchmark::State& state, const Preset& p, Precision precision,
+                          std::optional<LearnerOptions> without_options = std::nullopt) {
   UseOneThreadInThisThread();
   Rng rng_a(1), rng_b(1);
   Learner with(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_a);
-  Learner without(WarmStart("sac", 60, 1), p.obs, p.action, OptionsFor(p, precision), rng_b);
+  Learner without(WarmStart("sac", 60, 1), p.obs, p.action,
+                  without_options.value_or(OptionsFor(p, precision)), rng_b);
   const Batches b(p, 2);
   StreamNoise noise_a(3), noise_b(3);
   using Clock = std::chrono::steady_clock;
@@ -501,6 +509,23 @@ int Main(int argc, char** argv) {
                                            s, p, precision);
                                      })
             ->UseRealTime();
+        // the bias and ReLU in the matmul's epilogue against MlpForward's separate pass
+        benchmark::RegisterBenchmark(Name(p, "epilogue_vs_pass", precision).c_str(),
+                                     [p, precision](benchmark::State& s) {
+                                       BenchAgainstBaseline<ScopedSeparateBiasPass>(s, p,
+                                                                                    precision);
+                                     })
+            ->UseRealTime();
+        if (precision == Precision::kBf16) {
+          // the weights read from Adam's bf16 copies against converting them each update
+          benchmark::RegisterBenchmark(Name(p, "copies_vs_converting", precision).c_str(),
+                                       [p, precision](benchmark::State& s) {
+                                         LearnerOptions converting = OptionsFor(p, precision);
+                                         converting.bf16_parameter_copies = false;
+                                         BenchAgainstBaseline<NoScope>(s, p, precision, converting);
+                                       })
+              ->UseRealTime();
+        }
         // the thin products' kernels against dnnl_sgemm
         benchmark::RegisterBenchmark(Name(p, "thin_vs_sgemm", precision).c_str(),
                                      [p, precision](benchmark::State& s) {

@@ -11,6 +11,7 @@ namespace metapg {
 namespace {
 
 thread_local std::vector<GemmCall>* recording = nullptr;
+thread_local int separate_bias_scopes = 0;
 
 }  // namespace
 
@@ -56,7 +57,7 @@ void Gemm(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha, 
 bool GemmWithBias(int m, int n, int k, const float* a, int lda, const float* b, int ldb,
                   const float* bias, bool relu, float* c, int ldc) {
   ProductEngine* engine = CurrentProductEngine();
-  if (engine == nullptr || !engine->UsesMatrixEngine(m, n, k, 1.0f)) {
+  if (engine == nullptr || separate_bias_scopes > 0 || !engine->UsesMatrixEngine(m, n, k, 1.0f)) {
     Gemm(false, false, m, n, k, 1.0f, a, lda, b, ldb, 0.0f, c, ldc);
     return false;
   }
@@ -66,6 +67,9 @@ bool GemmWithBias(int m, int n, int k, const float* a, int lda, const float* b, 
                    bias);
   return true;
 }
+
+ScopedSeparateBiasPass::ScopedSeparateBiasPass() { ++separate_bias_scopes; }
+ScopedSeparateBiasPass::~ScopedSeparateBiasPass() { --separate_bias_scopes; }
 
 void UseOneThreadInThisThread() { omp_set_num_threads(1); }
 

@@ -21,6 +21,16 @@ void Gemm(bool transpose_a, bool transpose_b, int m, int n, int k, float alpha, 
 bool GemmWithBias(int m, int n, int k, const float* a, int lda, const float* b, int ldb,
                   const float* bias, bool relu, float* c, int ldc);
 
+// While one lives, GemmWithBias on the calling thread leaves the bias and ReLU to the caller's
+// pass everywhere (benchmarks measure the epilogue against it). Scopes nest.
+class ScopedSeparateBiasPass {
+ public:
+  ScopedSeparateBiasPass();
+  ~ScopedSeparateBiasPass();
+  ScopedSeparateBiasPass(const ScopedSeparateBiasPass&) = delete;
+  ScopedSeparateBiasPass& operator=(const ScopedSeparateBiasPass&) = delete;
+};
+
 // One call of Gemm, as recorded by GemmRecorder.
 struct GemmCall {
   bool transpose_a = false, transpose_b = false;

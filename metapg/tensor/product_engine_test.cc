@@ -303,6 +303,17 @@ TEST(ProductEngineScopeTest, TheBiasAndReluEpilogueIsTheSeparatePass) {
   std::vector<float> a(8 * 8, 1.0f), b(8 * 8, 1.0f), bias(8, 5.0f), c(8 * 8);
   EXPECT_FALSE(GemmWithBias(8, 8, 8, a.data(), 8, b.data(), 8, bias.data(), true, c.data(), 8));
   EXPECT_EQ(c[0], 8.0f);  // the product alone: f32 adds its bias in its own pass
+  const ReducedPrecisionForTest available(Precision::kBf16);
+  if (!available.runs()) return;
+  ProductEngine engine(Precision::kBf16);
+  const ScopedProductEngine use(&engine);
+  {
+    const ScopedSeparateBiasPass separate;
+    EXPECT_FALSE(GemmWithBias(8, 8, 8, a.data(), 8, b.data(), 8, bias.data(), true, c.data(), 8));
+    EXPECT_EQ(c[0], 8.0f);
+  }
+  EXPECT_TRUE(GemmWithBias(8, 8, 8, a.data(), 8, b.data(), 8, bias.data(), true, c.data(), 8));
+  EXPECT_EQ(c[0], 13.0f);
 }
 
 TEST(PrecisionTest, ParsesItsNamesAndRejectsOthers) {
