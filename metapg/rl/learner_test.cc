@@ -17,6 +17,7 @@
 #include "metapg/core/error.h"
 #include "metapg/core/rng.h"
 #include "metapg/graph/warm_start.h"
+#include "metapg/rl/minibatches_for_test.h"
 #include "metapg/tensor/gemm.h"
 #include "metapg/tensor/matrix_engine_for_test.h"
 #include "metapg/tensor/product_engine.h"
@@ -33,27 +34,10 @@ LearnerOptions SmallOptions() {
   return o;
 }
 
-// A fixed sequence of random minibatches.
-struct Batches {
-  std::vector<std::vector<float>> s, a, r, s1;
-  Batches(int count, int batch, uint64_t seed) {
-    Rng rng(seed);
-    auto fill = [&](size_t n, double lo, double hi) {
-      std::vector<float> v(n);
-      for (float& x : v) x = static_cast<float>(rng.Uniform(lo, hi));
-      return v;
-    };
-    for (int i = 0; i < count; ++i) {
-      s.push_back(fill(batch * kObs, -2, 2));
-      a.push_back(fill(batch * kAction, -1, 1));
-      r.push_back(fill(batch, 0, 1));
-      s1.push_back(fill(batch * kObs, -2, 2));
-    }
-  }
-  UpdateResult Update(Learner& learner, int i, NoiseSource& noise) const {
-    const size_t k = i % s.size();
-    return learner.Update(s[k].data(), a[k].data(), r[k].data(), s1[k].data(), noise);
-  }
+// A fixed sequence of random minibatches of this file's sizes.
+struct Batches : testing_util::MinibatchesForTest {
+  Batches(int count, int batch, uint64_t seed)
+      : MinibatchesForTest(count, batch, kObs, kAction, seed) {}
 };
 
 std::vector<float> Copy(std::span<const float> s) { return {s.begin(), s.end()}; }

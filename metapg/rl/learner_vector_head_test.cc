@@ -12,6 +12,7 @@
 #include "metapg/graph/warm_start.h"
 #include "metapg/nn/tanh_gaussian_vector.h"
 #include "metapg/rl/learner.h"
+#include "metapg/rl/minibatches_for_test.h"
 #include "metapg/tensor/gemm.h"
 #include "metapg/tensor/matrix_engine_for_test.h"
 
@@ -21,22 +22,8 @@ namespace {
 // Walker's observation and action sizes and batch, small networks.
 constexpr int kObs = 24, kAction = 6, kBatch = 128;
 
-struct Batches {
-  std::vector<std::vector<float>> s, a, r, s1;
-  Batches(int count, uint64_t seed) {
-    Rng rng(seed);
-    auto fill = [&](size_t n, double lo, double hi) {
-      std::vector<float> v(n);
-      for (float& x : v) x = static_cast<float>(rng.Uniform(lo, hi));
-      return v;
-    };
-    for (int i = 0; i < count; ++i) {
-      s.push_back(fill(kBatch * kObs, -2, 2));
-      a.push_back(fill(kBatch * kAction, -1, 1));
-      r.push_back(fill(kBatch, 0, 1));
-      s1.push_back(fill(kBatch * kObs, -2, 2));
-    }
-  }
+struct Batches : testing_util::MinibatchesForTest {
+  Batches(int count, uint64_t seed) : MinibatchesForTest(count, kBatch, kObs, kAction, seed) {}
 };
 
 constexpr Network kNetworks[] = {Network::kPolicy, Network::kQ1, Network::kQ2, Network::kQTarget1,
