@@ -3,17 +3,29 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "metapg/core/error.h"
 
 namespace metapg {
 namespace {
 
-// Each test runs in a process of its own (gtest_discover_tests), so the cap comes before any
-// product, as in a worker.
+// oneDNN takes a cap only before its first kernel, as in a worker, which pins it first. ctest
+// runs each test in a process of its own, but the binary run whole runs oneDNN in other tests
+// before this one: the pin is checked in a fresh process (gtest's threadsafe death-test style
+// runs this binary again for this test alone).
 TEST(CpuIsaTest, APinCapsTheIsaOneDnnUses) {
-  PinMaxCpuIsa("sse41");  // every x86-64 CPU that runs oneDNN has it
-  EXPECT_EQ(EffectiveCpuIsa(), "sse41");
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        PinMaxCpuIsa("sse41");  // every x86-64 CPU that runs oneDNN has it
+        const std::string isa = EffectiveCpuIsa();
+        std::fprintf(stderr, "effective ISA: %s\n", isa.c_str());
+        std::exit(isa == "sse41" ? 0 : 1);
+      },
+      testing::ExitedWithCode(0), "effective ISA: sse41");
 }
 
 TEST(CpuIsaTest, AllLeavesTheIsaUncapped) {
