@@ -14,7 +14,8 @@
 // Operands that stay fixed through a step (the networks' weights during one update; see
 // AddConstantRange) are converted once per step and reused by every product of the step
 // that reads them: a weight matrix is read by several products an update (forward at s_t and
-// s_t+1, backward through it).
+// s_t+1, backward through it). In bf16 their owner can keep the bf16 copy itself (the agent's
+// Adam writes it as it updates the weights), and then nothing is converted.
 //
 // oneDNN's AMX matmul takes no run-time dimensions, so each shape has its own primitive,
 // created the first time the engine meets that shape and kept for the engine's life (a
